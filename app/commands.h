@@ -1,0 +1,35 @@
+// The `brakelab` sub-commands as plain functions (main.cc only parses the command line), so the
+// tests can drive them in-process.
+#ifndef BRAKELAB_APP_COMMANDS_H_
+#define BRAKELAB_APP_COMMANDS_H_
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace brakelab {
+
+// Exit codes shared by every sub-command.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRunFailed = 1;  // the physics failed (e.g. non-finite state)
+inline constexpr int kExitBadInput = 2;   // the scene or the command line was refused
+
+struct RunOptions {
+  std::string scene_path;
+  std::vector<std::string> overrides;  // --set section.key=value, applied in order
+  std::optional<std::string> plant;    // --plant bullet|analytic (overrides sim.plant)
+  std::string out_dir = "out";
+};
+
+// Loads, validates, runs, and writes DIR/trace.csv and DIR/summary.json. Bad input is refused
+// before anything runs and nothing is written. Messages go to `err`, the summary to `out`.
+int RunCommand(const RunOptions& opts, std::ostream& out, std::ostream& err);
+
+// Checks a scene without running it; prints "ok: PATH" or the error.
+int ValidateCommand(const std::string& path, const std::vector<std::string>& overrides,
+                    std::ostream& out, std::ostream& err);
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_APP_COMMANDS_H_

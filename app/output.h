@@ -1,0 +1,29 @@
+// Run outputs: trace.csv and summary.json, each written to a temporary file and renamed into
+// place, so an interrupted run never leaves a half-written file.
+#ifndef BRAKELAB_APP_OUTPUT_H_
+#define BRAKELAB_APP_OUTPUT_H_
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "plugin/core/run.h"
+#include "scenes/scene.h"
+
+namespace brakelab {
+
+// Shortest decimal text that reads back to the same double (std::to_chars).
+std::string FormatDouble(double x);
+
+// Writes `contents` to `path` atomically (temp file in the same folder, then rename).
+void WriteFileAtomic(const std::filesystem::path& path, const std::string& contents);
+
+std::string TraceCsv(const std::vector<TraceRow>& trace);
+std::string SummaryJson(const RunResult& result, const Scene& scene);
+
+// Human-readable summary for stdout.
+std::string SummaryText(const RunResult& result);
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_APP_OUTPUT_H_

@@ -1,0 +1,46 @@
+#include "controller/control_loop.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "controller/validate.h"
+
+namespace brakelab {
+
+int StepsPerControlPeriod(double control_period_s, double physics_step_s) {
+  RequirePositive(physics_step_s, "sim.physics_step_s");
+  RequirePositive(control_period_s, "sim.control_period_s");
+  const double ratio = control_period_s / physics_step_s;
+  const double n = std::round(ratio);
+  if (n < 1.0 || std::abs(ratio - n) > 1e-6 * ratio) {
+    throw ConfigError("sim.control_period_s",
+                      "a whole multiple (>= 1) of sim.physics_step_s");
+  }
+  return static_cast<int>(n);
+}
+
+ControlLoop::ControlLoop(std::unique_ptr<BrakeController> controller, const ControlLoopDef& def)
+    : controller_(std::move(controller)),
+      def_(def),
+      actuator_(def.actuator),
+      steps_per_period_(StepsPerControlPeriod(def.control_period_s, def.physics_step_s)) {
+  if (!controller_) throw std::invalid_argument("ControlLoop: controller is null");
+}
+
+void ControlLoop::Reset() {
+  controller_->Reset();
+  actuator_.Reset();
+  step_ = 0;
+  command_nm_ = 0.0;
+}
+
+double ControlLoop::Advance(BrakeMeasurement m) {
+  if (step_ % steps_per_period_ == 0) {
+    m.brake_torque_nm = actuator_.torque_nm();
+    command_nm_ = controller_->Compute(m, def_.control_period_s);
+  }
+  ++step_;
+  return actuator_.Advance(command_nm_, def_.physics_step_s);
+}
+
+}  // namespace brakelab

@@ -1,0 +1,48 @@
+// The sampled control loop: a BrakeController run at its control period with a zero-order hold,
+// feeding the shared BrakeActuator, which advances at the physics step. Both plants use this one
+// loop, so the analytic and Bullet runs see the same sampling (DESIGN §3, "Sample rate").
+#ifndef BRAKELAB_CONTROLLER_CONTROL_LOOP_H_
+#define BRAKELAB_CONTROLLER_CONTROL_LOOP_H_
+
+#include <memory>
+
+#include "controller/actuator.h"
+#include "controller/brake_controller.h"
+
+namespace brakelab {
+
+struct ControlLoopDef {
+  double control_period_s = 1e-4;  // sim.control_period_s: must be a whole number of physics steps
+  double physics_step_s = 1e-4;    // sim.physics_step_s
+  ActuatorDef actuator;
+};
+
+// Number of physics steps per control period; throws ConfigError unless it is a whole number.
+int StepsPerControlPeriod(double control_period_s, double physics_step_s);
+
+class ControlLoop {
+ public:
+  ControlLoop(std::unique_ptr<BrakeController> controller, const ControlLoopDef& def);
+
+  void Reset();
+
+  // Call once per physics step, before the plant advances, with the current measurement
+  // (its brake_torque_nm is filled in here). Returns the brake torque to hold for this step.
+  double Advance(BrakeMeasurement m);
+
+  double command_nm() const { return command_nm_; }
+  double torque_nm() const { return actuator_.torque_nm(); }
+  const BrakeController& controller() const { return *controller_; }
+
+ private:
+  std::unique_ptr<BrakeController> controller_;
+  ControlLoopDef def_;
+  BrakeActuator actuator_;
+  int steps_per_period_;
+  long step_ = 0;
+  double command_nm_ = 0.0;
+};
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_CONTROLLER_CONTROL_LOOP_H_

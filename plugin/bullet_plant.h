@@ -1,0 +1,46 @@
+// BulletPlant: a self-contained Bullet world (flat frictionless ground, gravity −z) holding one
+// BulletQuarterCar, stepped one fixed substep per Advance. This is the default plant of
+// `brakelab run`. To use the quarter car in your own world, see BulletQuarterCar::Attach.
+#ifndef BRAKELAB_PLUGIN_BULLET_PLANT_H_
+#define BRAKELAB_PLUGIN_BULLET_PLANT_H_
+
+#include <memory>
+
+#include "plugin/core/plant.h"
+#include "plugin/core/quarter_car_def.h"
+#include "plugin/tire/road.h"
+
+namespace brakelab {
+
+class BulletQuarterCar;
+
+struct BulletWorldDef {
+  double physics_step_s = 1e-4;  // sim.physics_step_s: Bullet's fixed substep h
+  int solver_iterations = 10;    // sim.solver_iterations: sequential-impulse iterations
+};
+
+void ValidateBulletWorldDef(const BulletWorldDef& def);  // throws ConfigError
+
+class BulletPlant final : public Plant {
+ public:
+  BulletPlant(const QuarterCarDef& def, Road road, const BulletWorldDef& world = {});
+  ~BulletPlant() override;
+
+  // Sets the brake torque and takes exactly one fixed substep (checked: stepSimulation must
+  // report one substep). Throws std::runtime_error if the tire callback reported a fault.
+  void Advance(double brake_torque_nm) override;
+  PlantState State() const override;
+  PlantLedger Ledger() const override;
+  double step_s() const override;
+  std::string Name() const override { return "bullet"; }
+
+  const BulletQuarterCar& car() const;
+
+ private:
+  struct World;  // Bullet objects; keeps btBulletDynamicsCommon.h out of this header
+  std::unique_ptr<World> world_;
+};
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_PLUGIN_BULLET_PLANT_H_

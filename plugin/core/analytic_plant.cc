@@ -1,0 +1,79 @@
+#include "plugin/core/analytic_plant.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "controller/slip.h"
+#include "controller/validate.h"
+
+namespace brakelab {
+
+AnalyticPlant::AnalyticPlant(const QuarterCarDef& def, Road road, double step_s)
+    : def_(def), road_(std::move(road)), h_(step_s) {
+  ValidateQuarterCarDef(def);
+  RequirePositive(step_s, "sim.physics_step_s");
+  y_ = {0.0, def.initial_speed_mps, def.initial_speed_mps / def.wheel_radius_m, 0.0, 0.0, 0.0};
+}
+
+AnalyticPlant::Y AnalyticPlant::Derivative(const Y& y, double tb_nm) const {
+  const double v = y[1];
+  const double w = std::max(y[2], 0.0);
+  const double r = def_.wheel_radius_m;
+  const double fz = def_.mass_kg * def_.gravity_mps2;
+  const double fx = fz * road_.TireAt(y[0]).Mu(BrakingSlip(v, w, r, def_.slip_speed_floor_mps));
+  // Friction brake (see header): full Tb while spinning, a holding torque of at most Tb at rest.
+  double tb_f = tb_nm;
+  if (w <= 0.0) tb_f = std::clamp(r * fx, -tb_nm, tb_nm);
+  return {v,
+          -fx / def_.mass_kg,
+          (r * fx - tb_f) / def_.wheel_inertia_kgm2,
+          fx,
+          tb_f * w,
+          fx * (v - w * r)};
+}
+
+void AnalyticPlant::Advance(double brake_torque_nm) {
+  tb_ = brake_torque_nm;
+  auto axpy = [](const Y& a, double s, const Y& b) {
+    Y out;
+    for (size_t i = 0; i < out.size(); ++i) out[i] = a[i] + s * b[i];
+    return out;
+  };
+  const Y k1 = Derivative(y_, tb_);
+  const Y k2 = Derivative(axpy(y_, 0.5 * h_, k1), tb_);
+  const Y k3 = Derivative(axpy(y_, 0.5 * h_, k2), tb_);
+  const Y k4 = Derivative(axpy(y_, h_, k3), tb_);
+  for (size_t i = 0; i < y_.size(); ++i) {
+    y_[i] += h_ / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  }
+  y_[2] = std::max(y_[2], 0.0);  // the friction brake cannot reverse the wheel
+  t_ += h_;
+}
+
+PlantState AnalyticPlant::State() const {
+  PlantState s;
+  s.t_s = t_;
+  s.x_m = y_[0];
+  s.v_mps = y_[1];
+  s.omega_radps = y_[2];
+  s.rolling_speed_mps = y_[2] * def_.wheel_radius_m;
+  s.slip = BrakingSlip(s.v_mps, s.omega_radps, def_.wheel_radius_m, def_.slip_speed_floor_mps);
+  s.mu = road_.TireAt(s.x_m).Mu(s.slip);
+  s.fz_n = def_.mass_kg * def_.gravity_mps2;
+  s.fx_n = s.fz_n * s.mu;
+  s.brake_torque_nm = tb_;
+  return s;
+}
+
+PlantLedger AnalyticPlant::Ledger() const {
+  PlantLedger l;
+  l.tire_impulse_ns = y_[3];
+  l.brake_work_j = y_[4];
+  l.slip_work_j = y_[5];
+  l.mechanical_energy_j = 0.5 * def_.mass_kg * y_[1] * y_[1] +
+                          0.5 * def_.wheel_inertia_kgm2 * y_[2] * y_[2];
+  l.momentum_nsx = def_.mass_kg * y_[1];
+  return l;
+}
+
+}  // namespace brakelab

@@ -1,0 +1,45 @@
+// Analytic reference plant: paper eqs. 1–7, integrated with fixed-step RK4 (DESIGN §2).
+//   J ω' = R Fx − Tb_f     m v' = −Fx     x' = v     Fx = Fz μ(λ),  Fz = m g (flat road)
+// Brake semantics match the Bullet plant: Tb_f is a friction torque. While ω > 0 it is Tb; at
+// ω = 0 it holds the wheel with whatever torque up to Tb is needed, so it never spins the wheel
+// backwards. The RK4 stage derivatives use that rule, and ω is clamped at 0 after each step.
+// The ledger integrals (impulse, brake and slip work) are part of the RK4 state, so their error is
+// that of the integrator, not of a separate quadrature.
+#ifndef BRAKELAB_PLUGIN_CORE_ANALYTIC_PLANT_H_
+#define BRAKELAB_PLUGIN_CORE_ANALYTIC_PLANT_H_
+
+#include <array>
+
+#include "plugin/core/plant.h"
+#include "plugin/core/quarter_car_def.h"
+#include "plugin/tire/road.h"
+
+namespace brakelab {
+
+class AnalyticPlant final : public Plant {
+ public:
+  // step_s: the RK4 step (sim.physics_step_s, default 1e-4 s).
+  AnalyticPlant(const QuarterCarDef& def, Road road, double step_s);
+
+  void Advance(double brake_torque_nm) override;
+  PlantState State() const override;
+  PlantLedger Ledger() const override;
+  double step_s() const override { return h_; }
+  std::string Name() const override { return "analytic"; }
+
+ private:
+  // y = [x, v, ω, ∫Fx, ∫Tb_f ω, ∫Fx(v−ωR)]
+  using Y = std::array<double, 6>;
+  Y Derivative(const Y& y, double tb_nm) const;
+
+  QuarterCarDef def_;
+  Road road_;
+  double h_;
+  double t_ = 0.0;
+  double tb_ = 0.0;
+  Y y_{};
+};
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_PLUGIN_CORE_ANALYTIC_PLANT_H_

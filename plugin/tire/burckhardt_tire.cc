@@ -1,0 +1,71 @@
+#include "plugin/tire/burckhardt_tire.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "controller/validate.h"
+
+namespace brakelab {
+namespace {
+
+struct Preset {
+  const char* name;
+  BurckhardtCoefficients c;
+};
+
+// DESIGN §2 table (Kiencke & Nielsen).
+constexpr Preset kPresets[] = {
+    {"dry_asphalt", {1.2801, 23.99, 0.52}},      {"wet_asphalt", {0.857, 33.822, 0.347}},
+    {"dry_concrete", {1.1973, 25.168, 0.5373}},  {"cobblestone_dry", {1.3713, 6.4565, 0.6691}},
+    {"cobblestone_wet", {0.4004, 33.708, 0.1204}}, {"snow", {0.1946, 94.129, 0.0646}},
+    {"ice", {0.05, 306.39, 0.001}},
+};
+
+}  // namespace
+
+std::optional<BurckhardtCoefficients> BurckhardtPreset(std::string_view name) {
+  for (const auto& p : kPresets) {
+    if (name == p.name) return p.c;
+  }
+  return std::nullopt;
+}
+
+const std::vector<std::string>& BurckhardtPresetNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const auto& p : kPresets) v.emplace_back(p.name);
+    return v;
+  }();
+  return names;
+}
+
+BurckhardtTire::BurckhardtTire(const BurckhardtDef& def) : def_(def) {
+  RequirePositive(def.c.c1, "c1");
+  RequirePositive(def.c.c2, "c2");
+  RequireNonNegative(def.c.c3, "c3");
+  RequirePositive(def.theta, "tire.theta");
+  // λ* from dμ/dλ = c1 c2 e^(−c2 λ) − c3 = 0. With c3 = 0 or c1 c2 ≤ c3 the curve has no
+  // interior peak on (0, 1]; the maximum is then at λ = 1.
+  const auto& c = def.c;
+  double s = 1.0;
+  if (c.c3 > 0.0 && c.c1 * c.c2 > c.c3) s = std::log(c.c1 * c.c2 / c.c3) / c.c2;
+  slip_opt_ = std::clamp(s, 0.0, 1.0);
+  mu_max_ = Mu(slip_opt_);
+}
+
+double BurckhardtTire::Mu(double slip) const {
+  const double a = std::min(std::abs(slip), 1.0);
+  const auto& c = def_.c;
+  const double mu = def_.theta * (c.c1 * (1.0 - std::exp(-c.c2 * a)) - c.c3 * a);
+  return slip < 0.0 ? -mu : mu;
+}
+
+double BurckhardtTire::MuSlope(double slip) const {
+  const double a = std::abs(slip);
+  if (a > 1.0) return 0.0;
+  const auto& c = def_.c;
+  // Even function: d/dλ of an odd function.
+  return def_.theta * (c.c1 * c.c2 * std::exp(-c.c2 * a) - c.c3);
+}
+
+}  // namespace brakelab

@@ -1,0 +1,69 @@
+// A braking scene: everything one run needs, as plain data with defaults (DESIGN §7: specs are
+// data-driven). The loader (scene_loader.h) fills it from TOML; the Build* functions turn it into
+// plant, road and controller objects through their validating factories.
+#ifndef BRAKELAB_SCENES_SCENE_H_
+#define BRAKELAB_SCENES_SCENE_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "controller/actuator.h"
+#include "controller/brake_controller.h"
+#include "controller/control_loop.h"
+#include "plugin/core/plant.h"
+#include "plugin/core/quarter_car_def.h"
+#include "plugin/core/run.h"
+#include "plugin/tire/burckhardt_tire.h"
+#include "plugin/tire/road.h"
+
+namespace brakelab {
+
+// One road segment's surface: a Burckhardt preset, custom Burckhardt coefficients, or (with
+// tire.model = "tabulated") a measured μ(λ) table.
+struct SurfaceSpec {
+  double start_m = 0.0;
+  std::string preset = "dry_asphalt";  // empty when coefficients or a table are given
+  bool has_coefficients = false;
+  BurckhardtCoefficients coefficients;
+  std::vector<double> slip, mu;  // tabulated
+};
+
+struct ControllerSpec {
+  std::string type = "constant";  // constant | ramp | lock
+  double torque_nm = 1000.0;      // constant, ramp
+  double rate_nmps = 10000.0;     // ramp
+};
+
+enum class PlantKind { kBullet, kAnalytic };
+
+struct Scene {
+  std::string source;  // file the scene came from (for messages)
+  std::string description;
+  QuarterCarDef vehicle;
+  std::string tire_model = "burckhardt";  // burckhardt | tabulated
+  double theta = 1.0;
+  std::vector<SurfaceSpec> road{SurfaceSpec{}};
+  ActuatorDef brake;
+  ControllerSpec controller;
+  PlantKind plant = PlantKind::kBullet;
+  double physics_step_s = 1e-4;
+  double control_period_s = 1e-4;
+  int solver_iterations = 10;
+  RunDef run;
+};
+
+const char* PlantName(PlantKind kind);
+
+// Factories. Each validates and throws ConfigError naming the scene key at fault.
+Road BuildRoad(const Scene& scene);
+std::unique_ptr<BrakeController> BuildController(const Scene& scene);
+std::unique_ptr<ControlLoop> BuildControlLoop(const Scene& scene);
+std::unique_ptr<Plant> BuildPlant(const Scene& scene);
+
+// Builds every object once without running anything: the last check of `validate`/`run`.
+void ValidateScene(const Scene& scene);
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_SCENES_SCENE_H_

@@ -1,0 +1,427 @@
+#include "scenes/scene_loader.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "controller/validate.h"
+
+namespace brakelab {
+namespace {
+
+struct Pos {
+  std::string file;
+  int line = 1, column = 1;
+};
+
+Pos PosOf(const toml::node& n, const std::string& fallback_file) {
+  const auto& src = n.source();
+  Pos p;
+  p.file = src.path ? *src.path : fallback_file;
+  p.line = static_cast<int>(std::max<toml::source_index>(src.begin.line, 1));
+  p.column = static_cast<int>(std::max<toml::source_index>(src.begin.column, 1));
+  return p;
+}
+
+std::string TypeName(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    default: return "a date/time";
+  }
+}
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+// Walks one TOML table against the keys the scene format knows. Every read records the key's
+// source position, so later range checks (ConfigError from the factories) can point at it.
+class Reader {
+ public:
+  Reader(const toml::table& table, std::string prefix, const std::string& file,
+         std::map<std::string, Pos>& positions)
+      : table_(table), prefix_(std::move(prefix)), file_(file), positions_(positions) {}
+
+  [[noreturn]] void Fail(const toml::node& n, const std::string& key, const std::string& msg) const {
+    const Pos p = PosOf(n, file_);
+    throw SceneError(p.file, p.line, p.column, key, msg);
+  }
+
+  std::string Full(std::string_view key) const { return prefix_ + std::string(key); }
+
+  const toml::node* Get(std::string_view key) {
+    known_.insert(std::string(key));
+    const toml::node* n = table_.get(key);
+    if (n) positions_[Full(key)] = PosOf(*n, file_);
+    return n;
+  }
+
+  void Number(std::string_view key, double& out) {
+    const toml::node* n = Get(key);
+    if (!n) return;
+    if (const auto* f = n->as_floating_point()) {
+      out = f->get();
+    } else if (const auto* i = n->as_integer()) {
+      out = static_cast<double>(i->get());
+    } else {
+      Fail(*n, Full(key), "expected a number, got " + TypeName(*n));
+    }
+  }
+
+  void Integer(std::string_view key, int& out) {
+    const toml::node* n = Get(key);
+    if (!n) return;
+    const auto* i = n->as_integer();
+    if (!i) Fail(*n, Full(key), "expected an integer, got " + TypeName(*n));
+    if (i->get() < -1000000000 || i->get() > 1000000000) {
+      Fail(*n, Full(key), "expected an integer of reasonable size");
+    }
+    out = static_cast<int>(i->get());
+  }
+
+  void String(std::string_view key, std::string& out, const std::vector<std::string>& allowed) {
+    const toml::node* n = Get(key);
+    if (!n) return;
+    const auto* s = n->as_string();
+    if (!s) Fail(*n, Full(key), "expected a string, got " + TypeName(*n));
+    out = s->get();
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), out) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      Fail(*n, Full(key), "expected one of " + list + ", got " + Quote(out) + Suggest(out, allowed));
+    }
+  }
+
+  void NumberArray(std::string_view key, std::vector<double>& out) {
+    const toml::node* n = Get(key);
+    if (!n) return;
+    const auto* a = n->as_array();
+    if (!a) Fail(*n, Full(key), "expected an array of numbers, got " + TypeName(*n));
+    out.clear();
+    for (const toml::node& e : *a) {
+      if (const auto* f = e.as_floating_point()) {
+        out.push_back(f->get());
+      } else if (const auto* i = e.as_integer()) {
+        out.push_back(static_cast<double>(i->get()));
+      } else {
+        Fail(e, Full(key), "expected an array of numbers, found " + TypeName(e));
+      }
+    }
+  }
+
+  // A sub-table (or nullptr if absent); fails if the key holds something else.
+  const toml::table* Table(std::string_view key) {
+    const toml::node* n = Get(key);
+    if (!n) return nullptr;
+    const auto* t = n->as_table();
+    if (!t) Fail(*n, Full(key), "expected a table, got " + TypeName(*n));
+    return t;
+  }
+
+  // Refuses any key of this table that no read asked for.
+  void Finish() const {
+    for (const auto& [k, v] : table_) {
+      const std::string key(k.str());
+      if (known_.count(key)) continue;
+      std::vector<std::string> options(known_.begin(), known_.end());
+      Pos kp = PosOf(v, file_);  // the key's own position when toml++ recorded it
+      if (k.source().begin.line) {
+        kp.line = static_cast<int>(k.source().begin.line);
+        kp.column = static_cast<int>(k.source().begin.column);
+        if (k.source().path) kp.file = *k.source().path;
+      }
+      throw SceneError(kp.file, kp.line, kp.column, Full(key),
+                       "unknown key" + Suggest(key, options, prefix_));
+    }
+  }
+
+  static std::string Suggest(const std::string& got, const std::vector<std::string>& options,
+                             const std::string& prefix = "") {
+    size_t best = std::string::npos;
+    std::string best_key;
+    for (const auto& o : options) {
+      const size_t d = EditDistance(got, o);
+      if (d < best) {
+        best = d;
+        best_key = o;
+      }
+    }
+    if (best_key.empty() || best > std::max<size_t>(2, got.size() / 3)) return "";
+    return "; did you mean " + Quote(prefix + best_key) + "?";
+  }
+
+ private:
+  const toml::table& table_;
+  std::string prefix_;
+  const std::string& file_;
+  std::map<std::string, Pos>& positions_;
+  std::set<std::string> known_;
+};
+
+void ReadSurface(Reader& r, SurfaceSpec& s, bool allow_start) {
+  if (allow_start) r.Number("start_m", s.start_m);
+  std::string preset;
+  r.String("surface", preset, BurckhardtPresetNames());
+  double c1 = -1, c2 = -1, c3 = -1;
+  r.Number("c1", c1);
+  r.Number("c2", c2);
+  r.Number("c3", c3);
+  r.NumberArray("slip", s.slip);
+  r.NumberArray("mu", s.mu);
+  const bool coeffs = c1 != -1 || c2 != -1 || c3 != -1;
+  if (coeffs && !preset.empty()) {
+    r.Fail(*r.Get("surface"), r.Full("surface"),
+           "give either a surface preset or c1/c2/c3 coefficients, not both");
+  }
+  if (coeffs) {
+    s.has_coefficients = true;
+    s.coefficients = {c1, c2, c3};
+    s.preset.clear();
+  }
+  if (!preset.empty()) s.preset = preset;
+}
+
+void ApplyOverride(toml::table& root, const std::string& text) {
+  const std::string source = "--set " + text;
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw SceneError(source, 1, 1, text, "expected section.key=value");
+  }
+  toml::table patch;
+  try {
+    patch = toml::parse(text, source);
+  } catch (const toml::parse_error&) {
+    // Let bare words through as strings: --set road.surface=ice.
+    std::string key = text.substr(0, eq), value = text.substr(eq + 1);
+    try {
+      patch = toml::parse(key + "=\"" + value + "\"", source);
+    } catch (const toml::parse_error& e) {
+      throw SceneError(source, static_cast<int>(e.source().begin.line),
+                       static_cast<int>(e.source().begin.column), key,
+                       std::string(e.description()));
+    }
+  }
+  // Deep-merge: tables merge key by key, anything else replaces.
+  std::function<void(toml::table&, toml::table&)> merge = [&](toml::table& dst, toml::table& src) {
+    for (auto& [k, v] : src) {
+      toml::node* d = dst.get(k);
+      if (d && d->is_table() && v.is_table()) {
+        merge(*d->as_table(), *v.as_table());
+      } else {
+        dst.insert_or_assign(k, std::move(v));
+      }
+    }
+  };
+  merge(root, patch);
+}
+
+Scene ReadScene(const toml::table& root, const std::string& file) {
+  Scene sc;
+  sc.source = file;
+  std::map<std::string, Pos> pos;
+  Reader top(root, "", file, pos);
+  top.String("description", sc.description, {});
+
+  if (const toml::table* t = top.Table("vehicle")) {
+    Reader r(*t, "vehicle.", file, pos);
+    r.Number("mass_kg", sc.vehicle.mass_kg);
+    r.Number("wheel_mass_kg", sc.vehicle.wheel_mass_kg);
+    r.Number("wheel_inertia_kgm2", sc.vehicle.wheel_inertia_kgm2);
+    r.Number("wheel_radius_m", sc.vehicle.wheel_radius_m);
+    r.Number("initial_speed_mps", sc.vehicle.initial_speed_mps);
+    r.Finish();
+  }
+  SurfaceSpec tire_table;  // tire.slip / tire.mu: the tabulated curve for every segment
+  if (const toml::table* t = top.Table("tire")) {
+    Reader r(*t, "tire.", file, pos);
+    r.String("model", sc.tire_model, {"burckhardt", "tabulated"});
+    r.Number("theta", sc.theta);
+    r.Number("slip_speed_floor_mps", sc.vehicle.slip_speed_floor_mps);
+    r.NumberArray("slip", tire_table.slip);
+    r.NumberArray("mu", tire_table.mu);
+    r.Finish();
+  }
+  if (const toml::table* t = top.Table("road")) {
+    Reader r(*t, "road.", file, pos);
+    const toml::node* seg_node = r.Get("segments");
+    const bool has_surface_keys = t->contains("surface") || t->contains("c1") ||
+                                  t->contains("c2") || t->contains("c3") || t->contains("slip") ||
+                                  t->contains("mu");
+    if (seg_node) {
+      if (has_surface_keys) {
+        r.Fail(*seg_node, "road.segments",
+               "give either road.surface (one surface) or [[road.segments]], not both");
+      }
+      const auto* arr = seg_node->as_array();
+      if (!arr || !arr->is_array_of_tables() || arr->empty()) {
+        r.Fail(*seg_node, "road.segments", "expected a non-empty array of tables [[road.segments]]");
+      }
+      sc.road.clear();
+      for (size_t i = 0; i < arr->size(); ++i) {
+        const toml::table& st = *arr->get(i)->as_table();
+        Reader sr(st, "road.segments[" + std::to_string(i) + "].", file, pos);
+        SurfaceSpec s;
+        s.start_m = i == 0 ? 0.0 : -1.0;
+        ReadSurface(sr, s, /*allow_start=*/true);
+        sr.Finish();
+        if (i > 0 && !st.contains("start_m")) {
+          sr.Fail(st, "road.segments[" + std::to_string(i) + "].start_m",
+                  "expected start_m on every segment after the first");
+        }
+        sc.road.push_back(s);
+      }
+    } else {
+      ReadSurface(r, sc.road.front(), /*allow_start=*/false);
+    }
+    r.Finish();
+  }
+  if (sc.tire_model == "tabulated") {
+    for (size_t i = 0; i < sc.road.size(); ++i) {
+      SurfaceSpec& s = sc.road[i];
+      if (s.slip.empty() && s.mu.empty()) {
+        s.slip = tire_table.slip;
+        s.mu = tire_table.mu;
+      }
+      if (s.slip.empty()) {
+        throw SceneError(file, 1, 1, "tire.slip",
+                         "tire.model = \"tabulated\" needs tire.slip and tire.mu (or slip/mu on "
+                         "each road segment)");
+      }
+    }
+  } else {
+    for (const SurfaceSpec& s : sc.road) {
+      if (!s.slip.empty() || !s.mu.empty()) {
+        const std::string key = pos.count("tire.slip") ? "tire.slip" : "road.slip";
+        const Pos p = pos.count(key) ? pos[key] : Pos{file, 1, 1};
+        throw SceneError(p.file, p.line, p.column, key,
+                         "slip/mu tables need tire.model = \"tabulated\"");
+      }
+    }
+    if (!tire_table.slip.empty()) {
+      const Pos p = pos["tire.slip"];
+      throw SceneError(p.file, p.line, p.column, "tire.slip",
+                       "slip/mu tables need tire.model = \"tabulated\"");
+    }
+  }
+  if (const toml::table* t = top.Table("brake")) {
+    Reader r(*t, "brake.", file, pos);
+    r.Number("max_torque_nm", sc.brake.max_torque_nm);
+    r.Number("rate_limit_nmps", sc.brake.rate_limit_nmps);
+    r.Number("lag_s", sc.brake.lag_time_constant_s);
+    r.Finish();
+  }
+  if (const toml::table* t = top.Table("controller")) {
+    Reader r(*t, "controller.", file, pos);
+    r.String("type", sc.controller.type, {"constant", "ramp", "lock"});
+    // Only the keys the chosen controller uses are accepted (a stray key is a likely mistake).
+    if (sc.controller.type == "constant" || sc.controller.type == "ramp") {
+      r.Number("torque_nm", sc.controller.torque_nm);
+    }
+    if (sc.controller.type == "ramp") r.Number("rate_nmps", sc.controller.rate_nmps);
+    r.Finish();
+  }
+  if (const toml::table* t = top.Table("reference")) {
+    Reader r(*t, "reference.", file, pos);
+    std::string type = "step";
+    r.String("type", type, {"step"});
+    r.Number("slip", sc.run.slip_ref);
+    r.Finish();
+  }
+  if (const toml::table* t = top.Table("sim")) {
+    Reader r(*t, "sim.", file, pos);
+    std::string plant = "bullet";
+    r.String("plant", plant, {"bullet", "analytic"});
+    sc.plant = plant == "analytic" ? PlantKind::kAnalytic : PlantKind::kBullet;
+    r.Number("physics_step_s", sc.physics_step_s);
+    r.Number("control_period_s", sc.control_period_s);
+    r.Integer("solver_iterations", sc.solver_iterations);
+    r.Number("stop_speed_mps", sc.run.stop_speed_mps);
+    r.Number("max_time_s", sc.run.max_time_s);
+    r.Number("output_period_s", sc.run.output_period_s);
+    r.Number("gravity_mps2", sc.vehicle.gravity_mps2);
+    r.Finish();
+  }
+  top.Finish();
+  sc.run.gravity_mps2 = sc.vehicle.gravity_mps2;
+
+  // Range checks live in the factories (one source of truth); map their key back to a position.
+  try {
+    ValidateScene(sc);
+  } catch (const ConfigError& e) {
+    std::string key = e.key();
+    auto it = pos.find(key);
+    if (it == pos.end() && key.rfind("road.", 0) == 0) it = pos.find("road.segments");
+    if (it == pos.end()) {
+      // e.g. c1 of a segment, or a key whose default is inconsistent with another key.
+      for (const auto& [k, p] : pos) {
+        if (k.size() > key.size() && k.compare(k.size() - key.size(), key.size(), key) == 0) {
+          it = pos.find(k);
+          key = k;
+          break;
+        }
+      }
+    }
+    if (it == pos.end()) throw SceneError(file, 1, 1, key, "expected " + e.expected());
+    throw SceneError(it->second.file, it->second.line, it->second.column, key,
+                     "expected " + e.expected());
+  }
+  return sc;
+}
+
+}  // namespace
+
+SceneError::SceneError(std::string file, int line, int column, std::string key,
+                       const std::string& message)
+    : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " +
+                         (key.empty() ? "" : key + ": ") + message),
+      file_(std::move(file)),
+      line_(line),
+      column_(column),
+      key_(std::move(key)) {}
+
+size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+Scene LoadSceneFromString(std::string_view toml_text, const std::string& source_name,
+                          const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw SceneError(source_name, static_cast<int>(e.source().begin.line),
+                     static_cast<int>(e.source().begin.column), "",
+                     "TOML syntax error: " + std::string(e.description()));
+  }
+  for (const std::string& o : overrides) ApplyOverride(root, o);
+  return ReadScene(root, source_name);
+}
+
+Scene LoadScene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path, 1, 1, "", "cannot open scene file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return LoadSceneFromString(ss.str(), path, overrides);
+}
+
+}  // namespace brakelab

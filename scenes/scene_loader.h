@@ -1,0 +1,42 @@
+// Scene loader: TOML file + `--set section.key=value` overrides → validated Scene.
+// Every refusal is a SceneError whose message starts with `file:line:column: key:`.
+#ifndef BRAKELAB_SCENES_SCENE_LOADER_H_
+#define BRAKELAB_SCENES_SCENE_LOADER_H_
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scenes/scene.h"
+
+namespace brakelab {
+
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(std::string file, int line, int column, std::string key, const std::string& message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  int column() const { return column_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_, column_;
+  std::string key_;
+};
+
+// Parses, applies overrides in order, checks every key, value type and range, and builds each
+// object once (ValidateScene). Throws SceneError on the first problem.
+Scene LoadScene(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Same, from TOML text; `source_name` is used in messages in place of a path.
+Scene LoadSceneFromString(std::string_view toml_text, const std::string& source_name,
+                          const std::vector<std::string>& overrides = {});
+
+// Levenshtein distance, for "did you mean" suggestions.
+size_t EditDistance(std::string_view a, std::string_view b);
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_SCENES_SCENE_LOADER_H_
