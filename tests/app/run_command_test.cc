@@ -1,0 +1,88 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "app/commands.h"
+
+namespace brakelab {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("brakelab_app_test_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(RunCommand, WritesTraceAndSummaryForTheDefaultScene) {
+  const fs::path out = FreshDir("ok");
+  RunOptions o;
+  o.scene_path = BRAKELAB_SOURCE_DIR "/scenes/paper_dry_asphalt_constant.toml";
+  o.out_dir = out.string();
+  o.plant = "analytic";
+  std::ostringstream so, se;
+  ASSERT_EQ(RunCommand(o, so, se), kExitOk) << se.str();
+  const std::string csv = Read(out / "trace.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t_s,x_m,v_mps,omega_radps,slip,slip_ref,mu,fx_n,fz_n,brake_torque_nm");
+  const std::string json = Read(out / "summary.json");
+  for (const char* key : {"stopping_distance_m", "stopping_time_s", "ideal_distance_m",
+                          "distance_ratio", "wheel_locked", "peak_brake_torque_nm", "plant",
+                          "controller", "wall_time_s"}) {
+    EXPECT_NE(json.find(std::string("\"") + key + "\""), std::string::npos) << key;
+  }
+  EXPECT_NE(json.find("\"plant\": \"analytic\""), std::string::npos);
+  // No temporary file is left behind.
+  for (const auto& f : fs::directory_iterator(out)) {
+    EXPECT_EQ(f.path().filename().string().find(".tmp"), std::string::npos);
+  }
+}
+
+TEST(RunCommand, RefusesABadSceneWithANonZeroExitAndWritesNothing) {
+  const fs::path dir = FreshDir("bad");
+  fs::create_directories(dir);
+  const fs::path scene = dir / "bad.toml";
+  std::ofstream(scene) << "[vehicle]\nmass_kg = 0\n";
+  RunOptions o;
+  o.scene_path = scene.string();
+  o.out_dir = (dir / "out").string();
+  std::ostringstream so, se;
+  EXPECT_EQ(RunCommand(o, so, se), kExitBadInput);
+  EXPECT_NE(se.str().find("bad.toml:2:11: vehicle.mass_kg"), std::string::npos) << se.str();
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(RunCommand, RefusesAnUnknownPlant) {
+  RunOptions o;
+  o.scene_path = BRAKELAB_SOURCE_DIR "/scenes/locked_wheel.toml";
+  o.plant = "mujoco";
+  o.out_dir = FreshDir("plant").string();
+  std::ostringstream so, se;
+  EXPECT_EQ(RunCommand(o, so, se), kExitBadInput);
+  EXPECT_FALSE(fs::exists(o.out_dir));
+}
+
+TEST(BrakelabBinary, ExitsNonZeroOnABadSetOverride) {
+  const fs::path out = FreshDir("cli");
+  const std::string cmd = std::string(BRAKELAB_BINARY) + " run " + BRAKELAB_SOURCE_DIR +
+                          "/scenes/locked_wheel.toml --set vehicle.wheel_radius_m=-1 --out " +
+                          out.string() + " 2>/dev/null";
+  const int status = std::system(cmd.c_str());
+  EXPECT_NE(status, 0);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace brakelab

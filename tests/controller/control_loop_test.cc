@@ -1,0 +1,86 @@
+#include "controller/control_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <vector>
+
+#include "controller/basic_controllers.h"
+#include "controller/validate.h"
+
+namespace brakelab {
+namespace {
+
+// Records the times it was asked, and commands t in N·m so the hold is visible.
+class ClockController final : public BrakeController {
+ public:
+  explicit ClockController(std::vector<double>* calls) : calls_(calls) {}
+  void Reset() override { calls_->clear(); }
+  double Compute(const BrakeMeasurement& m, double) override {
+    calls_->push_back(m.t_s);
+    return 1000.0 * m.t_s;
+  }
+  std::string Name() const override { return "clock"; }
+
+ private:
+  std::vector<double>* calls_;
+};
+
+TEST(ControlLoop, CallsTheControllerOncePerControlPeriodAndHoldsItsCommand) {
+  std::vector<double> calls;
+  ControlLoopDef def;
+  def.physics_step_s = 1e-4;
+  def.control_period_s = 1e-3;
+  ControlLoop loop(std::make_unique<ClockController>(&calls), def);
+  loop.Reset();
+  std::vector<double> torques;
+  for (int i = 0; i < 25; ++i) {
+    BrakeMeasurement m;
+    m.t_s = i * 1e-4;
+    torques.push_back(loop.Advance(m));
+  }
+  ASSERT_EQ(calls.size(), 3u);  // steps 0, 10, 20
+  EXPECT_DOUBLE_EQ(calls[1], 10 * 1e-4);
+  EXPECT_DOUBLE_EQ(torques[9], torques[0]);    // held through the period
+  EXPECT_DOUBLE_EQ(torques[19], torques[10]);
+  EXPECT_GT(torques[10], torques[9]);
+}
+
+TEST(ControlLoop, RefusesAControlPeriodThatIsNotAWholeNumberOfPhysicsSteps) {
+  EXPECT_THROW(StepsPerControlPeriod(1.5e-4, 1e-4), ConfigError);
+  EXPECT_THROW(StepsPerControlPeriod(0.5e-4, 1e-4), ConfigError);
+  EXPECT_EQ(StepsPerControlPeriod(1e-3, 1e-4), 10);
+}
+
+TEST(ControlLoop, PassesTheDeliveredTorqueBackToTheController) {
+  class Echo final : public BrakeController {
+   public:
+    void Reset() override {}
+    double Compute(const BrakeMeasurement& m, double) override {
+      seen = m.brake_torque_nm;
+      return 500.0;
+    }
+    std::string Name() const override { return "echo"; }
+    double seen = -1.0;
+  };
+  auto echo = std::make_unique<Echo>();
+  Echo* raw = echo.get();
+  ControlLoop loop(std::move(echo), ControlLoopDef{});
+  loop.Reset();
+  loop.Advance({});
+  EXPECT_EQ(raw->seen, 0.0);
+  loop.Advance({});
+  EXPECT_EQ(raw->seen, 500.0);
+}
+
+TEST(BasicControllers, RampRisesLinearlyThenHolds) {
+  auto ramp = MakeRampBrake({1000.0, 2000.0});
+  BrakeMeasurement m;
+  m.t_s = 0.25;
+  EXPECT_DOUBLE_EQ(ramp->Compute(m, 1e-4), 500.0);
+  m.t_s = 2.0;
+  EXPECT_DOUBLE_EQ(ramp->Compute(m, 1e-4), 1000.0);
+}
+
+}  // namespace
+}  // namespace brakelab

@@ -1,0 +1,75 @@
+// Invariants of the Bullet plant: impulse, energy, normal load, determinism, free rolling.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/support/braking_fixture.h"
+
+namespace brakelab {
+namespace {
+
+using testing::Brake;
+using testing::PresetRoad;
+using testing::Which;
+
+TEST(BulletPlant, HoldsSpeedAndZeroSlipWithoutBrake) {
+  RunDef run;
+  run.max_time_s = 5.0;
+  const auto o = Brake(Which::kBullet, MakeConstantBrake({0.0}), {}, PresetRoad(), 1e-4, run);
+  EXPECT_FALSE(o.result.summary.stopped);
+  for (const auto& row : o.result.trace) {
+    EXPECT_LT(std::abs(row.v_mps - 20.0), 1e-6);
+    EXPECT_LT(std::abs(row.slip), 1e-6);
+  }
+}
+
+TEST(BulletPlant, ChangesMomentumByExactlyTheTireImpulse) {
+  const auto o = Brake(Which::kBullet, MakeConstantBrake({1000.0}));
+  const auto& l = o.result.ledger;
+  EXPECT_NEAR(o.start.momentum_nsx - l.momentum_nsx, l.tire_impulse_ns, 1e-9 * l.tire_impulse_ns);
+  // The whole mass is carried: m·Δv with m = vehicle.mass_kg.
+  EXPECT_NEAR(o.start.momentum_nsx, 342.0 * 20.0, 1e-9);
+}
+
+double EnergyResidual(double h) {
+  const auto o = Brake(Which::kBullet, MakeConstantBrake({1000.0}), {}, PresetRoad(), h);
+  const auto& l = o.result.ledger;
+  return (o.start.mechanical_energy_j - l.mechanical_energy_j) - l.brake_work_j - l.slip_work_j;
+}
+
+TEST(BulletPlant, ClosesTheEnergyLedgerWithFirstOrderErrorInTheStep) {
+  // Kinetic + potential energy lost = brake work + tire slip work, up to the O(h) error of
+  // Bullet's semi-implicit Euler. Measured: 5.77 J, 2.90 J, 1.45 J of 69.55 kJ.
+  const double e1 = EnergyResidual(2e-4), e2 = EnergyResidual(1e-4), e3 = EnergyResidual(5e-5);
+  EXPECT_LT(std::abs(e2), 1e-4 * 69550.0);
+  const double order12 = std::log2(std::abs(e1 / e2)), order23 = std::log2(std::abs(e2 / e3));
+  EXPECT_NEAR(order12, 1.0, 0.1);
+  EXPECT_NEAR(order23, 1.0, 0.1);
+}
+
+TEST(BulletPlant, CarriesTheWholeWeightOnTheContactOnAFlatRoad) {
+  const auto o = Brake(Which::kBullet, MakeConstantBrake({1000.0}));
+  double sum = 0.0;
+  size_t n = 0;
+  for (size_t i = 1; i < o.result.trace.size(); ++i) {  // row 0 precedes the first solve
+    sum += o.result.trace[i].fz_n;
+    ++n;
+  }
+  const double mean = sum / static_cast<double>(n);
+  EXPECT_NEAR(mean, 342.0 * 9.8, 1e-3 * 342.0 * 9.8);
+}
+
+TEST(BulletPlant, GivesABitIdenticalTraceWhenTheSameSceneRunsTwice) {
+  const auto a = Brake(Which::kBullet, MakeConstantBrake({1000.0}));
+  const auto b = Brake(Which::kBullet, MakeConstantBrake({1000.0}));
+  EXPECT_EQ(HashTrace(a.result.trace), HashTrace(b.result.trace));
+  EXPECT_EQ(a.result.trace.size(), b.result.trace.size());
+}
+
+TEST(BulletPlant, NeverSpinsTheWheelBackwardsUnderFullBrake) {
+  const auto o = Brake(Which::kBullet, MakeLockBrake({3000.0}));
+  for (const auto& row : o.result.trace) EXPECT_GE(row.omega_radps, -1e-9);
+}
+
+}  // namespace
+}  // namespace brakelab

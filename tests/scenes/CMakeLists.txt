@@ -1,0 +1,1 @@
+brakelab_test(scenes_test SOURCES scene_loader_test.cc LIBS brakelab_scenes)

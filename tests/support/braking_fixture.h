@@ -1,0 +1,61 @@
+// Shared set-up for the physics tests: the paper's quarter car on a Burckhardt road, either plant.
+#ifndef BRAKELAB_TESTS_SUPPORT_BRAKING_FIXTURE_H_
+#define BRAKELAB_TESTS_SUPPORT_BRAKING_FIXTURE_H_
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "controller/basic_controllers.h"
+#include "controller/control_loop.h"
+#include "plugin/bullet_plant.h"
+#include "plugin/core/analytic_plant.h"
+#include "plugin/core/run.h"
+#include "plugin/tire/burckhardt_tire.h"
+
+namespace brakelab::testing {
+
+inline Road PresetRoad(const std::string& name = "dry_asphalt", double theta = 1.0) {
+  BurckhardtDef d;
+  d.c = *BurckhardtPreset(name);
+  d.theta = theta;
+  d.label = name;
+  return Road::Uniform(std::make_shared<BurckhardtTire>(d));
+}
+
+enum class Which { kAnalytic, kBullet };
+
+inline std::unique_ptr<Plant> MakePlant(Which which, const QuarterCarDef& car, const Road& road,
+                                        double h = 1e-4) {
+  if (which == Which::kAnalytic) return std::make_unique<AnalyticPlant>(car, road, h);
+  BulletWorldDef w;
+  w.physics_step_s = h;
+  return std::make_unique<BulletPlant>(car, road, w);
+}
+
+struct Outcome {
+  RunResult result;
+  PlantLedger start;
+};
+
+// Runs `controller` on a fresh plant (control at every physics step unless told otherwise).
+inline Outcome Brake(Which which, std::unique_ptr<BrakeController> controller,
+                     const QuarterCarDef& car = {}, const Road& road = PresetRoad(),
+                     double h = 1e-4, RunDef run = {}) {
+  auto plant = MakePlant(which, car, road, h);
+  ControlLoopDef cd;
+  cd.physics_step_s = h;
+  cd.control_period_s = h;
+  ControlLoop loop(std::move(controller), cd);
+  Outcome o;
+  o.start = plant->Ledger();
+  run.gravity_mps2 = car.gravity_mps2;
+  o.result = RunBraking(*plant, loop, road, run);
+  return o;
+}
+
+inline double RelErr(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+}  // namespace brakelab::testing
+
+#endif  // BRAKELAB_TESTS_SUPPORT_BRAKING_FIXTURE_H_
