@@ -10,8 +10,8 @@
 namespace brakelab {
 namespace {
 
-std::optional<Scene> LoadOrReport(const std::string& path, const std::vector<std::string>& overrides,
-                                  std::ostream& err) {
+std::optional<Scene> LoadOrReport(const std::string& path,
+                                  const std::vector<std::string>& overrides, std::ostream& err) {
   try {
     return LoadScene(path, overrides);
   } catch (const SceneError& e) {

@@ -1,6 +1,5 @@
 // brakelab: the command-line tool. Sub-commands: run, validate. See README.md.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "app/commands.h"
@@ -12,10 +11,12 @@ int main(int argc, char** argv) {
 
   RunOptions run;
   std::string plant;
-  CLI::App* run_cmd = app.add_subcommand("run", "Run one braking scene and write trace.csv and summary.json");
+  CLI::App* run_cmd =
+      app.add_subcommand("run", "Run one braking scene and write trace.csv and summary.json");
   run_cmd->add_option("scene", run.scene_path, "Scene file (TOML)")->required();
   run_cmd->add_option("--plant", plant, "Plant: bullet (default) or analytic");
-  run_cmd->add_option("--set", run.overrides, "Override a scene key: section.key=value (repeatable)")
+  run_cmd
+      ->add_option("--set", run.overrides, "Override a scene key: section.key=value (repeatable)")
       ->take_all()
       ->allow_extra_args(false);
   run_cmd->add_option("--out", run.out_dir, "Output folder (default: out)");

@@ -42,12 +42,11 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& conte
 }
 
 std::string TraceCsv(const std::vector<TraceRow>& trace) {
-  std::string out =
-      "t_s,x_m,v_mps,omega_radps,slip,slip_ref,mu,fx_n,fz_n,brake_torque_nm\n";
+  std::string out = "t_s,x_m,v_mps,omega_radps,slip,slip_ref,mu,fx_n,fz_n,brake_torque_nm\n";
   out.reserve(trace.size() * 120);
   for (const TraceRow& r : trace) {
-    const double cols[] = {r.t_s, r.x_m,  r.v_mps, r.omega_radps, r.slip,
-                           r.slip_ref, r.mu, r.fx_n,  r.fz_n,       r.brake_torque_nm};
+    const double cols[] = {r.t_s,      r.x_m, r.v_mps, r.omega_radps, r.slip,
+                           r.slip_ref, r.mu,  r.fx_n,  r.fz_n,        r.brake_torque_nm};
     for (size_t i = 0; i < std::size(cols); ++i) {
       if (i) out += ',';
       out += FormatDouble(cols[i]);
@@ -63,10 +62,18 @@ std::string JsonString(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];

@@ -17,8 +17,8 @@ BrakeActuator::BrakeActuator(const ActuatorDef& def) : def_(def) { ValidateActua
 
 double BrakeActuator::Advance(double command_nm, double dt_s) {
   // A NaN command must not reach the plant: treat it as a controller fault (no braking).
-  const double cmd = std::isfinite(command_nm) ? std::clamp(command_nm, 0.0, def_.max_torque_nm)
-                                               : 0.0;
+  const double cmd =
+      std::isfinite(command_nm) ? std::clamp(command_nm, 0.0, def_.max_torque_nm) : 0.0;
   double next = cmd;
   if (def_.lag_time_constant_s > 0.0) {
     const double a = std::exp(-dt_s / def_.lag_time_constant_s);

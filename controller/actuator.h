@@ -7,8 +7,8 @@
 namespace brakelab {
 
 struct ActuatorDef {
-  double max_torque_nm = 3000.0;    // brake.max_torque_nm: output saturates to [0, max]
-  double rate_limit_nmps = 0.0;     // brake.rate_limit_nmps: |dTb/dt| bound; 0 = none
+  double max_torque_nm = 3000.0;     // brake.max_torque_nm: output saturates to [0, max]
+  double rate_limit_nmps = 0.0;      // brake.rate_limit_nmps: |dTb/dt| bound; 0 = none
   double lag_time_constant_s = 0.0;  // brake.lag_s: τ of Tb' = (Tcmd − Tb)/τ; 0 = none
 };
 

@@ -13,8 +13,7 @@ int StepsPerControlPeriod(double control_period_s, double physics_step_s) {
   const double ratio = control_period_s / physics_step_s;
   const double n = std::round(ratio);
   if (n < 1.0 || std::abs(ratio - n) > 1e-6 * ratio) {
-    throw ConfigError("sim.control_period_s",
-                      "a whole multiple (>= 1) of sim.physics_step_s");
+    throw ConfigError("sim.control_period_s", "a whole multiple (>= 1) of sim.physics_step_s");
   }
   return static_cast<int>(n);
 }

@@ -14,7 +14,8 @@ namespace brakelab {
 class ConfigError : public std::invalid_argument {
  public:
   ConfigError(std::string key, const std::string& expected)
-      : std::invalid_argument(key + ": expected " + expected), key_(std::move(key)),
+      : std::invalid_argument(key + ": expected " + expected),
+        key_(std::move(key)),
         expected_(expected) {}
   const std::string& key() const { return key_; }
   const std::string& expected() const { return expected_; }

@@ -32,8 +32,8 @@ int main() {
   brakelab::ControlLoopDef loop_def;
   loop_def.control_period_s = 1e-3;
   loop_def.physics_step_s = h;
-  car->SetControlLoop(std::make_unique<brakelab::ControlLoop>(
-      brakelab::MakeConstantBrake({1000.0}), loop_def));
+  car->SetControlLoop(
+      std::make_unique<brakelab::ControlLoop>(brakelab::MakeConstantBrake({1000.0}), loop_def));
 
   // Step your world as you like: here 1/60 s frames with fixed 1e-4 s substeps.
   for (int frame = 0; frame < 600 && car->State().v_mps > 0.5; ++frame) {

@@ -12,7 +12,8 @@ namespace brakelab {
 
 void ValidateBulletWorldDef(const BulletWorldDef& def) {
   RequirePositive(def.physics_step_s, "sim.physics_step_s");
-  if (def.physics_step_s > 0.01) throw ConfigError("sim.physics_step_s", "a step of at most 0.01 s");
+  if (def.physics_step_s > 0.01)
+    throw ConfigError("sim.physics_step_s", "a step of at most 0.01 s");
   if (def.solver_iterations < 1 || def.solver_iterations > 1000) {
     throw ConfigError("sim.solver_iterations", "an integer in [1, 1000]");
   }

@@ -21,6 +21,12 @@ void MakeFrictionlessMover(btRigidBody& body) {
   body.setDamping(0.0, 0.0);
   // DESIGN §4: never let Bullet put a moving body to sleep.
   body.setActivationState(DISABLE_DEACTIVATION);
+  // No gyroscopic term: the wheel spins about a principal axis (ω × Jω = 0) that the hinge holds,
+  // and the chassis does not rotate, so Bullet's implicit gyroscopic solve would be wasted work.
+  // Revisit for the 4-wheel car, where chassis yaw tilts the wheel's ω off its axis.
+  body.setFlags(body.getFlags() &
+                ~(BT_ENABLE_GYROSCOPIC_FORCE_EXPLICIT | BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_WORLD |
+                  BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY));
 }
 
 }  // namespace
@@ -32,7 +38,8 @@ std::unique_ptr<BulletQuarterCar> BulletQuarterCar::Attach(btDiscreteDynamicsWor
   RequireFinite(place.start_x_m, "start_x_m");
   RequireFinite(place.ground_z_m, "ground_z_m");
   RequirePositive(place.chassis_height_m, "chassis_height_m");
-  return std::unique_ptr<BulletQuarterCar>(new BulletQuarterCar(world, def, std::move(road), place));
+  return std::unique_ptr<BulletQuarterCar>(
+      new BulletQuarterCar(world, def, std::move(road), place));
 }
 
 BulletQuarterCar::BulletQuarterCar(btDiscreteDynamicsWorld& world, const QuarterCarDef& def,
@@ -124,7 +131,8 @@ double BulletQuarterCar::NormalLoadFromContacts(btScalar step_s) const {
   for (int i = 0; i < dispatcher->getNumManifolds(); ++i) {
     const btPersistentManifold* mf = dispatcher->getManifoldByIndexInternal(i);
     if (mf->getBody0() != wheel_.get() && mf->getBody1() != wheel_.get()) continue;
-    for (int j = 0; j < mf->getNumContacts(); ++j) impulse += mf->getContactPoint(j).getAppliedImpulse();
+    for (int j = 0; j < mf->getNumContacts(); ++j)
+      impulse += mf->getContactPoint(j).getAppliedImpulse();
   }
   return impulse / step_s;
 }
@@ -189,8 +197,8 @@ PlantState BulletQuarterCar::State() const {
   s.v_mps = solved_.v_mps;
   s.omega_radps = solved_.omega_radps;
   s.rolling_speed_mps = s.omega_radps * def_.wheel_radius_m;
-  s.slip = BrakingSlip(solved_.v_hub_mps, s.omega_radps, def_.wheel_radius_m,
-                       def_.slip_speed_floor_mps);
+  s.slip =
+      BrakingSlip(solved_.v_hub_mps, s.omega_radps, def_.wheel_radius_m, def_.slip_speed_floor_mps);
   s.mu = last_mu_;
   s.fx_n = last_fx_n_;
   s.fz_n = last_fz_n_;

@@ -23,8 +23,9 @@
 namespace brakelab {
 
 struct BulletQuarterCarPlacement {
-  double start_x_m = 0.0;   // world x of the wheel centre at t = 0; road distance is measured from it
-  double ground_z_m = 0.0;  // world z of the (flat) ground surface the wheel starts on
+  double start_x_m =
+      0.0;  // world x of the wheel centre at t = 0; road distance is measured from it
+  double ground_z_m = 0.0;        // world z of the (flat) ground surface the wheel starts on
   double chassis_height_m = 0.5;  // chassis centre of mass above the wheel centre
 };
 

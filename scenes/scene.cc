@@ -8,9 +8,7 @@
 
 namespace brakelab {
 
-const char* PlantName(PlantKind kind) {
-  return kind == PlantKind::kBullet ? "bullet" : "analytic";
-}
+const char* PlantName(PlantKind kind) { return kind == PlantKind::kBullet ? "bullet" : "analytic"; }
 
 Road BuildRoad(const Scene& scene) {
   std::vector<RoadSegment> segments;

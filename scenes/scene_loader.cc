@@ -30,13 +30,20 @@ Pos PosOf(const toml::node& n, const std::string& fallback_file) {
 
 std::string TypeName(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date/time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date/time";
   }
 }
 
@@ -50,7 +57,8 @@ class Reader {
          std::map<std::string, Pos>& positions)
       : table_(table), prefix_(std::move(prefix)), file_(file), positions_(positions) {}
 
-  [[noreturn]] void Fail(const toml::node& n, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void Fail(const toml::node& n, const std::string& key,
+                         const std::string& msg) const {
     const Pos p = PosOf(n, file_);
     throw SceneError(p.file, p.line, p.column, key, msg);
   }
@@ -96,7 +104,8 @@ class Reader {
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), out) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Fail(*n, Full(key), "expected one of " + list + ", got " + Quote(out) + Suggest(out, allowed));
+      Fail(*n, Full(key),
+           "expected one of " + list + ", got " + Quote(out) + Suggest(out, allowed));
     }
   }
 
@@ -262,7 +271,8 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
       }
       const auto* arr = seg_node->as_array();
       if (!arr || !arr->is_array_of_tables() || arr->empty()) {
-        r.Fail(*seg_node, "road.segments", "expected a non-empty array of tables [[road.segments]]");
+        r.Fail(*seg_node, "road.segments",
+               "expected a non-empty array of tables [[road.segments]]");
       }
       sc.road.clear();
       for (size_t i = 0; i < arr->size(); ++i) {

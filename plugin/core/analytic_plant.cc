@@ -24,12 +24,8 @@ AnalyticPlant::Y AnalyticPlant::Derivative(const Y& y, double tb_nm) const {
   // Friction brake (see header): full Tb while spinning, a holding torque of at most Tb at rest.
   double tb_f = tb_nm;
   if (w <= 0.0) tb_f = std::clamp(r * fx, -tb_nm, tb_nm);
-  return {v,
-          -fx / def_.mass_kg,
-          (r * fx - tb_f) / def_.wheel_inertia_kgm2,
-          fx,
-          tb_f * w,
-          fx * (v - w * r)};
+  return {v,  -fx / def_.mass_kg, (r * fx - tb_f) / def_.wheel_inertia_kgm2,
+          fx, tb_f * w,           fx * (v - w * r)};
 }
 
 void AnalyticPlant::Advance(double brake_torque_nm) {
@@ -70,8 +66,8 @@ PlantLedger AnalyticPlant::Ledger() const {
   l.tire_impulse_ns = y_[3];
   l.brake_work_j = y_[4];
   l.slip_work_j = y_[5];
-  l.mechanical_energy_j = 0.5 * def_.mass_kg * y_[1] * y_[1] +
-                          0.5 * def_.wheel_inertia_kgm2 * y_[2] * y_[2];
+  l.mechanical_energy_j =
+      0.5 * def_.mass_kg * y_[1] * y_[1] + 0.5 * def_.wheel_inertia_kgm2 * y_[2] * y_[2];
   l.momentum_nsx = def_.mass_kg * y_[1];
   return l;
 }

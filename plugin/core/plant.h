@@ -11,24 +11,24 @@ namespace brakelab {
 // forward, Fx > 0 is the braking force (it decelerates the vehicle and spins the wheel up).
 struct PlantState {
   double t_s = 0.0;
-  double x_m = 0.0;              // distance travelled since brake onset
-  double v_mps = 0.0;            // vehicle speed (centre-of-mass velocity)
-  double omega_radps = 0.0;      // wheel spin rate
+  double x_m = 0.0;                // distance travelled since brake onset
+  double v_mps = 0.0;              // vehicle speed (centre-of-mass velocity)
+  double omega_radps = 0.0;        // wheel spin rate
   double rolling_speed_mps = 0.0;  // ωR: circumferential speed of the wheel
-  double slip = 0.0;             // braking slip λ (controller/slip.h)
-  double mu = 0.0;               // μ(λ) on the surface under the wheel, θ included
-  double fx_n = 0.0;             // tire longitudinal force Fx = Fz μ
-  double fz_n = 0.0;             // normal load (Bullet: from the contact solver)
-  double brake_torque_nm = 0.0;  // brake torque capacity held over the last step
+  double slip = 0.0;               // braking slip λ (controller/slip.h)
+  double mu = 0.0;                 // μ(λ) on the surface under the wheel, θ included
+  double fx_n = 0.0;               // tire longitudinal force Fx = Fz μ
+  double fz_n = 0.0;               // normal load (Bullet: from the contact solver)
+  double brake_torque_nm = 0.0;    // brake torque capacity held over the last step
 };
 
 // Running totals for the physics-consistency tests (impulse and energy ledgers).
 struct PlantLedger {
-  double tire_impulse_ns = 0.0;   // ∫ Fx dt
-  double brake_work_j = 0.0;      // ∫ Tb_applied ω dt  (Tb_applied: torque the brake delivered)
-  double slip_work_j = 0.0;       // ∫ Fx (v_hub − ωR) dt  (dissipated in the contact patch)
+  double tire_impulse_ns = 0.0;  // ∫ Fx dt
+  double brake_work_j = 0.0;     // ∫ Tb_applied ω dt  (Tb_applied: torque the brake delivered)
+  double slip_work_j = 0.0;      // ∫ Fx (v_hub − ωR) dt  (dissipated in the contact patch)
   double mechanical_energy_j = 0.0;  // kinetic (translation + spin) plus potential, now
-  double momentum_nsx = 0.0;      // total x momentum, now
+  double momentum_nsx = 0.0;         // total x momentum, now
 };
 
 class Plant {

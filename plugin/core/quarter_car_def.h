@@ -7,12 +7,12 @@
 namespace brakelab {
 
 struct QuarterCarDef {
-  double mass_kg = 342.0;              // vehicle.mass_kg: whole quarter-vehicle mass, wheel included
-  double wheel_mass_kg = 20.0;         // vehicle.wheel_mass_kg: part of mass_kg (Bullet's wheel body)
-  double wheel_inertia_kgm2 = 0.65;    // vehicle.wheel_inertia_kgm2: spin inertia J
-  double wheel_radius_m = 0.33;        // vehicle.wheel_radius_m: rolling radius R
-  double initial_speed_mps = 20.0;     // vehicle.initial_speed_mps: v0 (wheel rolls freely: ω0 = v0/R)
-  double gravity_mps2 = 9.8;           // sim.gravity_mps2: paper Table 1 uses 9.8
+  double mass_kg = 342.0;            // vehicle.mass_kg: whole quarter-vehicle mass, wheel included
+  double wheel_mass_kg = 20.0;       // vehicle.wheel_mass_kg: part of mass_kg (Bullet's wheel body)
+  double wheel_inertia_kgm2 = 0.65;  // vehicle.wheel_inertia_kgm2: spin inertia J
+  double wheel_radius_m = 0.33;      // vehicle.wheel_radius_m: rolling radius R
+  double initial_speed_mps = 20.0;  // vehicle.initial_speed_mps: v0 (wheel rolls freely: ω0 = v0/R)
+  double gravity_mps2 = 9.8;        // sim.gravity_mps2: paper Table 1 uses 9.8
   double slip_speed_floor_mps = kDefaultSlipSpeedFloorMps;  // tire.slip_speed_floor_mps
 };
 

@@ -15,14 +15,14 @@ constexpr double kLockSpeedFraction = 0.05;  // DESIGN §6: ωR < 0.05 v ...
 constexpr double kLockMinDuration_s = 0.05;  // ... for more than 50 ms
 
 TraceRow MakeRow(const PlantState& s, double slip_ref) {
-  return {s.t_s,  s.x_m,    s.v_mps, s.omega_radps, s.slip,
-          slip_ref, s.mu, s.fx_n,  s.fz_n,        s.brake_torque_nm};
+  return {s.t_s,    s.x_m, s.v_mps, s.omega_radps, s.slip,
+          slip_ref, s.mu,  s.fx_n,  s.fz_n,        s.brake_torque_nm};
 }
 
 TraceRow Lerp(const TraceRow& a, const TraceRow& b, double w) {
   auto l = [w](double p, double q) { return p + w * (q - p); };
-  return {l(a.t_s, b.t_s), l(a.x_m, b.x_m), l(a.v_mps, b.v_mps), l(a.omega_radps, b.omega_radps),
-          l(a.slip, b.slip), b.slip_ref,     l(a.mu, b.mu),       l(a.fx_n, b.fx_n),
+  return {l(a.t_s, b.t_s),   l(a.x_m, b.x_m),  l(a.v_mps, b.v_mps), l(a.omega_radps, b.omega_radps),
+          l(a.slip, b.slip), b.slip_ref,       l(a.mu, b.mu),       l(a.fx_n, b.fx_n),
           l(a.fz_n, b.fz_n), b.brake_torque_nm};
 }
 
@@ -68,8 +68,8 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
   loop.Reset();
   PlantState s = plant.State();
   const double x0 = s.x_m;
-  sum.ideal_distance_m = road.IdealStoppingDistance(x0, s.v_mps, def.stop_speed_mps,
-                                                    def.gravity_mps2);
+  sum.ideal_distance_m =
+      road.IdealStoppingDistance(x0, s.v_mps, def.stop_speed_mps, def.gravity_mps2);
   result.trace.reserve(static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)));
   TraceRow prev = MakeRow(s, def.slip_ref);
   result.trace.push_back(prev);
@@ -116,8 +116,8 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
     if (result.trace.back().t_s != s.t_s) result.trace.push_back(prev);
   }
   sum.physics_steps = step;
-  sum.distance_ratio = sum.ideal_distance_m > 0.0 ? sum.stopping_distance_m / sum.ideal_distance_m
-                                                  : 0.0;
+  sum.distance_ratio =
+      sum.ideal_distance_m > 0.0 ? sum.stopping_distance_m / sum.ideal_distance_m : 0.0;
   result.ledger = plant.Ledger();
   sum.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

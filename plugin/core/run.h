@@ -30,12 +30,12 @@ struct TraceRow {
 struct RunSummary {
   std::string plant;
   std::string controller;
-  bool stopped = false;            // reached stop_speed_mps before max_time_s
+  bool stopped = false;  // reached stop_speed_mps before max_time_s
   double stopping_distance_m = 0.0;
   double stopping_time_s = 0.0;
   double ideal_distance_m = 0.0;
   double distance_ratio = 0.0;
-  bool wheel_locked = false;       // ωR < 0.05 v for more than 50 ms above the stop speed
+  bool wheel_locked = false;  // ωR < 0.05 v for more than 50 ms above the stop speed
   double peak_brake_torque_nm = 0.0;
   double wall_time_s = 0.0;
   long physics_steps = 0;

@@ -15,9 +15,12 @@ struct Preset {
 
 // DESIGN §2 table (Kiencke & Nielsen).
 constexpr Preset kPresets[] = {
-    {"dry_asphalt", {1.2801, 23.99, 0.52}},      {"wet_asphalt", {0.857, 33.822, 0.347}},
-    {"dry_concrete", {1.1973, 25.168, 0.5373}},  {"cobblestone_dry", {1.3713, 6.4565, 0.6691}},
-    {"cobblestone_wet", {0.4004, 33.708, 0.1204}}, {"snow", {0.1946, 94.129, 0.0646}},
+    {"dry_asphalt", {1.2801, 23.99, 0.52}},
+    {"wet_asphalt", {0.857, 33.822, 0.347}},
+    {"dry_concrete", {1.1973, 25.168, 0.5373}},
+    {"cobblestone_dry", {1.3713, 6.4565, 0.6691}},
+    {"cobblestone_wet", {0.4004, 33.708, 0.1204}},
+    {"snow", {0.1946, 94.129, 0.0646}},
     {"ice", {0.05, 306.39, 0.001}},
 };
 

@@ -21,7 +21,7 @@ struct BurckhardtCoefficients {
 
 struct BurckhardtDef {
   BurckhardtCoefficients c;
-  double theta = 1.0;           // tire.theta: friction scale, the controller's unknown
+  double theta = 1.0;  // tire.theta: friction scale, the controller's unknown
   std::string label = "custom";
 };
 

@@ -38,9 +38,9 @@ TEST(RunCommand, WritesTraceAndSummaryForTheDefaultScene) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "t_s,x_m,v_mps,omega_radps,slip,slip_ref,mu,fx_n,fz_n,brake_torque_nm");
   const std::string json = Read(out / "summary.json");
-  for (const char* key : {"stopping_distance_m", "stopping_time_s", "ideal_distance_m",
-                          "distance_ratio", "wheel_locked", "peak_brake_torque_nm", "plant",
-                          "controller", "wall_time_s"}) {
+  for (const char* key :
+       {"stopping_distance_m", "stopping_time_s", "ideal_distance_m", "distance_ratio",
+        "wheel_locked", "peak_brake_torque_nm", "plant", "controller", "wall_time_s"}) {
     EXPECT_NE(json.find(std::string("\"") + key + "\""), std::string::npos) << key;
   }
   EXPECT_NE(json.find("\"plant\": \"analytic\""), std::string::npos);

@@ -41,7 +41,7 @@ TEST(ControlLoop, CallsTheControllerOncePerControlPeriodAndHoldsItsCommand) {
   }
   ASSERT_EQ(calls.size(), 3u);  // steps 0, 10, 20
   EXPECT_DOUBLE_EQ(calls[1], 10 * 1e-4);
-  EXPECT_DOUBLE_EQ(torques[9], torques[0]);    // held through the period
+  EXPECT_DOUBLE_EQ(torques[9], torques[0]);  // held through the period
   EXPECT_DOUBLE_EQ(torques[19], torques[10]);
   EXPECT_GT(torques[10], torques[9]);
 }

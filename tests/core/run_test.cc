@@ -27,8 +27,8 @@ TEST(RunBraking, SamplesTheTraceAtTheOutputPeriod) {
 TEST(RunBraking, StopsAtMaxTimeWhenTheVehicleDoesNotStop) {
   RunDef run;
   run.max_time_s = 0.5;
-  const auto o = Brake(Which::kAnalytic, MakeConstantBrake({0.0}), {}, testing::PresetRoad(), 1e-4,
-                       run);
+  const auto o =
+      Brake(Which::kAnalytic, MakeConstantBrake({0.0}), {}, testing::PresetRoad(), 1e-4, run);
   EXPECT_FALSE(o.result.summary.stopped);
   EXPECT_NEAR(o.result.summary.stopping_time_s, 0.5, 1e-9);
 }

@@ -76,7 +76,8 @@ TEST(SceneLoader, RefusesATomlSyntaxError) {
 TEST(SceneLoader, RefusesAnUnknownSurfaceListingThePresets) {
   const SceneError e = Refused("[road]\nsurface = \"dry_ashpalt\"\n");
   EXPECT_EQ(e.key(), "road.surface");
-  EXPECT_NE(std::string(e.what()).find("did you mean 'dry_asphalt'"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("did you mean 'dry_asphalt'"), std::string::npos)
+      << e.what();
 }
 
 TEST(SceneLoader, RefusesAControllerKeyTheChosenControllerDoesNotUse) {

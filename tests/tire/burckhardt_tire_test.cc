@@ -25,9 +25,12 @@ struct TableRow {
   double slip_opt, slip_tol, mu_max, mu_tol;
 };
 constexpr TableRow kTable[] = {
-    {"dry_asphalt", 0.170, 0.0005, 1.17, 0.005},   {"wet_asphalt", 0.131, 0.0005, 0.80, 0.005},
-    {"dry_concrete", 0.16, 0.005, 1.09, 0.005},    {"cobblestone_dry", 0.40, 0.005, 1.00, 0.005},
-    {"cobblestone_wet", 0.14, 0.005, 0.38, 0.005}, {"snow", 0.06, 0.005, 0.19, 0.005},
+    {"dry_asphalt", 0.170, 0.0005, 1.17, 0.005},
+    {"wet_asphalt", 0.131, 0.0005, 0.80, 0.005},
+    {"dry_concrete", 0.16, 0.005, 1.09, 0.005},
+    {"cobblestone_dry", 0.40, 0.005, 1.00, 0.005},
+    {"cobblestone_wet", 0.14, 0.005, 0.38, 0.005},
+    {"snow", 0.06, 0.005, 0.19, 0.005},
     {"ice", 0.03, 0.005, 0.05, 0.005},
 };
 
