@@ -21,6 +21,9 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& conte
 std::string TraceCsv(const std::vector<TraceRow>& trace);
 std::string SummaryJson(const RunResult& result, const Scene& scene);
 
+// The running controller's parameters as a JSON object.
+std::string ControllerParamsJson(const Scene& scene);
+
 // Human-readable summary for stdout.
 std::string SummaryText(const RunResult& result);
 

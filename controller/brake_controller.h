@@ -15,7 +15,21 @@ struct BrakeMeasurement {
   double omega_radps = 0.0;      // wheel angular speed (wheel-speed sensor)
   double v_mps = 0.0;            // vehicle longitudinal speed (reference-speed estimate)
   double brake_torque_nm = 0.0;  // the torque the brake actuator delivers now (own output)
-  double wheel_radius_m = 0.0;   // nominal rolling radius the controller is configured with
+  double slip_ref = 0.0;         // reference slip λd at t (slip_reference.h)
+  double slip_ref_rate = 0.0;    // λd'
+  double slip_ref_accel = 0.0;   // λd''
+};
+
+// Internal signals of a model-based controller, for traces, figures and the Lyapunov test.
+// `valid` is false for controllers without them.
+struct ControllerDiagnostics {
+  bool valid = false;
+  double slip = 0.0;        // λ as the controller measured it
+  double slip_rate = 0.0;   // x2 estimate
+  double e1 = 0.0, e2 = 0.0, s = 0.0;  // backstepping errors and sliding variable (DESIGN §3)
+  double f = 0.0, g = 0.0;  // nominal F(x) and G(x) of λ'' = Fθ + Gu + D
+  double u = 0.0;           // Tb' applied over the last period (after saturation) [N·m/s]
+  double theta_hat = 0.0, delta_hat = 0.0, d_hat = 0.0;
 };
 
 class BrakeController {
@@ -31,6 +45,9 @@ class BrakeController {
 
   // Short name used in summaries and tables, e.g. "constant".
   virtual std::string Name() const = 0;
+
+  // Signals from the last Compute (see ControllerDiagnostics).
+  virtual ControllerDiagnostics Diagnostics() const { return {}; }
 };
 
 }  // namespace brakelab

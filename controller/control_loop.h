@@ -33,6 +33,7 @@ class ControlLoop {
   double command_nm() const { return command_nm_; }
   double torque_nm() const { return actuator_.torque_nm(); }
   const BrakeController& controller() const { return *controller_; }
+  int steps_per_period() const { return steps_per_period_; }
 
  private:
   std::unique_ptr<BrakeController> controller_;

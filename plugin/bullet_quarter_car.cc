@@ -119,7 +119,10 @@ void BulletQuarterCar::SetBrakeTorque(double torque_nm) {
   brake_torque_nm_ = std::isfinite(torque_nm) ? std::max(torque_nm, 0.0) : 0.0;
 }
 
-void BulletQuarterCar::SetControlLoop(std::unique_ptr<ControlLoop> loop) {
+void BulletQuarterCar::SetControlLoop(std::unique_ptr<ControlLoop> loop,
+                                      const SlipReferenceDef& reference) {
+  ValidateSlipReferenceDef(reference);
+  reference_ = reference;
   loop_ = std::move(loop);
   if (loop_) loop_->Reset();
 }
@@ -156,7 +159,11 @@ void BulletQuarterCar::updateAction(btCollisionWorld*, btScalar step_s) {
     m.t_s = time_s_;
     m.omega_radps = omega;
     m.v_mps = solved_.v_mps;
-    m.wheel_radius_m = r;
+    const TireModel& here = road_.TireAt(solved_.x_m);
+    const SlipReferenceValue ref = EvaluateSlipReference(reference_, time_s_, here.OptimalSlip());
+    m.slip_ref = ref.value;
+    m.slip_ref_rate = ref.rate;
+    m.slip_ref_accel = ref.accel;
     SetBrakeTorque(loop_->Advance(m));
   }
 
@@ -186,6 +193,13 @@ void BulletQuarterCar::updateAction(btCollisionWorld*, btScalar step_s) {
   // (−R ẑ) × (−Fx x̂) = +R Fx ŷ spins the wheel up (paper eq. 1).
   wheel_->applyImpulse(btVector3(-fx * h, 0.0, 0.0), btVector3(0.0, 0.0, -r));
 
+  // Known wheel-torque disturbance (plugin/core/quarter_car_def.h), also as an impulse.
+  const double td = def_.disturbance.TorqueAt(time_s_ + 0.5 * h);  // midpoint of the next substep
+  if (td != 0.0) {
+    wheel_->applyTorqueImpulse(btVector3(0.0, td * h, 0.0));
+    ledger_.disturbance_work_j += td * omega * h;
+  }
+
   // 4. Friction brake for the next substep (DESIGN §4): motor to 0 rad/s, |impulse| ≤ Tb·h.
   hinge_->enableAngularMotor(true, 0.0, brake_torque_nm_ * h);
 }
@@ -200,6 +214,9 @@ PlantState BulletQuarterCar::State() const {
   s.slip =
       BrakingSlip(solved_.v_hub_mps, s.omega_radps, def_.wheel_radius_m, def_.slip_speed_floor_mps);
   s.mu = last_mu_;
+  const TireModel& tire = road_.TireAt(solved_.x_m);
+  s.theta = tire.theta();
+  s.optimal_slip = tire.OptimalSlip();
   s.fx_n = last_fx_n_;
   s.fz_n = last_fz_n_;
   s.brake_torque_nm = brake_torque_nm_;

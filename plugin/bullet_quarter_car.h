@@ -16,6 +16,7 @@
 #include <string>
 
 #include "controller/control_loop.h"
+#include "controller/slip_reference.h"
 #include "plugin/core/plant.h"
 #include "plugin/core/quarter_car_def.h"
 #include "plugin/tire/road.h"
@@ -48,7 +49,8 @@ class BulletQuarterCar final : public btActionInterface {
   // Optional: run `loop` inside every substep (zero-order hold at its control period), so the ABS
   // runs at its own rate however the caller steps the world. Pass nullptr to go back to
   // SetBrakeTorque. The loop's physics_step_s must equal the world's fixed substep.
-  void SetControlLoop(std::unique_ptr<ControlLoop> loop);
+  // The slip reference λd(t) given to the controller (default: the paper's step to 0.1).
+  void SetControlLoop(std::unique_ptr<ControlLoop> loop, const SlipReferenceDef& reference = {});
 
   PlantState State() const;
   PlantLedger Ledger() const;
@@ -82,6 +84,7 @@ class BulletQuarterCar final : public btActionInterface {
   std::unique_ptr<btHingeConstraint> hinge_;
   btJointFeedback feedback_{};
   std::unique_ptr<ControlLoop> loop_;
+  SlipReferenceDef reference_;
 
   // The state Bullet solved in the last substep, captured before the tire impulse for the next
   // substep changes the velocities: every constraint holds in it, so it is what sensors read.

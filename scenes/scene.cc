@@ -36,12 +36,86 @@ Road BuildRoad(const Scene& scene) {
   return Road(std::move(segments));
 }
 
+const std::vector<std::string>& ControllerTypes() {
+  static const std::vector<std::string> types = {"constant", "ramp", "lock",
+                                                 "absmc",    "bang_bang", "pid"};
+  return types;
+}
+
+const std::vector<std::string>& CompareNames() {
+  static const std::vector<std::string> names = {"ndo", "rbf", "none", "lock", "bang_bang",
+                                                 "pid", "constant", "ramp"};
+  return names;
+}
+
+Scene WithController(const Scene& scene, const std::string& name) {
+  Scene out = scene;
+  if (name == "ndo" || name == "rbf" || name == "none") {
+    out.controller.type = "absmc";
+    out.controller.absmc.observer = name == "ndo"   ? ObserverType::kNdo
+                                    : name == "rbf" ? ObserverType::kRbf
+                                                    : ObserverType::kNone;
+    return out;
+  }
+  for (const auto& t : ControllerTypes()) {
+    if (t == name) {
+      out.controller.type = name;
+      return out;
+    }
+  }
+  throw ConfigError("--controllers", "names among ndo, rbf, none, lock, bang_bang, pid, constant, ramp");
+}
+
+namespace {
+
+NominalModel BuildNominalModel(const Scene& scene) {
+  const ControllerSpec& c = scene.controller;
+  NominalModel m;
+  m.mass_kg = c.model_mass_kg.value_or(scene.vehicle.mass_kg);
+  m.wheel_inertia_kgm2 = c.model_wheel_inertia_kgm2.value_or(scene.vehicle.wheel_inertia_kgm2);
+  m.wheel_radius_m = c.model_wheel_radius_m.value_or(scene.vehicle.wheel_radius_m);
+  m.normal_load_n = m.mass_kg * scene.vehicle.gravity_mps2;
+  m.slip_speed_floor_mps = scene.vehicle.slip_speed_floor_mps;
+  const auto preset = BurckhardtPreset(c.model_surface);
+  if (!preset) throw ConfigError("controller.model_surface", "a surface preset name");
+  BurckhardtDef def;
+  def.c = *preset;
+  auto tire = std::make_shared<BurckhardtTire>(def);
+  m.mu = [tire](double slip) { return tire->Mu(slip); };
+  m.mu_slope = [tire](double slip) { return tire->MuSlope(slip); };
+  return m;
+}
+
+}  // namespace
+
 std::unique_ptr<BrakeController> BuildController(const Scene& scene) {
   const ControllerSpec& c = scene.controller;
+  const double tmax = scene.brake.max_torque_nm;
   if (c.type == "constant") return MakeConstantBrake({c.torque_nm});
   if (c.type == "ramp") return MakeRampBrake({c.torque_nm, c.rate_nmps});
-  if (c.type == "lock") return MakeLockBrake({scene.brake.max_torque_nm});
-  throw ConfigError("controller.type", "one of constant, ramp, lock");
+  if (c.type == "lock") return MakeLockBrake({tmax});
+  const NominalModel model = BuildNominalModel(scene);
+  if (c.type == "absmc") {
+    AbsmcDef def = c.absmc;
+    def.model = model;
+    def.max_torque_nm = tmax;
+    return MakeAbsmc(def);
+  }
+  if (c.type == "bang_bang") {
+    BangBangDef def = c.bang_bang;
+    def.wheel_radius_m = model.wheel_radius_m;
+    def.slip_speed_floor_mps = model.slip_speed_floor_mps;
+    def.max_torque_nm = tmax;
+    return MakeBangBang(def);
+  }
+  if (c.type == "pid") {
+    PidDef def = c.pid;
+    def.wheel_radius_m = model.wheel_radius_m;
+    def.slip_speed_floor_mps = model.slip_speed_floor_mps;
+    def.max_torque_nm = tmax;
+    return MakePid(def);
+  }
+  throw ConfigError("controller.type", "one of constant, ramp, lock, absmc, bang_bang, pid");
 }
 
 std::unique_ptr<ControlLoop> BuildControlLoop(const Scene& scene) {

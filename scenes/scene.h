@@ -8,7 +8,11 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "controller/absmc.h"
 #include "controller/actuator.h"
+#include "controller/baselines.h"
 #include "controller/brake_controller.h"
 #include "controller/control_loop.h"
 #include "plugin/core/plant.h"
@@ -29,11 +33,21 @@ struct SurfaceSpec {
   std::vector<double> slip, mu;  // tabulated
 };
 
+// Every controller's parameters. `type` picks the one that runs; the others keep their values so
+// `brakelab compare` can run them all on one scene.
 struct ControllerSpec {
-  std::string type = "constant";  // constant | ramp | lock
+  std::string type = "constant";  // constant | ramp | lock | absmc | bang_bang | pid
   double torque_nm = 1000.0;      // constant, ramp
   double rate_nmps = 10000.0;     // ramp
+  AbsmcDef absmc;                 // absmc (its model is filled from the fields below)
+  // The controller's nominal model; unset fields take the vehicle's true values.
+  std::optional<double> model_mass_kg, model_wheel_inertia_kgm2, model_wheel_radius_m;
+  std::string model_surface = "dry_asphalt";  // nominal friction curve (θ = 1)
+  BangBangDef bang_bang;
+  PidDef pid;
 };
+
+const std::vector<std::string>& ControllerTypes();
 
 enum class PlantKind { kBullet, kAnalytic };
 
@@ -63,6 +77,13 @@ std::unique_ptr<Plant> BuildPlant(const Scene& scene);
 
 // Builds every object once without running anything: the last check of `validate`/`run`.
 void ValidateScene(const Scene& scene);
+
+// The scene with controller `name` selected: a controller type, or an observer name of absmc
+// ("ndo", "rbf", "none"). Throws ConfigError for an unknown name.
+Scene WithController(const Scene& scene, const std::string& name);
+
+// The names `brakelab compare --controllers` takes.
+const std::vector<std::string>& CompareNames();
 
 }  // namespace brakelab
 

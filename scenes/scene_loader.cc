@@ -330,19 +330,79 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
   }
   if (const toml::table* t = top.Table("controller")) {
     Reader r(*t, "controller.", file, pos);
-    r.String("type", sc.controller.type, {"constant", "ramp", "lock"});
-    // Only the keys the chosen controller uses are accepted (a stray key is a likely mistake).
-    if (sc.controller.type == "constant" || sc.controller.type == "ramp") {
-      r.Number("torque_nm", sc.controller.torque_nm);
+    ControllerSpec& c = sc.controller;
+    r.String("type", c.type, ControllerTypes());
+    r.Number("torque_nm", c.torque_nm);
+    r.Number("rate_nmps", c.rate_nmps);
+    // absmc (flat, as the paper names them)
+    AbsmcDef& a = c.absmc;
+    std::string observer = ObserverName(a.observer);
+    r.String("observer", observer, {"ndo", "rbf", "none"});
+    a.observer = observer == "ndo" ? ObserverType::kNdo
+                 : observer == "rbf" ? ObserverType::kRbf
+                                     : ObserverType::kNone;
+    r.Number("k1", a.k1);
+    r.Number("k2", a.k2);
+    r.Number("rho1", a.rho1);
+    r.Number("rho2", a.rho2);
+    r.Number("eta", a.eta);
+    r.Number("gamma1", a.gamma1);
+    r.Number("gamma2", a.gamma2);
+    r.Number("kappa", a.ndo.kappa);
+    r.Number("theta0", a.theta0);
+    r.Number("theta_min", a.theta_min);
+    r.Number("theta_max", a.theta_max);
+    r.Number("delta_max", a.delta_max);
+    r.Number("slip_rate_filter_s", a.slip_rate_filter_s);
+    r.Integer("rbf_grid", a.rbf.grid);
+    r.Number("rbf_width", a.rbf.width);
+    r.Number("rbf_e1_scale", a.rbf.e1_scale);
+    r.Number("rbf_e2_scale", a.rbf.e2_scale);
+    r.Number("rbf_gain", a.rbf.gain);
+    r.Number("rbf_leakage", a.rbf.leakage);
+    auto optional_number = [&r](std::string_view key, std::optional<double>& out) {
+      double v = 0.0;
+      if (r.Get(key)) {
+        r.Number(key, v);
+        out = v;
+      }
+    };
+    optional_number("model_mass_kg", c.model_mass_kg);
+    optional_number("model_wheel_inertia_kgm2", c.model_wheel_inertia_kgm2);
+    optional_number("model_wheel_radius_m", c.model_wheel_radius_m);
+    r.String("model_surface", c.model_surface, BurckhardtPresetNames());
+    if (const toml::table* pt = r.Table("pid")) {
+      Reader pr(*pt, "controller.pid.", file, pos);
+      pr.Number("kp", c.pid.kp);
+      pr.Number("ki", c.pid.ki);
+      pr.Number("kd", c.pid.kd);
+      pr.Number("slip_rate_filter_s", c.pid.slip_rate_filter_s);
+      pr.Finish();
     }
-    if (sc.controller.type == "ramp") r.Number("rate_nmps", sc.controller.rate_nmps);
+    if (const toml::table* bt = r.Table("bang_bang")) {
+      Reader br(*bt, "controller.bang_bang.", file, pos);
+      br.Number("rate_nmps", c.bang_bang.rate_nmps);
+      br.Number("lag_s", c.bang_bang.lag_s);
+      br.Finish();
+    }
     r.Finish();
   }
   if (const toml::table* t = top.Table("reference")) {
     Reader r(*t, "reference.", file, pos);
-    std::string type = "step";
-    r.String("type", type, {"step"});
-    r.Number("slip", sc.run.slip_ref);
+    std::string type = SlipReferenceName(sc.run.reference.type);
+    r.String("type", type, {"step", "ramp", "optimal"});
+    sc.run.reference.type = type == "step"   ? SlipReferenceType::kStep
+                            : type == "ramp" ? SlipReferenceType::kRamp
+                                             : SlipReferenceType::kOptimal;
+    r.Number("slip", sc.run.reference.slip);
+    r.Number("ramp_time_s", sc.run.reference.ramp_time_s);
+    r.Finish();
+  }
+  if (const toml::table* t = top.Table("disturbance")) {
+    Reader r(*t, "disturbance.", file, pos);
+    r.Number("wheel_torque_bias_nm", sc.vehicle.disturbance.bias_nm);
+    r.Number("wheel_torque_amplitude_nm", sc.vehicle.disturbance.amplitude_nm);
+    r.Number("wheel_torque_frequency_hz", sc.vehicle.disturbance.frequency_hz);
     r.Finish();
   }
   if (const toml::table* t = top.Table("sim")) {
@@ -356,6 +416,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("stop_speed_mps", sc.run.stop_speed_mps);
     r.Number("max_time_s", sc.run.max_time_s);
     r.Number("output_period_s", sc.run.output_period_s);
+    r.Number("metrics_end_speed_mps", sc.run.metrics_end_speed_mps);
     r.Number("gravity_mps2", sc.vehicle.gravity_mps2);
     r.Finish();
   }

@@ -12,20 +12,22 @@ AnalyticPlant::AnalyticPlant(const QuarterCarDef& def, Road road, double step_s)
     : def_(def), road_(std::move(road)), h_(step_s) {
   ValidateQuarterCarDef(def);
   RequirePositive(step_s, "sim.physics_step_s");
-  y_ = {0.0, def.initial_speed_mps, def.initial_speed_mps / def.wheel_radius_m, 0.0, 0.0, 0.0};
+  y_ = {0.0, def.initial_speed_mps, def.initial_speed_mps / def.wheel_radius_m, 0.0, 0.0, 0.0, 0.0};
 }
 
-AnalyticPlant::Y AnalyticPlant::Derivative(const Y& y, double tb_nm) const {
+AnalyticPlant::Y AnalyticPlant::Derivative(const Y& y, double t_s, double tb_nm) const {
   const double v = y[1];
   const double w = std::max(y[2], 0.0);
   const double r = def_.wheel_radius_m;
   const double fz = def_.mass_kg * def_.gravity_mps2;
   const double fx = fz * road_.TireAt(y[0]).Mu(BrakingSlip(v, w, r, def_.slip_speed_floor_mps));
   // Friction brake (see header): full Tb while spinning, a holding torque of at most Tb at rest.
+  const double td = def_.disturbance.TorqueAt(t_s);
   double tb_f = tb_nm;
-  if (w <= 0.0) tb_f = std::clamp(r * fx, -tb_nm, tb_nm);
-  return {v,  -fx / def_.mass_kg, (r * fx - tb_f) / def_.wheel_inertia_kgm2,
-          fx, tb_f * w,           fx * (v - w * r)};
+  if (w <= 0.0) tb_f = std::clamp(r * fx + td, -tb_nm, tb_nm);
+  return {v,  -fx / def_.mass_kg, (r * fx - tb_f + td) / def_.wheel_inertia_kgm2,
+          fx, tb_f * w,           fx * (v - w * r),
+          td * w};
 }
 
 void AnalyticPlant::Advance(double brake_torque_nm) {
@@ -35,10 +37,10 @@ void AnalyticPlant::Advance(double brake_torque_nm) {
     for (size_t i = 0; i < out.size(); ++i) out[i] = a[i] + s * b[i];
     return out;
   };
-  const Y k1 = Derivative(y_, tb_);
-  const Y k2 = Derivative(axpy(y_, 0.5 * h_, k1), tb_);
-  const Y k3 = Derivative(axpy(y_, 0.5 * h_, k2), tb_);
-  const Y k4 = Derivative(axpy(y_, h_, k3), tb_);
+  const Y k1 = Derivative(y_, t_, tb_);
+  const Y k2 = Derivative(axpy(y_, 0.5 * h_, k1), t_ + 0.5 * h_, tb_);
+  const Y k3 = Derivative(axpy(y_, 0.5 * h_, k2), t_ + 0.5 * h_, tb_);
+  const Y k4 = Derivative(axpy(y_, h_, k3), t_ + h_, tb_);
   for (size_t i = 0; i < y_.size(); ++i) {
     y_[i] += h_ / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
@@ -54,7 +56,10 @@ PlantState AnalyticPlant::State() const {
   s.omega_radps = y_[2];
   s.rolling_speed_mps = y_[2] * def_.wheel_radius_m;
   s.slip = BrakingSlip(s.v_mps, s.omega_radps, def_.wheel_radius_m, def_.slip_speed_floor_mps);
-  s.mu = road_.TireAt(s.x_m).Mu(s.slip);
+  const TireModel& tire = road_.TireAt(s.x_m);
+  s.mu = tire.Mu(s.slip);
+  s.theta = tire.theta();
+  s.optimal_slip = tire.OptimalSlip();
   s.fz_n = def_.mass_kg * def_.gravity_mps2;
   s.fx_n = s.fz_n * s.mu;
   s.brake_torque_nm = tb_;
@@ -66,6 +71,7 @@ PlantLedger AnalyticPlant::Ledger() const {
   l.tire_impulse_ns = y_[3];
   l.brake_work_j = y_[4];
   l.slip_work_j = y_[5];
+  l.disturbance_work_j = y_[6];
   l.mechanical_energy_j =
       0.5 * def_.mass_kg * y_[1] * y_[1] + 0.5 * def_.wheel_inertia_kgm2 * y_[2] * y_[2];
   l.momentum_nsx = def_.mass_kg * y_[1];

@@ -1,5 +1,5 @@
 // Analytic reference plant: paper eqs. 1–7, integrated with fixed-step RK4 (DESIGN §2).
-//   J ω' = R Fx − Tb_f     m v' = −Fx     x' = v     Fx = Fz μ(λ),  Fz = m g (flat road)
+//   J ω' = R Fx − Tb_f + T_d(t)     m v' = −Fx     x' = v     Fx = Fz μ(λ),  Fz = m g (flat)
 // Brake semantics match the Bullet plant: Tb_f is a friction torque. While ω > 0 it is Tb; at
 // ω = 0 it holds the wheel with whatever torque up to Tb is needed, so it never spins the wheel
 // backwards. The RK4 stage derivatives use that rule, and ω is clamped at 0 after each step.
@@ -28,9 +28,9 @@ class AnalyticPlant final : public Plant {
   std::string Name() const override { return "analytic"; }
 
  private:
-  // y = [x, v, ω, ∫Fx, ∫Tb_f ω, ∫Fx(v−ωR)]
-  using Y = std::array<double, 6>;
-  Y Derivative(const Y& y, double tb_nm) const;
+  // y = [x, v, ω, ∫Fx, ∫Tb_f ω, ∫Fx(v−ωR), ∫T_d ω]
+  using Y = std::array<double, 7>;
+  Y Derivative(const Y& y, double t_s, double tb_nm) const;
 
   QuarterCarDef def_;
   Road road_;

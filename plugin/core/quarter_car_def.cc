@@ -1,5 +1,8 @@
 #include "plugin/core/quarter_car_def.h"
 
+#include <cmath>
+#include <numbers>
+
 #include "controller/validate.h"
 
 namespace brakelab {
@@ -15,6 +18,18 @@ void ValidateQuarterCarDef(const QuarterCarDef& def) {
   RequireNonNegative(def.initial_speed_mps, "vehicle.initial_speed_mps");
   RequirePositive(def.gravity_mps2, "sim.gravity_mps2");
   RequirePositive(def.slip_speed_floor_mps, "tire.slip_speed_floor_mps");
+  ValidateDisturbanceDef(def.disturbance);
+}
+
+double DisturbanceDef::TorqueAt(double t_s) const {
+  if (amplitude_nm == 0.0) return bias_nm;
+  return bias_nm + amplitude_nm * std::sin(2.0 * std::numbers::pi * frequency_hz * t_s);
+}
+
+void ValidateDisturbanceDef(const DisturbanceDef& def) {
+  RequireFinite(def.bias_nm, "disturbance.wheel_torque_bias_nm");
+  RequireFinite(def.amplitude_nm, "disturbance.wheel_torque_amplitude_nm");
+  RequireNonNegative(def.frequency_hz, "disturbance.wheel_torque_frequency_hz");
 }
 
 }  // namespace brakelab

@@ -6,6 +6,19 @@
 
 namespace brakelab {
 
+// A known wheel-torque disturbance T_d(t) = bias + amplitude · sin(2π f t), added to the wheel's
+// spin equation of both plants: J ω' = R Fx − Tb + T_d. Models brake-torque variation (disc
+// thickness variation, pad friction) or road excitation. In the slip dynamics it enters as
+// D = −R T_d' / (J v) (scene [disturbance]).
+struct DisturbanceDef {
+  double bias_nm = 0.0;        // disturbance.wheel_torque_bias_nm
+  double amplitude_nm = 0.0;   // disturbance.wheel_torque_amplitude_nm
+  double frequency_hz = 0.0;   // disturbance.wheel_torque_frequency_hz
+  double TorqueAt(double t_s) const;
+};
+
+void ValidateDisturbanceDef(const DisturbanceDef& def);  // throws ConfigError
+
 struct QuarterCarDef {
   double mass_kg = 342.0;            // vehicle.mass_kg: whole quarter-vehicle mass, wheel included
   double wheel_mass_kg = 20.0;       // vehicle.wheel_mass_kg: part of mass_kg (Bullet's wheel body)
@@ -14,9 +27,12 @@ struct QuarterCarDef {
   double initial_speed_mps = 20.0;  // vehicle.initial_speed_mps: v0 (wheel rolls freely: ω0 = v0/R)
   double gravity_mps2 = 9.8;        // sim.gravity_mps2: paper Table 1 uses 9.8
   double slip_speed_floor_mps = kDefaultSlipSpeedFloorMps;  // tire.slip_speed_floor_mps
+  DisturbanceDef disturbance;
 };
 
 void ValidateQuarterCarDef(const QuarterCarDef& def);  // throws ConfigError naming the key
+
+
 
 }  // namespace brakelab
 

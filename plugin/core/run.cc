@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,17 +15,67 @@ namespace {
 constexpr double kLockSpeedFraction = 0.05;  // DESIGN §6: ωR < 0.05 v ...
 constexpr double kLockMinDuration_s = 0.05;  // ... for more than 50 ms
 
-TraceRow MakeRow(const PlantState& s, double slip_ref) {
-  return {s.t_s,    s.x_m, s.v_mps, s.omega_radps, s.slip,
-          slip_ref, s.mu,  s.fx_n,  s.fz_n,        s.brake_torque_nm};
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kSettlingBand = 0.05;  // DESIGN §6: ±5 % of λd
+
+TraceRow MakeRow(const PlantState& s, double slip_ref, const ControllerDiagnostics& d,
+                 double d_actual) {
+  const bool model = d.valid && d.g != 0.0;
+  TraceRow r;
+  r.t_s = s.t_s;
+  r.x_m = s.x_m;
+  r.v_mps = s.v_mps;
+  r.omega_radps = s.omega_radps;
+  r.slip = s.slip;
+  r.slip_ref = slip_ref;
+  r.mu = s.mu;
+  r.fx_n = s.fx_n;
+  r.fz_n = s.fz_n;
+  r.brake_torque_nm = s.brake_torque_nm;
+  r.slip_rate_est = d.valid ? d.slip_rate : kNaN;
+  r.theta_hat = model ? d.theta_hat : kNaN;
+  r.d_hat = model ? d.d_hat : kNaN;
+  r.d_actual = model ? d_actual : kNaN;
+  return r;
 }
 
+// Linear interpolation of the physical columns; the discrete signals are taken from b.
 TraceRow Lerp(const TraceRow& a, const TraceRow& b, double w) {
   auto l = [w](double p, double q) { return p + w * (q - p); };
-  return {l(a.t_s, b.t_s),   l(a.x_m, b.x_m),  l(a.v_mps, b.v_mps), l(a.omega_radps, b.omega_radps),
-          l(a.slip, b.slip), b.slip_ref,       l(a.mu, b.mu),       l(a.fx_n, b.fx_n),
-          l(a.fz_n, b.fz_n), b.brake_torque_nm};
+  TraceRow r = b;
+  r.t_s = l(a.t_s, b.t_s);
+  r.x_m = l(a.x_m, b.x_m);
+  r.v_mps = l(a.v_mps, b.v_mps);
+  r.omega_radps = l(a.omega_radps, b.omega_radps);
+  r.slip = l(a.slip, b.slip);
+  r.mu = l(a.mu, b.mu);
+  r.fx_n = l(a.fx_n, b.fx_n);
+  r.fz_n = l(a.fz_n, b.fz_n);
+  return r;
 }
+
+// Running slip-tracking metrics (DESIGN §6).
+class SlipMetrics {
+ public:
+  void Add(double t, double h, double slip, double ref) {
+    const double e = slip - ref;
+    sum_sq_ += e * e * h;
+    window_ += h;
+    end_t_ = t;
+    if (ref > 0.0) max_over_ = std::max(max_over_, e / ref);
+    if (std::abs(e) > kSettlingBand * std::abs(ref)) last_outside_ = t;
+  }
+  void Finish(RunSummary& s) const {
+    s.metrics_window_s = window_;
+    s.slip_rms_error = window_ > 0.0 ? std::sqrt(sum_sq_ / window_) : 0.0;
+    s.slip_overshoot_pct = 100.0 * max_over_;
+    // Settled: inside the band from last_outside_ on, up to the window's end.
+    s.settling_time_s = window_ > 0.0 && last_outside_ < end_t_ ? last_outside_ : kNaN;
+  }
+
+ private:
+  double sum_sq_ = 0.0, window_ = 0.0, max_over_ = 0.0, last_outside_ = 0.0, end_t_ = 0.0;
+};
 
 void RequireFiniteState(const PlantState& s, const std::string& plant) {
   const double vals[] = {s.x_m, s.v_mps, s.omega_radps, s.slip, s.fx_n, s.fz_n};
@@ -45,7 +96,8 @@ void ValidateRunDef(const RunDef& def, double physics_step_s) {
   RequireNonNegative(def.stop_speed_mps, "sim.stop_speed_mps");
   RequirePositive(def.max_time_s, "sim.max_time_s");
   RequirePositive(def.output_period_s, "sim.output_period_s");
-  RequireInRange(def.slip_ref, 0.0, 1.0, "reference.slip");
+  ValidateSlipReferenceDef(def.reference);
+  RequireNonNegative(def.metrics_end_speed_mps, "sim.metrics_end_speed_mps");
   RequirePositive(def.gravity_mps2, "sim.gravity_mps2");
   const double ratio = def.output_period_s / physics_step_s;
   if (ratio < 1.0 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6 * ratio) {
@@ -59,6 +111,8 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
   const auto wall_start = std::chrono::steady_clock::now();
   const long output_every = std::lround(def.output_period_s / h);
   const long max_steps = std::lround(std::ceil(def.max_time_s / h));
+  const int control_every = loop.steps_per_period();
+  const double ts = control_every * h;
 
   RunResult result;
   RunSummary& sum = result.summary;
@@ -68,12 +122,21 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
   loop.Reset();
   PlantState s = plant.State();
   const double x0 = s.x_m;
-  sum.ideal_distance_m =
-      road.IdealStoppingDistance(x0, s.v_mps, def.stop_speed_mps, def.gravity_mps2);
+  sum.ideal_distance_m = road.IdealStoppingDistance(x0, s.v_mps, def.stop_speed_mps,
+                                                    def.gravity_mps2);
   result.trace.reserve(static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)));
-  TraceRow prev = MakeRow(s, def.slip_ref);
+  SlipReferenceValue ref = EvaluateSlipReference(def.reference, s.t_s, s.optimal_slip);
+  TraceRow prev = MakeRow(s, ref.value, {}, kNaN);
   result.trace.push_back(prev);
   double locked_for_s = 0.0;
+  SlipMetrics metrics;
+  bool in_window = true;
+
+  // Actual lumped uncertainty: true slip at the last three control instants, and the controller's
+  // F θ + G u at the middle one.
+  double slip_hist[3] = {kNaN, kNaN, kNaN};
+  double model_mid = kNaN;
+  double d_actual = kNaN;
 
   const bool already_stopped = s.v_mps <= def.stop_speed_mps;
   long step = 0;
@@ -82,13 +145,34 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
     m.t_s = s.t_s;
     m.omega_radps = s.omega_radps;
     m.v_mps = s.v_mps;
+    m.slip_ref = ref.value;
+    m.slip_ref_rate = ref.rate;
+    m.slip_ref_accel = ref.accel;
+    const bool control_tick = step % control_every == 0;
     const double tb = loop.Advance(m);
+    const ControllerDiagnostics diag = loop.controller().Diagnostics();
+    if (control_tick) {
+      slip_hist[0] = slip_hist[1];
+      slip_hist[1] = slip_hist[2];
+      slip_hist[2] = s.slip;
+      if (!std::isnan(slip_hist[0]) && !std::isnan(model_mid)) {
+        d_actual = (slip_hist[2] - 2.0 * slip_hist[1] + slip_hist[0]) / (ts * ts) - model_mid;
+      }
+      model_mid = diag.valid ? diag.f * s.theta + diag.g * diag.u : kNaN;
+    }
     plant.Advance(tb);
     ++step;
     s = plant.State();
     RequireFiniteState(s, sum.plant);
-    TraceRow row = MakeRow(s, def.slip_ref);
+    ref = EvaluateSlipReference(def.reference, s.t_s, s.optimal_slip);
+    TraceRow row = MakeRow(s, ref.value, diag, d_actual);
     sum.peak_brake_torque_nm = std::max(sum.peak_brake_torque_nm, s.brake_torque_nm);
+
+    if (in_window && s.v_mps >= def.metrics_end_speed_mps) {
+      metrics.Add(s.t_s, h, s.slip, ref.value);
+    } else {
+      in_window = false;
+    }
 
     if (s.v_mps <= def.stop_speed_mps) {
       // Interpolate the crossing of the stop speed within this step.
@@ -115,9 +199,10 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
     sum.stopping_distance_m = s.x_m - x0;
     if (result.trace.back().t_s != s.t_s) result.trace.push_back(prev);
   }
+  metrics.Finish(sum);
   sum.physics_steps = step;
-  sum.distance_ratio =
-      sum.ideal_distance_m > 0.0 ? sum.stopping_distance_m / sum.ideal_distance_m : 0.0;
+  sum.distance_ratio = sum.ideal_distance_m > 0.0 ? sum.stopping_distance_m / sum.ideal_distance_m
+                                                  : 0.0;
   result.ledger = plant.Ledger();
   sum.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "controller/control_loop.h"
+#include "controller/slip_reference.h"
 #include "plugin/core/plant.h"
 #include "plugin/tire/road.h"
 
@@ -17,14 +18,43 @@ struct RunDef {
   double stop_speed_mps = 0.5;    // sim.stop_speed_mps: the run and the metric clock stop here
   double max_time_s = 30.0;       // sim.max_time_s: hard stop
   double output_period_s = 1e-3;  // sim.output_period_s: trace row spacing (whole physics steps)
-  double slip_ref = 0.1;          // reference.slip: written to the trace, used by slip metrics
+  SlipReferenceDef reference;     // [reference]: λd(t) given to the controller, slip metrics
+  double metrics_end_speed_mps = 2.0;  // sim.metrics_end_speed_mps: end of the slip-metric window
   double gravity_mps2 = 9.8;      // for the ideal distance
 };
 
 void ValidateRunDef(const RunDef& def, double physics_step_s);  // throws ConfigError
 
+// One trace row. The last four columns are the controller's internal signals (NaN for a
+// controller without them) and the actual lumped uncertainty (DESIGN §3, Fig. 4):
+//   d_actual = λ''_true − (F θ_true + G u), λ''_true by a central difference of the plant's slip
+//   over the control period, F, G and u from the controller's nominal model.
 struct TraceRow {
-  double t_s, x_m, v_mps, omega_radps, slip, slip_ref, mu, fx_n, fz_n, brake_torque_nm;
+  double t_s = 0, x_m = 0, v_mps = 0, omega_radps = 0, slip = 0, slip_ref = 0, mu = 0, fx_n = 0,
+         fz_n = 0, brake_torque_nm = 0;
+  double slip_rate_est = 0, theta_hat = 0, d_hat = 0, d_actual = 0;
+};
+
+// The trace's columns, in file order: the one list both the CSV header and its rows come from.
+struct TraceColumn {
+  const char* name;
+  double TraceRow::*member;
+};
+inline constexpr TraceColumn kTraceColumns[] = {
+    {"t_s", &TraceRow::t_s},
+    {"x_m", &TraceRow::x_m},
+    {"v_mps", &TraceRow::v_mps},
+    {"omega_radps", &TraceRow::omega_radps},
+    {"slip", &TraceRow::slip},
+    {"slip_ref", &TraceRow::slip_ref},
+    {"mu", &TraceRow::mu},
+    {"fx_n", &TraceRow::fx_n},
+    {"fz_n", &TraceRow::fz_n},
+    {"brake_torque_nm", &TraceRow::brake_torque_nm},
+    {"slip_rate_est", &TraceRow::slip_rate_est},
+    {"theta_hat", &TraceRow::theta_hat},
+    {"d_hat", &TraceRow::d_hat},
+    {"d_actual", &TraceRow::d_actual},
 };
 
 struct RunSummary {
@@ -37,6 +67,11 @@ struct RunSummary {
   double distance_ratio = 0.0;
   bool wheel_locked = false;  // ωR < 0.05 v for more than 50 ms above the stop speed
   double peak_brake_torque_nm = 0.0;
+  // Slip tracking over the active window: brake onset until v < metrics_end_speed_mps.
+  double slip_rms_error = 0.0;      // RMS of λ − λd
+  double slip_overshoot_pct = 0.0;  // max(λ − λd) / λd · 100, 0 if λ never passes λd
+  double settling_time_s = 0.0;     // from which |λ − λd| ≤ 5 % λd to the window's end; NaN if never
+  double metrics_window_s = 0.0;    // length of the active window
   double wall_time_s = 0.0;
   long physics_steps = 0;
 };

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -36,7 +37,12 @@ TEST(RunCommand, WritesTraceAndSummaryForTheDefaultScene) {
   ASSERT_EQ(RunCommand(o, so, se), kExitOk) << se.str();
   const std::string csv = Read(out / "trace.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "t_s,x_m,v_mps,omega_radps,slip,slip_ref,mu,fx_n,fz_n,brake_torque_nm");
+            "t_s,x_m,v_mps,omega_radps,slip,slip_ref,mu,fx_n,fz_n,brake_torque_nm,slip_rate_est,"
+            "theta_hat,d_hat,d_actual");
+  // Every row has as many fields as the header.
+  std::istringstream lines(csv);
+  std::string line;
+  while (std::getline(lines, line)) EXPECT_EQ(std::count(line.begin(), line.end(), ','), 13) << line;
   const std::string json = Read(out / "summary.json");
   for (const char* key :
        {"stopping_distance_m", "stopping_time_s", "ideal_distance_m", "distance_ratio",

@@ -80,10 +80,18 @@ TEST(SceneLoader, RefusesAnUnknownSurfaceListingThePresets) {
       << e.what();
 }
 
-TEST(SceneLoader, RefusesAControllerKeyTheChosenControllerDoesNotUse) {
-  const SceneError e = Refused("[controller]\ntype = \"lock\"\ntorque_nm = 100\n");
+TEST(SceneLoader, RefusesAMisspelledControllerGainAndSuggestsTheGain) {
+  const SceneError e = Refused("[controller]\ntype = \"absmc\"\nkapa = 20\n");
   EXPECT_EQ(e.line(), 3);
-  EXPECT_EQ(e.key(), "controller.torque_nm");
+  EXPECT_EQ(e.key(), "controller.kapa");
+  EXPECT_NE(std::string(e.what()).find("did you mean 'controller.kappa'"), std::string::npos)
+      << e.what();
+}
+
+TEST(SceneLoader, RefusesGainsThatBreakTheLyapunovCondition) {
+  const SceneError e = Refused("[controller]\ntype = \"absmc\"\nrho1 = 1e-6\nk1 = 1\nk2 = 1\n");
+  EXPECT_EQ(e.key(), "controller.rho1");
+  EXPECT_EQ(e.line(), 3);
 }
 
 TEST(SceneLoader, RefusesAControlPeriodThatIsNotAMultipleOfThePhysicsStep) {

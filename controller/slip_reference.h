@@ -1,0 +1,35 @@
+// Slip reference λd(t) and its first two derivatives (DESIGN §3; scene [reference]).
+#ifndef BRAKELAB_CONTROLLER_SLIP_REFERENCE_H_
+#define BRAKELAB_CONTROLLER_SLIP_REFERENCE_H_
+
+#include <string>
+
+namespace brakelab {
+
+enum class SlipReferenceType {
+  kStep,     // λd = slip from brake onset (the paper's step to 0.1)
+  kRamp,     // λd = slip · min(t / ramp_time_s, 1)
+  kOptimal,  // λd = λ* of the surface under the wheel: an oracle, the upper bound a perfect ABS
+             // could reach, since a real controller does not know the surface
+};
+
+struct SlipReferenceDef {
+  SlipReferenceType type = SlipReferenceType::kStep;
+  double slip = 0.1;         // reference.slip
+  double ramp_time_s = 0.1;  // reference.ramp_time_s
+};
+
+void ValidateSlipReferenceDef(const SlipReferenceDef& def);  // throws ConfigError
+const char* SlipReferenceName(SlipReferenceType type);
+
+struct SlipReferenceValue {
+  double value = 0.0, rate = 0.0, accel = 0.0;
+};
+
+// `optimal_slip_here` is λ* of the surface under the wheel (used by kOptimal only).
+SlipReferenceValue EvaluateSlipReference(const SlipReferenceDef& def, double t_s,
+                                         double optimal_slip_here);
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_CONTROLLER_SLIP_REFERENCE_H_
