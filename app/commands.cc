@@ -1,10 +1,14 @@
 #include "app/commands.h"
 
+#include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <ostream>
 
+#include "app/figures.h"
 #include "app/output.h"
 #include "plugin/core/run.h"
+#include "controller/validate.h"
 #include "scenes/scene_loader.h"
 
 namespace brakelab {
@@ -20,35 +24,130 @@ std::optional<Scene> LoadOrReport(const std::string& path,
   }
 }
 
+std::vector<std::string> WithPlant(std::vector<std::string> overrides,
+                                   const std::optional<std::string>& plant) {
+  if (plant) overrides.push_back("sim.plant=\"" + *plant + "\"");
+  return overrides;
+}
+
+bool PlantOk(const std::optional<std::string>& plant, std::ostream& err) {
+  if (plant && *plant != "bullet" && *plant != "analytic") {
+    err << "error: --plant: expected bullet or analytic, got '" << *plant << "'\n";
+    return false;
+  }
+  return true;
+}
+
+RunResult RunScene(const Scene& scene) {
+  auto plant = BuildPlant(scene);
+  auto loop = BuildControlLoop(scene);
+  return RunBraking(*plant, *loop, BuildRoad(scene), scene.run);
+}
+
+void WriteRunOutputs(const std::filesystem::path& dir, const RunResult& result, const Scene& scene) {
+  std::filesystem::create_directories(dir);
+  WriteFileAtomic(dir / "trace.csv", TraceCsv(result.trace));
+  WriteFileAtomic(dir / "summary.json", SummaryJson(result, scene));
+}
+
+constexpr const char* kComparisonColumns =
+    "controller,plant,stopping_distance_m,stopping_time_s,distance_ratio,slip_rms_error,"
+    "slip_overshoot_pct,settling_time_s,peak_brake_torque_nm,wheel_locked";
+
 }  // namespace
 
-int RunCommand(const RunOptions& opts, std::ostream& out, std::ostream& err) {
-  std::vector<std::string> overrides = opts.overrides;
-  if (opts.plant) {
-    if (*opts.plant != "bullet" && *opts.plant != "analytic") {
-      err << "error: --plant: expected bullet or analytic, got '" << *opts.plant << "'\n";
+int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& err) {
+  if (!PlantOk(opts.plant, err)) return kExitBadInput;
+  if (opts.controllers.empty()) {
+    err << "error: --controllers: expected at least one name\n";
+    return kExitBadInput;
+  }
+  std::optional<Scene> base = LoadOrReport(opts.scene_path, WithPlant(opts.overrides, opts.plant), err);
+  if (!base) return kExitBadInput;
+  // Every name is checked, and every variant built once, before anything runs.
+  std::vector<Scene> scenes;
+  for (const std::string& name : opts.controllers) {
+    try {
+      scenes.push_back(WithController(*base, name));
+      ValidateScene(scenes.back());
+    } catch (const ConfigError& e) {
+      err << "error: --controllers: '" << name << "': " << e.what() << "\n";
       return kExitBadInput;
     }
-    overrides.push_back("sim.plant=\"" + *opts.plant + "\"");
   }
-  std::optional<Scene> scene = LoadOrReport(opts.scene_path, overrides, err);
+
+  std::vector<RunResult> results(scenes.size());
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    try {
+      results[i] = RunScene(scenes[i]);
+    } catch (const std::exception& e) {
+      err << "error: run failed for " << opts.controllers[i] << ": " << e.what() << "\n";
+      return kExitRunFailed;
+    }
+  }
+
+  const std::filesystem::path dir(opts.out_dir);
+  std::ostringstream csv;
+  csv << kComparisonColumns << "\n";
+  char line[512];
+  std::snprintf(line, sizeof(line), "%-10s %10s %9s %9s %11s %10s %10s %7s\n", "controller",
+                "dist [m]", "ratio", "slip RMS", "overshoot %", "settle [s]", "peak [N·m]", "locked");
+  std::string table = line;
+  std::vector<NamedRun> named;
+  try {
+    std::filesystem::create_directories(dir);
+    for (size_t i = 0; i < scenes.size(); ++i) {
+      const RunSummary& s = results[i].summary;
+      const std::string& name = opts.controllers[i];
+      WriteRunOutputs(dir / name, results[i], scenes[i]);
+      csv << name << "," << s.plant << "," << FormatDouble(s.stopping_distance_m) << ","
+          << FormatDouble(s.stopping_time_s) << "," << FormatDouble(s.distance_ratio) << ","
+          << FormatDouble(s.slip_rms_error) << "," << FormatDouble(s.slip_overshoot_pct) << ","
+          << FormatDouble(s.settling_time_s) << "," << FormatDouble(s.peak_brake_torque_nm) << ","
+          << (s.wheel_locked ? "true" : "false") << "\n";
+      std::snprintf(line, sizeof(line), "%-10s %10.3f %9.4f %9.4f %11.2f %10.4f %10.1f %7s\n",
+                    name.c_str(), s.stopping_distance_m, s.distance_ratio, s.slip_rms_error,
+                    s.slip_overshoot_pct, s.settling_time_s, s.peak_brake_torque_nm,
+                    s.wheel_locked ? "yes" : "no");
+      table += line;
+      named.push_back({name, &results[i], scenes[i].vehicle.wheel_radius_m});
+    }
+    WriteFileAtomic(dir / "comparison.csv", csv.str());
+    const std::string title = std::filesystem::path(base->source).filename().string() + ", " +
+                              PlantName(base->plant) + " plant";
+    const auto figures = WriteFigureSources(dir, named, title);
+    out << "scene " << base->source << " (" << PlantName(base->plant) << " plant)\n" << table;
+    if (opts.figures) {
+      const std::string problem = RenderFigures(dir, figures);
+      if (!problem.empty()) {
+        err << "error: figures: " << problem << "\n";
+        return kExitRunFailed;
+      }
+    }
+    out << "wrote " << (dir / "comparison.csv").string() << ", " << figures.size()
+        << " figures, and a trace per controller\n";
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+int RunCommand(const RunOptions& opts, std::ostream& out, std::ostream& err) {
+  if (!PlantOk(opts.plant, err)) return kExitBadInput;
+  std::optional<Scene> scene = LoadOrReport(opts.scene_path, WithPlant(opts.overrides, opts.plant), err);
   if (!scene) return kExitBadInput;
 
   RunResult result;
   try {
-    auto plant = BuildPlant(*scene);
-    auto loop = BuildControlLoop(*scene);
-    result = RunBraking(*plant, *loop, BuildRoad(*scene), scene->run);
+    result = RunScene(*scene);
   } catch (const std::exception& e) {
     err << "error: run failed: " << e.what() << "\n";
     return kExitRunFailed;
   }
 
   try {
-    const std::filesystem::path dir(opts.out_dir);
-    std::filesystem::create_directories(dir);
-    WriteFileAtomic(dir / "trace.csv", TraceCsv(result.trace));
-    WriteFileAtomic(dir / "summary.json", SummaryJson(result, *scene));
+    WriteRunOutputs(opts.out_dir, result, *scene);
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitRunFailed;

@@ -26,6 +26,20 @@ struct RunOptions {
 // before anything runs and nothing is written. Messages go to `err`, the summary to `out`.
 int RunCommand(const RunOptions& opts, std::ostream& out, std::ostream& err);
 
+struct CompareOptions {
+  std::string scene_path;
+  std::vector<std::string> controllers;  // names from CompareNames(): ndo, rbf, none, lock, ...
+  std::vector<std::string> overrides;
+  std::optional<std::string> plant;
+  std::string out_dir = "out/compare";
+  bool figures = true;  // run gnuplot on the figure scripts
+};
+
+// Runs each controller on the same scene. Writes DIR/comparison.csv, DIR/NAME/{trace.csv,
+// summary.json} per controller, the paper's Figures 2–6 (DIR/figN_*.{dat,gp,png}), and prints the
+// comparison table on `out`.
+int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& err);
+
 // Checks a scene without running it; prints "ok: PATH" or the error.
 int ValidateCommand(const std::string& path, const std::vector<std::string>& overrides,
                     std::ostream& out, std::ostream& err);

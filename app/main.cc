@@ -1,6 +1,7 @@
 // brakelab: the command-line tool. Sub-commands: run, validate. See README.md.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <sstream>
 
 #include "app/commands.h"
 
@@ -21,6 +22,20 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   run_cmd->add_option("--out", run.out_dir, "Output folder (default: out)");
 
+  CompareOptions cmp;
+  std::string cmp_plant, cmp_list = "ndo,rbf,lock,bang_bang,pid";
+  bool no_figures = false;
+  CLI::App* compare_cmd = app.add_subcommand(
+      "compare", "Run several controllers on one scene; write comparison.csv and Figures 2-6");
+  compare_cmd->add_option("scene", cmp.scene_path, "Scene file (TOML)")->required();
+  compare_cmd->add_option("--controllers", cmp_list,
+                          "Comma-separated: ndo, rbf, none, lock, bang_bang, pid, constant, ramp");
+  compare_cmd->add_option("--plant", cmp_plant, "Plant: bullet (default) or analytic");
+  compare_cmd->add_option("--set", cmp.overrides, "Override a scene key: section.key=value")
+      ->allow_extra_args(false);
+  compare_cmd->add_option("--out", cmp.out_dir, "Output folder (default: out/compare)");
+  compare_cmd->add_flag("--no-figures", no_figures, "Write figure data and scripts, skip gnuplot");
+
   std::string validate_path;
   std::vector<std::string> validate_sets;
   CLI::App* validate_cmd = app.add_subcommand("validate", "Check a scene file without running it");
@@ -37,6 +52,15 @@ int main(int argc, char** argv) {
   if (*run_cmd) {
     if (!plant.empty()) run.plant = plant;
     return RunCommand(run, std::cout, std::cerr);
+  }
+  if (*compare_cmd) {
+    if (!cmp_plant.empty()) cmp.plant = cmp_plant;
+    cmp.figures = !no_figures;
+    std::stringstream list(cmp_list);
+    for (std::string name; std::getline(list, name, ',');) {
+      if (!name.empty()) cmp.controllers.push_back(name);
+    }
+    return CompareCommand(cmp, std::cout, std::cerr);
   }
   if (*validate_cmd) return ValidateCommand(validate_path, validate_sets, std::cout, std::cerr);
   return kExitBadInput;

@@ -47,9 +47,9 @@ struct RbfDef {
   int grid = 5;             // controller.rbf_grid: n (n² neurons)
   double width = 0.5;       // controller.rbf_width: b, in normalised units
   double e1_scale = 0.1;    // controller.rbf_e1_scale
-  double e2_scale = 10.0;   // controller.rbf_e2_scale [1/s]
-  double gain = 2.0e4;      // controller.rbf_gain: Γ
-  double leakage = 1.0;     // controller.rbf_leakage: σ [1/s]
+  double e2_scale = 1.0;    // controller.rbf_e2_scale [1/s]
+  double gain = 1.0e5;      // controller.rbf_gain: Γ
+  double leakage = 1.0e-3;  // controller.rbf_leakage: σ [-] (Γσ is the leak rate, 100 /s)
 };
 std::unique_ptr<DisturbanceObserver> MakeRbfObserver(const RbfDef& def);
 
