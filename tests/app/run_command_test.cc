@@ -92,3 +92,48 @@ TEST(BrakelabBinary, ExitsNonZeroOnABadSetOverride) {
 
 }  // namespace
 }  // namespace brakelab
+
+namespace brakelab {
+namespace {
+
+TEST(CompareCommand, WritesEveryFileAndNoneIsEmpty) {
+  const std::filesystem::path out = FreshDir("compare");
+  CompareOptions o;
+  o.scene_path = BRAKELAB_SOURCE_DIR "/scenes/ecu_1khz.toml";
+  o.controllers = {"ndo", "rbf", "lock"};
+  o.plant = "analytic";
+  o.out_dir = out.string();
+  std::ostringstream so, se;
+  ASSERT_EQ(CompareCommand(o, so, se), kExitOk) << se.str();
+  std::vector<std::string> files = {"comparison.csv"};
+  for (const char* fig : {"fig2_speeds", "fig3_slip", "fig4_uncertainty", "fig5_torque",
+                          "fig6_distance"}) {
+    for (const char* ext : {".dat", ".gp", ".png"}) files.push_back(std::string(fig) + ext);
+  }
+  for (const char* c : {"ndo", "rbf", "lock"}) {
+    files.push_back(std::string(c) + "/trace.csv");
+    files.push_back(std::string(c) + "/summary.json");
+  }
+  for (const auto& f : files) {
+    ASSERT_TRUE(std::filesystem::exists(out / f)) << f;
+    EXPECT_GT(std::filesystem::file_size(out / f), 0u) << f;
+  }
+  const std::string csv = Read(out / "comparison.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 controllers
+  EXPECT_NE(so.str().find("lock"), std::string::npos);     // the table on stdout
+}
+
+TEST(CompareCommand, RefusesAnUnknownControllerBeforeRunningAnything) {
+  const std::filesystem::path out = FreshDir("compare_bad");
+  CompareOptions o;
+  o.scene_path = BRAKELAB_SOURCE_DIR "/scenes/ecu_1khz.toml";
+  o.controllers = {"ndo", "mpc"};
+  o.out_dir = out.string();
+  std::ostringstream so, se;
+  EXPECT_EQ(CompareCommand(o, so, se), kExitBadInput);
+  EXPECT_NE(se.str().find("mpc"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace brakelab
