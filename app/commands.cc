@@ -2,13 +2,13 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 #include <ostream>
+#include <sstream>
 
 #include "app/figures.h"
 #include "app/output.h"
-#include "plugin/core/run.h"
 #include "controller/validate.h"
+#include "plugin/core/run.h"
 #include "scenes/scene_loader.h"
 
 namespace brakelab {
@@ -44,7 +44,8 @@ RunResult RunScene(const Scene& scene) {
   return RunBraking(*plant, *loop, BuildRoad(scene), scene.run);
 }
 
-void WriteRunOutputs(const std::filesystem::path& dir, const RunResult& result, const Scene& scene) {
+void WriteRunOutputs(const std::filesystem::path& dir, const RunResult& result,
+                     const Scene& scene) {
   std::filesystem::create_directories(dir);
   WriteFileAtomic(dir / "trace.csv", TraceCsv(result.trace));
   WriteFileAtomic(dir / "summary.json", SummaryJson(result, scene));
@@ -62,7 +63,8 @@ int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& 
     err << "error: --controllers: expected at least one name\n";
     return kExitBadInput;
   }
-  std::optional<Scene> base = LoadOrReport(opts.scene_path, WithPlant(opts.overrides, opts.plant), err);
+  std::optional<Scene> base =
+      LoadOrReport(opts.scene_path, WithPlant(opts.overrides, opts.plant), err);
   if (!base) return kExitBadInput;
   // Every name is checked, and every variant built once, before anything runs.
   std::vector<Scene> scenes;
@@ -91,7 +93,8 @@ int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& 
   csv << kComparisonColumns << "\n";
   char line[512];
   std::snprintf(line, sizeof(line), "%-10s %10s %9s %9s %11s %10s %10s %7s\n", "controller",
-                "dist [m]", "ratio", "slip RMS", "overshoot %", "settle [s]", "peak [N·m]", "locked");
+                "dist [m]", "ratio", "slip RMS", "overshoot %", "settle [s]", "peak [N·m]",
+                "locked");
   std::string table = line;
   std::vector<NamedRun> named;
   try {
@@ -135,7 +138,8 @@ int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& 
 
 int RunCommand(const RunOptions& opts, std::ostream& out, std::ostream& err) {
   if (!PlantOk(opts.plant, err)) return kExitBadInput;
-  std::optional<Scene> scene = LoadOrReport(opts.scene_path, WithPlant(opts.overrides, opts.plant), err);
+  std::optional<Scene> scene =
+      LoadOrReport(opts.scene_path, WithPlant(opts.overrides, opts.plant), err);
   if (!scene) return kExitBadInput;
 
   RunResult result;

@@ -23,11 +23,11 @@ struct Figure {
   const char* name;
   const char* title;
   const char* ylabel;
-  std::vector<Series> series;   // plotted for every run
-  bool model_runs_only = false;  // Fig. 4: only runs whose controller has an observer
+  std::vector<Series> series;      // plotted for every run
+  bool model_runs_only = false;    // Fig. 4: only runs whose controller has an observer
   bool zoom_on_reference = false;  // Fig. 3: a second panel at ±30 % around the reference
-  bool robust_range = false;     // y range from the 1st–99th percentile (a finite-difference
-                                 // signal has spikes where the slip definition changes slope)
+  bool robust_range = false;       // y range from the 1st–99th percentile (a finite-difference
+                                   // signal has spikes where the slip definition changes slope)
 };
 
 std::vector<Figure> PaperFigures() {
@@ -95,7 +95,8 @@ std::vector<std::string> WriteFigureSources(const std::filesystem::path& dir,
       dat << "\n";
       for (const TraceRow& r : shown[b]->result->trace) {
         dat << FormatDouble(r.t_s);
-        for (const Series& s : fig.series) dat << "\t" << FormatDouble(s.value(r, shown[b]->wheel_radius_m));
+        for (const Series& s : fig.series)
+          dat << "\t" << FormatDouble(s.value(r, shown[b]->wheel_radius_m));
         dat << "\n";
       }
       dat << "\n\n";
@@ -140,8 +141,9 @@ std::vector<std::string> WriteFigureSources(const std::filesystem::path& dir,
                                   : per_run ? shown[b]->name + ": " + fig.series[k].label
                                             : shown[b]->name;
         plot << "  '" << fig.name << ".dat' index " << b << " using 1:" << (k + 2)
-             << " with lines lw 1.5 lc " << (fig.series[k].first_run_only ? "rgb 'black'" : std::to_string(b + 1))
-             << " dt " << (k + 1) << " title " << GnuplotQuote(label);
+             << " with lines lw 1.5 lc "
+             << (fig.series[k].first_run_only ? "rgb 'black'" : std::to_string(b + 1)) << " dt "
+             << (k + 1) << " title " << GnuplotQuote(label);
       }
     }
     plot << "\n";
@@ -162,7 +164,8 @@ std::vector<std::string> WriteFigureSources(const std::filesystem::path& dir,
   return names;
 }
 
-std::string RenderFigures(const std::filesystem::path& dir, const std::vector<std::string>& figures) {
+std::string RenderFigures(const std::filesystem::path& dir,
+                          const std::vector<std::string>& figures) {
   for (const std::string& fig : figures) {
     const std::string script = fig + ".gp";
     const pid_t pid = fork();

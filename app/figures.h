@@ -24,7 +24,8 @@ std::vector<std::string> WriteFigureSources(const std::filesystem::path& dir,
                                             const std::string& title);
 
 // Runs gnuplot on each FIG.gp inside `dir`. Returns "" on success, else what failed.
-std::string RenderFigures(const std::filesystem::path& dir, const std::vector<std::string>& figures);
+std::string RenderFigures(const std::filesystem::path& dir,
+                          const std::vector<std::string>& figures);
 
 }  // namespace brakelab
 

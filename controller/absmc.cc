@@ -28,7 +28,8 @@ class Absmc final : public BrakeController {
 
   double Compute(const BrakeMeasurement& m, double ts) override {
     const NominalModel& nm = def_.model;
-    const double x1 = BrakingSlip(m.v_mps, m.omega_radps, nm.wheel_radius_m, nm.slip_speed_floor_mps);
+    const double x1 =
+        BrakingSlip(m.v_mps, m.omega_radps, nm.wheel_radius_m, nm.slip_speed_floor_mps);
     const double x2 = rate_.Update(x1, ts);
     const SlipDynamics fg = EvaluateSlipDynamics(nm, x1, x2, m.v_mps);
 
@@ -51,7 +52,8 @@ class Absmc final : public BrakeController {
     tb_ = tb_next;
 
     // Adaptation (paper eq. 34; δ̂ law as derived in controller/README.md), with projection.
-    theta_hat_ = std::clamp(theta_hat_ + ts * def_.gamma1 * s * fg.f, def_.theta_min, def_.theta_max);
+    theta_hat_ =
+        std::clamp(theta_hat_ + ts * def_.gamma1 * s * fg.f, def_.theta_min, def_.theta_max);
     delta_hat_ = std::clamp(delta_hat_ + ts * def_.gamma2 * s * gs, 0.0, def_.delta_max);
     in.u = u_applied;
     observer_->Advance(in, ts);
@@ -75,9 +77,12 @@ class Absmc final : public BrakeController {
 
 const char* ObserverName(ObserverType type) {
   switch (type) {
-    case ObserverType::kNdo: return "ndo";
-    case ObserverType::kRbf: return "rbf";
-    case ObserverType::kNone: return "none";
+    case ObserverType::kNdo:
+      return "ndo";
+    case ObserverType::kRbf:
+      return "rbf";
+    case ObserverType::kNone:
+      return "none";
   }
   return "?";
 }
@@ -91,7 +96,8 @@ void ValidateAbsmcDef(const AbsmcDef& d) {
   RequireNonNegative(d.gamma1, "controller.gamma1");
   RequireNonNegative(d.gamma2, "controller.gamma2");
   RequirePositive(d.theta_min, "controller.theta_min");
-  if (!(d.theta_max > d.theta_min)) throw ConfigError("controller.theta_max", "a value above controller.theta_min");
+  if (!(d.theta_max > d.theta_min))
+    throw ConfigError("controller.theta_max", "a value above controller.theta_min");
   RequireInRange(d.theta0, d.theta_min, d.theta_max, "controller.theta0");
   RequireNonNegative(d.delta_max, "controller.delta_max");
   RequireNonNegative(d.slip_rate_filter_s, "controller.slip_rate_filter_s");
@@ -108,9 +114,15 @@ std::unique_ptr<BrakeController> MakeAbsmc(const AbsmcDef& def) {
   ValidateAbsmcDef(def);
   std::unique_ptr<DisturbanceObserver> obs;
   switch (def.observer) {
-    case ObserverType::kNdo: obs = MakeNdo(def.ndo); break;
-    case ObserverType::kRbf: obs = MakeRbfObserver(def.rbf); break;
-    case ObserverType::kNone: obs = MakeNoObserver(); break;
+    case ObserverType::kNdo:
+      obs = MakeNdo(def.ndo);
+      break;
+    case ObserverType::kRbf:
+      obs = MakeRbfObserver(def.rbf);
+      break;
+    case ObserverType::kNone:
+      obs = MakeNoObserver();
+      break;
   }
   return std::make_unique<Absmc>(def, std::move(obs));
 }

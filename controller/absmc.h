@@ -21,17 +21,17 @@ namespace brakelab {
 enum class ObserverType { kNdo, kRbf, kNone };
 
 struct AbsmcDef {
-  double k1 = 11000.0;    // controller.k1 [1/s]      paper Table/§4 values
-  double k2 = 5000.0;     // controller.k2 [1/s]
-  double rho1 = 35.0;     // controller.rho1 [1/s]
-  double rho2 = 1.0;      // controller.rho2 [1/s²]   (not given by the paper)
-  double eta = 1.0;       // controller.eta  [1/s]    (not given by the paper)
-  double gamma1 = 0.01;   // controller.gamma1
-  double gamma2 = 10.0;   // controller.gamma2
-  double theta0 = 1.0;    // controller.theta0: θ̂(0)
+  double k1 = 11000.0;                       // controller.k1 [1/s]      paper Table/§4 values
+  double k2 = 5000.0;                        // controller.k2 [1/s]
+  double rho1 = 35.0;                        // controller.rho1 [1/s]
+  double rho2 = 1.0;                         // controller.rho2 [1/s²]   (not given by the paper)
+  double eta = 1.0;                          // controller.eta  [1/s]    (not given by the paper)
+  double gamma1 = 0.01;                      // controller.gamma1
+  double gamma2 = 10.0;                      // controller.gamma2
+  double theta0 = 1.0;                       // controller.theta0: θ̂(0)
   double theta_min = 0.05, theta_max = 2.0;  // controller.theta_min/max: projection of θ̂
   double delta_max = 1000.0;                 // controller.delta_max: projection of δ̂ [1/s²]
-  double slip_rate_filter_s = 0.0;           // controller.slip_rate_filter_s (slip_rate_estimator.h)
+  double slip_rate_filter_s = 0.0;  // controller.slip_rate_filter_s (slip_rate_estimator.h)
   ObserverType observer = ObserverType::kNdo;
   NdoDef ndo;
   RbfDef rbf;

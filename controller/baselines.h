@@ -25,9 +25,9 @@ std::unique_ptr<BrakeController> MakeBangBang(const BangBangDef& def);
 //   Tb = clamp(Kp e + I − Kd x2, 0, Tmax),   I' = Ki e, frozen while the output is saturated in
 //   the direction e pushes it (conditional integration), x2 the filtered slip rate.
 struct PidDef {
-  double kp = 8000.0;   // controller.pid.kp [N·m]
-  double ki = 2.0e5;    // controller.pid.ki [N·m/s]
-  double kd = 0.0;      // controller.pid.kd [N·m·s]
+  double kp = 8000.0;                 // controller.pid.kp [N·m]
+  double ki = 2.0e5;                  // controller.pid.ki [N·m/s]
+  double kd = 0.0;                    // controller.pid.kd [N·m·s]
   double slip_rate_filter_s = 0.005;  // controller.pid.slip_rate_filter_s
   double wheel_radius_m = 0.33;
   double slip_speed_floor_mps = kDefaultSlipSpeedFloorMps;

@@ -24,11 +24,11 @@ struct BrakeMeasurement {
 // `valid` is false for controllers without them.
 struct ControllerDiagnostics {
   bool valid = false;
-  double slip = 0.0;        // λ as the controller measured it
-  double slip_rate = 0.0;   // x2 estimate
+  double slip = 0.0;                   // λ as the controller measured it
+  double slip_rate = 0.0;              // x2 estimate
   double e1 = 0.0, e2 = 0.0, s = 0.0;  // backstepping errors and sliding variable (DESIGN §3)
-  double f = 0.0, g = 0.0;  // nominal F(x) and G(x) of λ'' = Fθ + Gu + D
-  double u = 0.0;           // Tb' applied over the last period (after saturation) [N·m/s]
+  double f = 0.0, g = 0.0;             // nominal F(x) and G(x) of λ'' = Fθ + Gu + D
+  double u = 0.0;  // Tb' applied over the last period (after saturation) [N·m/s]
   double theta_hat = 0.0, delta_hat = 0.0, d_hat = 0.0;
 };
 

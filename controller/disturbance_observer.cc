@@ -84,7 +84,8 @@ std::unique_ptr<DisturbanceObserver> MakeNdo(const NdoDef& def) {
 }
 
 std::unique_ptr<DisturbanceObserver> MakeRbfObserver(const RbfDef& def) {
-  if (def.grid < 1 || def.grid > 15) throw ConfigError("controller.rbf_grid", "an integer in [1, 15]");
+  if (def.grid < 1 || def.grid > 15)
+    throw ConfigError("controller.rbf_grid", "an integer in [1, 15]");
   RequirePositive(def.width, "controller.rbf_width");
   RequirePositive(def.e1_scale, "controller.rbf_e1_scale");
   RequirePositive(def.e2_scale, "controller.rbf_e2_scale");

@@ -11,10 +11,10 @@ namespace brakelab {
 
 // What an observer may use at one control instant (all from measurements and the nominal model).
 struct ObserverInput {
-  double x2 = 0.0;         // slip-rate estimate
-  double f = 0.0, g = 0.0; // nominal F, G
+  double x2 = 0.0;          // slip-rate estimate
+  double f = 0.0, g = 0.0;  // nominal F, G
   double theta_hat = 0.0;
-  double u = 0.0;          // Tb' applied over the coming period
+  double u = 0.0;  // Tb' applied over the coming period
   double e1 = 0.0, e2 = 0.0, s = 0.0;
 };
 

@@ -13,7 +13,8 @@ void ValidateNominalModel(const NominalModel& m) {
   RequirePositive(m.wheel_radius_m, "controller.model_wheel_radius_m");
   RequirePositive(m.normal_load_n, "controller.model_mass_kg");
   RequirePositive(m.slip_speed_floor_mps, "tire.slip_speed_floor_mps");
-  if (!m.mu || !m.mu_slope) throw ConfigError("controller.model_surface", "a nominal friction curve");
+  if (!m.mu || !m.mu_slope)
+    throw ConfigError("controller.model_surface", "a nominal friction curve");
 }
 
 SlipDynamics EvaluateSlipDynamics(const NominalModel& m, double x1, double x2, double v_mps) {

@@ -17,9 +17,9 @@
 namespace brakelab {
 
 struct NominalModel {
-  double mass_kg = 342.0;           // controller.model_mass_kg
-  double wheel_inertia_kgm2 = 0.65; // controller.model_wheel_inertia_kgm2
-  double wheel_radius_m = 0.33;     // controller.model_wheel_radius_m
+  double mass_kg = 342.0;              // controller.model_mass_kg
+  double wheel_inertia_kgm2 = 0.65;    // controller.model_wheel_inertia_kgm2
+  double wheel_radius_m = 0.33;        // controller.model_wheel_radius_m
   double normal_load_n = 342.0 * 9.8;  // m g
   double slip_speed_floor_mps = kDefaultSlipSpeedFloorMps;
   // Nominal friction curve at θ = 1 and its slope (from controller.model_surface).

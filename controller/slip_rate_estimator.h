@@ -10,7 +10,10 @@ namespace brakelab {
 class SlipRateEstimator {
  public:
   explicit SlipRateEstimator(double filter_time_constant_s = 0.0) : tau_(filter_time_constant_s) {}
-  void Reset() { primed_ = false; rate_ = 0.0; }
+  void Reset() {
+    primed_ = false;
+    rate_ = 0.0;
+  }
   double Update(double slip, double period_s);
   double rate() const { return rate_; }
 

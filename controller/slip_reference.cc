@@ -13,9 +13,12 @@ void ValidateSlipReferenceDef(const SlipReferenceDef& def) {
 
 const char* SlipReferenceName(SlipReferenceType type) {
   switch (type) {
-    case SlipReferenceType::kStep: return "step";
-    case SlipReferenceType::kRamp: return "ramp";
-    case SlipReferenceType::kOptimal: return "optimal";
+    case SlipReferenceType::kStep:
+      return "step";
+    case SlipReferenceType::kRamp:
+      return "ramp";
+    case SlipReferenceType::kOptimal:
+      return "optimal";
   }
   return "?";
 }
@@ -23,11 +26,14 @@ const char* SlipReferenceName(SlipReferenceType type) {
 SlipReferenceValue EvaluateSlipReference(const SlipReferenceDef& def, double t_s,
                                          double optimal_slip_here) {
   switch (def.type) {
-    case SlipReferenceType::kStep: return {def.slip, 0.0, 0.0};
-    case SlipReferenceType::kRamp:
-      if (t_s < def.ramp_time_s) return {def.slip * t_s / def.ramp_time_s, def.slip / def.ramp_time_s, 0.0};
+    case SlipReferenceType::kStep:
       return {def.slip, 0.0, 0.0};
-    case SlipReferenceType::kOptimal: return {optimal_slip_here, 0.0, 0.0};
+    case SlipReferenceType::kRamp:
+      if (t_s < def.ramp_time_s)
+        return {def.slip * t_s / def.ramp_time_s, def.slip / def.ramp_time_s, 0.0};
+      return {def.slip, 0.0, 0.0};
+    case SlipReferenceType::kOptimal:
+      return {optimal_slip_here, 0.0, 0.0};
   }
   return {};
 }

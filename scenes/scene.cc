@@ -37,14 +37,14 @@ Road BuildRoad(const Scene& scene) {
 }
 
 const std::vector<std::string>& ControllerTypes() {
-  static const std::vector<std::string> types = {"constant", "ramp", "lock",
+  static const std::vector<std::string> types = {"constant", "ramp",      "lock",
                                                  "absmc",    "bang_bang", "pid"};
   return types;
 }
 
 const std::vector<std::string>& CompareNames() {
-  static const std::vector<std::string> names = {"ndo", "rbf", "none", "lock", "bang_bang",
-                                                 "pid", "constant", "ramp"};
+  static const std::vector<std::string> names = {"ndo",       "rbf", "none",     "lock",
+                                                 "bang_bang", "pid", "constant", "ramp"};
   return names;
 }
 
@@ -63,7 +63,8 @@ Scene WithController(const Scene& scene, const std::string& name) {
       return out;
     }
   }
-  throw ConfigError("--controllers", "names among ndo, rbf, none, lock, bang_bang, pid, constant, ramp");
+  throw ConfigError("--controllers",
+                    "names among ndo, rbf, none, lock, bang_bang, pid, constant, ramp");
 }
 
 namespace {

@@ -5,10 +5,9 @@
 #define BRAKELAB_SCENES_SCENE_H_
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <optional>
 
 #include "controller/absmc.h"
 #include "controller/actuator.h"

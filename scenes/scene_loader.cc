@@ -338,7 +338,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     AbsmcDef& a = c.absmc;
     std::string observer = ObserverName(a.observer);
     r.String("observer", observer, {"ndo", "rbf", "none"});
-    a.observer = observer == "ndo" ? ObserverType::kNdo
+    a.observer = observer == "ndo"   ? ObserverType::kNdo
                  : observer == "rbf" ? ObserverType::kRbf
                                      : ObserverType::kNone;
     r.Number("k1", a.k1);

@@ -25,8 +25,8 @@ AnalyticPlant::Y AnalyticPlant::Derivative(const Y& y, double t_s, double tb_nm)
   const double td = def_.disturbance.TorqueAt(t_s);
   double tb_f = tb_nm;
   if (w <= 0.0) tb_f = std::clamp(r * fx + td, -tb_nm, tb_nm);
-  return {v,  -fx / def_.mass_kg, (r * fx - tb_f + td) / def_.wheel_inertia_kgm2,
-          fx, tb_f * w,           fx * (v - w * r),
+  return {v,     -fx / def_.mass_kg, (r * fx - tb_f + td) / def_.wheel_inertia_kgm2,
+          fx,    tb_f * w,           fx * (v - w * r),
           td * w};
 }
 

@@ -11,8 +11,8 @@ namespace brakelab {
 // forward, Fx > 0 is the braking force (it decelerates the vehicle and spins the wheel up).
 struct PlantState {
   double t_s = 0.0;
-  double theta = 1.0;            // true friction scale of the surface under the wheel
-  double optimal_slip = 0.0;     // λ* of the surface under the wheel (oracle reference)
+  double theta = 1.0;              // true friction scale of the surface under the wheel
+  double optimal_slip = 0.0;       // λ* of the surface under the wheel (oracle reference)
   double x_m = 0.0;                // distance travelled since brake onset
   double v_mps = 0.0;              // vehicle speed (centre-of-mass velocity)
   double omega_radps = 0.0;        // wheel spin rate
@@ -29,7 +29,7 @@ struct PlantLedger {
   double tire_impulse_ns = 0.0;  // ∫ Fx dt
   double brake_work_j = 0.0;     // ∫ Tb_applied ω dt  (Tb_applied: torque the brake delivered)
   double slip_work_j = 0.0;      // ∫ Fx (v_hub − ωR) dt  (dissipated in the contact patch)
-  double disturbance_work_j = 0.0;  // ∫ T_d ω dt  (work done on the wheel by the disturbance)
+  double disturbance_work_j = 0.0;   // ∫ T_d ω dt  (work done on the wheel by the disturbance)
   double mechanical_energy_j = 0.0;  // kinetic (translation + spin) plus potential, now
   double momentum_nsx = 0.0;         // total x momentum, now
 };

@@ -11,9 +11,9 @@ namespace brakelab {
 // thickness variation, pad friction) or road excitation. In the slip dynamics it enters as
 // D = −R T_d' / (J v) (scene [disturbance]).
 struct DisturbanceDef {
-  double bias_nm = 0.0;        // disturbance.wheel_torque_bias_nm
-  double amplitude_nm = 0.0;   // disturbance.wheel_torque_amplitude_nm
-  double frequency_hz = 0.0;   // disturbance.wheel_torque_frequency_hz
+  double bias_nm = 0.0;       // disturbance.wheel_torque_bias_nm
+  double amplitude_nm = 0.0;  // disturbance.wheel_torque_amplitude_nm
+  double frequency_hz = 0.0;  // disturbance.wheel_torque_frequency_hz
   double TorqueAt(double t_s) const;
 };
 
@@ -31,8 +31,6 @@ struct QuarterCarDef {
 };
 
 void ValidateQuarterCarDef(const QuarterCarDef& def);  // throws ConfigError naming the key
-
-
 
 }  // namespace brakelab
 

@@ -122,8 +122,8 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
   loop.Reset();
   PlantState s = plant.State();
   const double x0 = s.x_m;
-  sum.ideal_distance_m = road.IdealStoppingDistance(x0, s.v_mps, def.stop_speed_mps,
-                                                    def.gravity_mps2);
+  sum.ideal_distance_m =
+      road.IdealStoppingDistance(x0, s.v_mps, def.stop_speed_mps, def.gravity_mps2);
   result.trace.reserve(static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)));
   SlipReferenceValue ref = EvaluateSlipReference(def.reference, s.t_s, s.optimal_slip);
   TraceRow prev = MakeRow(s, ref.value, {}, kNaN);
@@ -201,8 +201,8 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
   }
   metrics.Finish(sum);
   sum.physics_steps = step;
-  sum.distance_ratio = sum.ideal_distance_m > 0.0 ? sum.stopping_distance_m / sum.ideal_distance_m
-                                                  : 0.0;
+  sum.distance_ratio =
+      sum.ideal_distance_m > 0.0 ? sum.stopping_distance_m / sum.ideal_distance_m : 0.0;
   result.ledger = plant.Ledger();
   sum.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

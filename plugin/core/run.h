@@ -20,7 +20,7 @@ struct RunDef {
   double output_period_s = 1e-3;  // sim.output_period_s: trace row spacing (whole physics steps)
   SlipReferenceDef reference;     // [reference]: λd(t) given to the controller, slip metrics
   double metrics_end_speed_mps = 2.0;  // sim.metrics_end_speed_mps: end of the slip-metric window
-  double gravity_mps2 = 9.8;      // for the ideal distance
+  double gravity_mps2 = 9.8;           // for the ideal distance
 };
 
 void ValidateRunDef(const RunDef& def, double physics_step_s);  // throws ConfigError
@@ -70,8 +70,8 @@ struct RunSummary {
   // Slip tracking over the active window: brake onset until v < metrics_end_speed_mps.
   double slip_rms_error = 0.0;      // RMS of λ − λd
   double slip_overshoot_pct = 0.0;  // max(λ − λd) / λd · 100, 0 if λ never passes λd
-  double settling_time_s = 0.0;     // from which |λ − λd| ≤ 5 % λd to the window's end; NaN if never
-  double metrics_window_s = 0.0;    // length of the active window
+  double settling_time_s = 0.0;  // from which |λ − λd| ≤ 5 % λd to the window's end; NaN if never
+  double metrics_window_s = 0.0;  // length of the active window
   double wall_time_s = 0.0;
   long physics_steps = 0;
 };

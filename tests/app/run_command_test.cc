@@ -42,7 +42,8 @@ TEST(RunCommand, WritesTraceAndSummaryForTheDefaultScene) {
   // Every row has as many fields as the header.
   std::istringstream lines(csv);
   std::string line;
-  while (std::getline(lines, line)) EXPECT_EQ(std::count(line.begin(), line.end(), ','), 13) << line;
+  while (std::getline(lines, line))
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 13) << line;
   const std::string json = Read(out / "summary.json");
   for (const char* key :
        {"stopping_distance_m", "stopping_time_s", "ideal_distance_m", "distance_ratio",
@@ -106,8 +107,8 @@ TEST(CompareCommand, WritesEveryFileAndNoneIsEmpty) {
   std::ostringstream so, se;
   ASSERT_EQ(CompareCommand(o, so, se), kExitOk) << se.str();
   std::vector<std::string> files = {"comparison.csv"};
-  for (const char* fig : {"fig2_speeds", "fig3_slip", "fig4_uncertainty", "fig5_torque",
-                          "fig6_distance"}) {
+  for (const char* fig :
+       {"fig2_speeds", "fig3_slip", "fig4_uncertainty", "fig5_torque", "fig6_distance"}) {
     for (const char* ext : {".dat", ".gp", ".png"}) files.push_back(std::string(fig) + ext);
   }
   for (const char* c : {"ndo", "rbf", "lock"}) {

@@ -1,9 +1,9 @@
-#include "controller/disturbance_observer.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+
+#include "controller/disturbance_observer.h"
 
 namespace brakelab {
 namespace {

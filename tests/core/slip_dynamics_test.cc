@@ -34,7 +34,8 @@ Residuals MeasureSlipAcceleration() {
     plant.Advance(u * (k + 0.5) * h);  // midpoint torque: Tb' = u exactly on average
   }
   Residuals r;
-  const double j = m.wheel_inertia_kgm2, rad = m.wheel_radius_m, mass = m.mass_kg, fz = m.normal_load_n;
+  const double j = m.wheel_inertia_kgm2, rad = m.wheel_radius_m, mass = m.mass_kg,
+               fz = m.normal_load_n;
   for (size_t k = 100; k + 1 < slip.size(); k += 50) {
     const double x1 = slip[k], x2 = (slip[k + 1] - slip[k - 1]) / (2 * h);
     const double acc = (slip[k + 1] - 2 * slip[k] + slip[k - 1]) / (h * h);
