@@ -10,6 +10,7 @@
 #include "controller/validate.h"
 #include "plugin/core/run.h"
 #include "scenes/scene_loader.h"
+#include "scenes/sweep.h"
 
 namespace brakelab {
 namespace {
@@ -164,6 +165,29 @@ int RunCommand(const RunOptions& opts, std::ostream& out, std::ostream& err) {
 
 int ValidateCommand(const std::string& path, const std::vector<std::string>& overrides,
                     std::ostream& out, std::ostream& err) {
+  if (LooksLikeSweep(path)) {
+    try {
+      const Sweep sw = LoadSweep(path, overrides);
+      // Every run's scene is built once (nothing runs); a bad run is reported, not fatal.
+      long bad = 0;
+      for (const SweepRun& r : sw.runs) {
+        std::vector<std::string> o = overrides;
+        for (const auto& x : r.Overrides()) o.push_back(x);
+        try {
+          LoadScene(sw.base_path, o);
+        } catch (const SceneError& e) {
+          if (bad++ < 5) err << "warning: run " << r.id << " will fail: " << e.what() << "\n";
+        }
+      }
+      out << "ok: " << path << " (" << sw.runs.size() << " runs";
+      if (bad) out << ", " << bad << " of them will fail";
+      out << ")\n";
+      return kExitOk;
+    } catch (const SceneError& e) {
+      err << "error: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
   if (!LoadOrReport(path, overrides, err)) return kExitBadInput;
   out << "ok: " << path << "\n";
   return kExitOk;

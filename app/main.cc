@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/sweep_command.h"
 
 int main(int argc, char** argv) {
   using namespace brakelab;
@@ -36,10 +37,27 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("--out", cmp.out_dir, "Output folder (default: out/compare)");
   compare_cmd->add_flag("--no-figures", no_figures, "Write figure data and scripts, skip gnuplot");
 
+  SweepOptions sweep;
+  std::string shard = "1/1";
+  CLI::App* sweep_cmd = app.add_subcommand("sweep", "Run a parameter sweep across cores (resumable)");
+  sweep_cmd->add_option("sweep", sweep.sweep_path, "Sweep file (TOML)")->required();
+  sweep_cmd->add_option("--jobs", sweep.jobs, "Worker processes (default: one per core)")
+      ->check(CLI::Range(1, 1024));
+  sweep_cmd->add_option("--shard", shard, "Run shard K of M (K in 1..M), e.g. for Slurm arrays");
+  sweep_cmd->add_option("--set", sweep.overrides, "Override a base-scene key for every run")
+      ->allow_extra_args(false);
+  sweep_cmd->add_option("--out", sweep.out_dir, "Output folder (default: out/sweep)");
+
+  std::string merge_out;
+  std::vector<std::string> merge_dirs;
+  CLI::App* merge_cmd = app.add_subcommand("merge", "Join sweep shard folders into one results.csv");
+  merge_cmd->add_option("--out", merge_out, "Merged output folder")->required();
+  merge_cmd->add_option("shards", merge_dirs, "Shard output folders")->required();
+
   std::string validate_path;
   std::vector<std::string> validate_sets;
-  CLI::App* validate_cmd = app.add_subcommand("validate", "Check a scene file without running it");
-  validate_cmd->add_option("scene", validate_path, "Scene file (TOML)")->required();
+  CLI::App* validate_cmd = app.add_subcommand("validate", "Check a scene or sweep file without running it");
+  validate_cmd->add_option("file", validate_path, "Scene or sweep file (TOML)")->required();
   validate_cmd->add_option("--set", validate_sets, "Override a scene key: section.key=value")
       ->allow_extra_args(false);
 
@@ -62,6 +80,14 @@ int main(int argc, char** argv) {
     }
     return CompareCommand(cmp, std::cout, std::cerr);
   }
+  if (*sweep_cmd) {
+    if (!ParseShard(shard, sweep.shard_k, sweep.shard_m)) {
+      std::cerr << "error: --shard: expected K/M with 1 <= K <= M, got '" << shard << "'\n";
+      return kExitBadInput;
+    }
+    return SweepCommand(sweep, std::cout, std::cerr);
+  }
+  if (*merge_cmd) return MergeCommand(merge_out, merge_dirs, std::cout, std::cerr);
   if (*validate_cmd) return ValidateCommand(validate_path, validate_sets, std::cout, std::cerr);
   return kExitBadInput;
 }

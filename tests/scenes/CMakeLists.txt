@@ -1,1 +1,2 @@
-brakelab_test(scenes_test SOURCES scene_loader_test.cc paper_scene_test.cc LIBS brakelab_scenes)
+brakelab_test(scenes_test SOURCES scene_loader_test.cc paper_scene_test.cc sweep_test.cc
+  LIBS brakelab_scenes)

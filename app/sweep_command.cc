@@ -1,0 +1,416 @@
+#include "app/sweep_command.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "app/commands.h"
+#include "app/output.h"
+#include "app/progress.h"
+#include "plugin/core/run.h"
+#include "scenes/sweep.h"
+
+namespace brakelab {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kMetricColumns =
+    "status,error,stopped,stopping_distance_m,stopping_time_s,ideal_distance_m,distance_ratio,"
+    "wheel_locked,peak_brake_torque_nm,slip_rms_error,slip_overshoot_pct,settling_time_s,"
+    "wall_time_s";
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c == '\n' || c == '\r' ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+// A TOML value as a CSV cell: strings lose their quotes.
+std::string Cell(const std::string& toml_value) {
+  if (toml_value.size() < 2 || toml_value.front() != '"' || toml_value.back() != '"') {
+    return toml_value;
+  }
+  std::string out;
+  for (size_t i = 1; i + 1 < toml_value.size(); ++i) {
+    if (toml_value[i] == '\\' && i + 2 < toml_value.size()) ++i;  // unescape \\ and \"
+    out += toml_value[i];
+  }
+  return out;
+}
+
+std::string Header(const Sweep& sw) {
+  std::string h = "run_id";
+  for (const auto& c : sw.columns) h.append(",").append(CsvField(c));
+  return h + "," + kMetricColumns;
+}
+
+std::string RowPrefix(const SweepRun& r) {
+  std::string row = std::to_string(r.id);
+  for (const auto& [k, v] : r.values) row.append(",").append(CsvField(Cell(v)));
+  return row;
+}
+
+std::string FailedRow(const SweepRun& r, const std::string& error) {
+  return RowPrefix(r) + ",failed," + CsvField(error) + ",,,,,,,,,,,\n";
+}
+
+// Runs one sweep run; never throws.
+std::string RunOne(const Sweep& sw, const SweepRun& r) {
+  // Test hook (tests/app): crash the worker on this run id, to prove a crash costs one run only.
+  if (const char* crash = std::getenv("BRAKELAB_TEST_CRASH_RUN")) {
+    if (std::strtol(crash, nullptr, 10) == r.id) raise(SIGSEGV);
+  }
+  try {
+    std::vector<std::string> o = sw.base_overrides;
+    for (const auto& x : r.Overrides()) o.push_back(x);
+    const Scene scene = LoadScene(sw.base_path, o);
+    auto plant = BuildPlant(scene);
+    auto loop = BuildControlLoop(scene);
+    const RunResult res = RunBraking(*plant, *loop, BuildRoad(scene), scene.run);
+    const RunSummary& s = res.summary;
+    std::ostringstream row;
+    row << RowPrefix(r) << ",ok,," << (s.stopped ? "true" : "false") << ","
+        << FormatDouble(s.stopping_distance_m) << "," << FormatDouble(s.stopping_time_s) << ","
+        << FormatDouble(s.ideal_distance_m) << "," << FormatDouble(s.distance_ratio) << ","
+        << (s.wheel_locked ? "true" : "false") << "," << FormatDouble(s.peak_brake_torque_nm) << ","
+        << FormatDouble(s.slip_rms_error) << "," << FormatDouble(s.slip_overshoot_pct) << ","
+        << FormatDouble(s.settling_time_s) << "," << FormatDouble(s.wall_time_s) << "\n";
+    return row.str();
+  } catch (const std::exception& e) {
+    return FailedRow(r, e.what());
+  }
+}
+
+bool WriteAll(int fd, const void* data, size_t n) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t w = write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    p += w;
+    n -= static_cast<size_t>(w);
+  }
+  return true;
+}
+
+bool ReadAll(int fd, void* data, size_t n) {
+  char* p = static_cast<char*>(data);
+  while (n > 0) {
+    const ssize_t r = read(fd, p, n);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return false;
+    p += r;
+    n -= static_cast<size_t>(r);
+  }
+  return true;
+}
+
+struct Worker {
+  pid_t pid = -1;
+  int cmd = -1, res = -1;
+  long busy = -1;  // index into the shard's runs, or -1
+};
+
+Worker Spawn(const Sweep& sw, const std::vector<SweepRun>& runs, std::vector<Worker>& all) {
+  int cmd[2], res[2];
+  if (pipe(cmd) != 0 || pipe(res) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    // Worker: close every other worker's pipes, so their EOFs reach the parent.
+    for (const Worker& w : all) {
+      close(w.cmd);
+      close(w.res);
+    }
+    close(cmd[1]);
+    close(res[0]);
+    signal(SIGPIPE, SIG_DFL);
+    std::int64_t index;
+    while (ReadAll(cmd[0], &index, sizeof index)) {
+      const std::string row = RunOne(sw, runs[static_cast<size_t>(index)]);
+      const std::uint32_t len = static_cast<std::uint32_t>(row.size());
+      if (!WriteAll(res[1], &len, sizeof len) || !WriteAll(res[1], row.data(), row.size())) _exit(3);
+    }
+    _exit(0);
+  }
+  close(cmd[0]);
+  close(res[1]);
+  Worker w;
+  w.pid = pid;
+  w.cmd = cmd[1];
+  w.res = res[0];
+  return w;
+}
+
+struct Existing {
+  std::string header;
+  std::map<long, std::string> rows;  // run_id → full line with '\n'
+};
+
+// Reads a results journal; a torn last line (interrupted write) is dropped and truncated away.
+Existing ReadResults(const fs::path& path, bool truncate_torn) {
+  Existing e;
+  std::ifstream in(path, std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t complete = all.rfind('\n');
+  complete = complete == std::string::npos ? 0 : complete + 1;
+  if (truncate_torn && complete < all.size()) fs::resize_file(path, complete);
+  std::istringstream lines(all.substr(0, complete));
+  std::string line;
+  bool first = true;
+  while (std::getline(lines, line)) {
+    if (first) {
+      e.header = line;
+      first = false;
+      continue;
+    }
+    if (line.empty()) continue;
+    const long id = std::strtol(line.c_str(), nullptr, 10);
+    e.rows.emplace(id, line + "\n");
+  }
+  return e;
+}
+
+std::string ManifestText(const Sweep& sw, int k, int m) {
+  std::ostringstream o;
+  o << "fingerprint = " << std::hex << sw.fingerprint << std::dec << "\nruns = " << sw.runs.size()
+    << "\nshard = " << k << "/" << m << "\nsweep = " << sw.source << "\n";
+  return o.str();
+}
+
+std::map<std::string, std::string> ReadManifest(const fs::path& p) {
+  std::map<std::string, std::string> m;
+  std::ifstream in(p);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto eq = line.find(" = ");
+    if (eq != std::string::npos) m[line.substr(0, eq)] = line.substr(eq + 3);
+  }
+  return m;
+}
+
+std::string SortedFile(const std::string& header, const std::map<long, std::string>& rows) {
+  std::string out = header + "\n";
+  for (const auto& [id, row] : rows) out += row;
+  return out;
+}
+
+}  // namespace
+
+bool ParseShard(const std::string& text, int& k, int& m) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return false;
+  char* end = nullptr;
+  const long a = std::strtol(text.c_str(), &end, 10);
+  if (end != text.c_str() + slash) return false;
+  const long b = std::strtol(text.c_str() + slash + 1, &end, 10);
+  if (*end != '\0' || b < 1 || b > 1000000 || a < 1 || a > b) return false;
+  k = static_cast<int>(a);
+  m = static_cast<int>(b);
+  return true;
+}
+
+int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err) {
+  Sweep sw;
+  try {
+    sw = LoadSweep(opts.sweep_path, opts.overrides);
+  } catch (const SceneError& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const std::vector<SweepRun> runs = ShardRuns(sw, opts.shard_k, opts.shard_m);
+  const fs::path dir(opts.out_dir);
+  const fs::path results = dir / "results.csv", manifest = dir / "sweep.manifest";
+  const std::string header = Header(sw), manifest_text = ManifestText(sw, opts.shard_k, opts.shard_m);
+
+  // Resume: the folder must hold this very sweep and shard.
+  std::set<long> done;
+  if (fs::exists(manifest) || fs::exists(results)) {
+    const auto m = ReadManifest(manifest);
+    std::ostringstream fp;
+    fp << std::hex << sw.fingerprint;
+    const std::string shard = std::to_string(opts.shard_k) + "/" + std::to_string(opts.shard_m);
+    if (m.count("fingerprint") == 0 || m.at("fingerprint") != fp.str() || m.at("shard") != shard) {
+      err << "error: " << dir.string() << " holds results of another sweep or shard ("
+          << manifest.string() << "); use a new --out\n";
+      return kExitBadInput;
+    }
+    if (fs::exists(results)) {
+      const Existing e = ReadResults(results, /*truncate_torn=*/true);
+      if (!e.header.empty() && e.header != header) {
+        err << "error: " << results.string() << " has another header; use a new --out\n";
+        return kExitBadInput;
+      }
+      for (const auto& [id, row] : e.rows) done.insert(id);
+    }
+  }
+  std::vector<long> todo;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (!done.count(runs[i].id)) todo.push_back(static_cast<long>(i));
+  }
+
+  fs::create_directories(dir);
+  WriteFileAtomic(manifest, manifest_text);
+  const int fd = open(results.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd < 0) {
+    err << "error: cannot open " << results.string() << ": " << std::strerror(errno) << "\n";
+    return kExitRunFailed;
+  }
+  if (lseek(fd, 0, SEEK_END) == 0) WriteAll(fd, (header + "\n").data(), header.size() + 1);
+
+  const long already = static_cast<long>(runs.size() - todo.size());
+  out << "sweep " << sw.source << ": " << sw.runs.size() << " runs, shard " << opts.shard_k << "/"
+      << opts.shard_m << " has " << runs.size() << ", " << already << " already done\n";
+  const int jobs = opts.jobs > 0 ? opts.jobs
+                                 : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  signal(SIGPIPE, SIG_IGN);
+  ProgressBar bar("sweep", static_cast<long>(runs.size()), already);
+  long finished = already, failed = 0;
+  size_t next = 0;
+  std::vector<Worker> workers;
+  auto dispatch = [&](Worker& w) {
+    if (next < todo.size()) {
+      const std::int64_t index = todo[next++];
+      w.busy = index;
+      WriteAll(w.cmd, &index, sizeof index);
+    } else if (w.cmd >= 0) {
+      close(w.cmd);  // no more work: the worker exits
+      w.cmd = -1;
+      w.busy = -1;
+    }
+  };
+  auto record = [&](const std::string& row) {
+    WriteAll(fd, row.data(), row.size());  // one write per row: O_APPEND keeps rows whole
+    ++finished;
+    if (row.find(",failed,") != std::string::npos) ++failed;
+    bar.Update(finished);
+  };
+  try {
+    for (int i = 0; i < jobs && next < todo.size(); ++i) {
+      workers.push_back(Spawn(sw, runs, workers));
+      dispatch(workers.back());
+    }
+    while (!workers.empty()) {
+      std::vector<pollfd> fds;
+      for (const Worker& w : workers) fds.push_back({w.res, POLLIN, 0});
+      if (poll(fds.data(), fds.size(), -1) < 0) {
+        if (errno == EINTR) continue;
+        throw std::runtime_error("poll failed");
+      }
+      for (size_t i = workers.size(); i-- > 0;) {
+        if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        Worker& w = workers[i];
+        std::uint32_t len = 0;
+        std::string row;
+        bool ok = ReadAll(w.res, &len, sizeof len);
+        if (ok) {
+          row.resize(len);
+          ok = ReadAll(w.res, row.data(), len);
+        }
+        if (ok) {
+          record(row);
+          dispatch(w);
+          continue;
+        }
+        // EOF: the worker exited (no work left) or died in the middle of a run.
+        int status = 0;
+        waitpid(w.pid, &status, 0);
+        close(w.res);
+        if (w.cmd >= 0) close(w.cmd);
+        const long lost = w.busy;
+        workers.erase(workers.begin() + static_cast<long>(i));
+        if (lost >= 0) {
+          const std::string why = WIFSIGNALED(status)
+                                      ? "worker crashed: signal " + std::to_string(WTERMSIG(status)) +
+                                            " (" + strsignal(WTERMSIG(status)) + ")"
+                                      : "worker exited with code " + std::to_string(WEXITSTATUS(status));
+          record(FailedRow(runs[static_cast<size_t>(lost)], why));
+          if (next < todo.size()) {
+            workers.push_back(Spawn(sw, runs, workers));
+            dispatch(workers.back());
+          }
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    for (Worker& w : workers) kill(w.pid, SIGTERM);
+    close(fd);
+    err << "error: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+  bar.Finish();
+  close(fd);
+
+  // All runs of the shard are in: rewrite the journal sorted by run_id, atomically.
+  const Existing e = ReadResults(results, false);
+  WriteFileAtomic(results, SortedFile(header, e.rows));
+  out << "done: " << e.rows.size() << " rows (" << failed << " failed this time) in "
+      << results.string() << "\n";
+  return kExitOk;
+}
+
+int MergeCommand(const std::string& out_dir, const std::vector<std::string>& shard_dirs,
+                 std::ostream& out, std::ostream& err) {
+  if (shard_dirs.empty()) {
+    err << "error: merge: expected at least one shard folder\n";
+    return kExitBadInput;
+  }
+  std::string fingerprint, header, total;
+  std::map<long, std::string> rows;
+  for (const std::string& d : shard_dirs) {
+    const auto m = ReadManifest(fs::path(d) / "sweep.manifest");
+    if (!m.count("fingerprint") || !fs::exists(fs::path(d) / "results.csv")) {
+      err << "error: " << d << ": not a sweep output folder (sweep.manifest, results.csv)\n";
+      return kExitBadInput;
+    }
+    if (fingerprint.empty()) {
+      fingerprint = m.at("fingerprint");
+      total = m.at("runs");
+    } else if (m.at("fingerprint") != fingerprint) {
+      err << "error: " << d << ": a different sweep than " << shard_dirs.front() << "\n";
+      return kExitBadInput;
+    }
+    const Existing e = ReadResults(fs::path(d) / "results.csv", false);
+    if (header.empty()) header = e.header;
+    if (e.header != header) {
+      err << "error: " << d << ": results.csv has another header\n";
+      return kExitBadInput;
+    }
+    for (const auto& [id, row] : e.rows) rows.emplace(id, row);  // first one wins
+  }
+  const fs::path dir(out_dir);
+  fs::create_directories(dir);
+  WriteFileAtomic(dir / "results.csv", SortedFile(header, rows));
+  WriteFileAtomic(dir / "sweep.manifest",
+                  "fingerprint = " + fingerprint + "\nruns = " + total + "\nshard = merged\n");
+  const long expected = std::strtol(total.c_str(), nullptr, 10);
+  out << "merged " << shard_dirs.size() << " folders: " << rows.size() << " of " << expected
+      << " runs into " << (dir / "results.csv").string() << "\n";
+  if (static_cast<long>(rows.size()) < expected) {
+    out << "missing: " << expected - static_cast<long>(rows.size())
+        << " runs (re-run their shards; finished runs are skipped)\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace brakelab

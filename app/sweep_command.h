@@ -1,0 +1,33 @@
+// `brakelab sweep` and `brakelab merge` (README "Sweeps").
+#ifndef BRAKELAB_APP_SWEEP_COMMAND_H_
+#define BRAKELAB_APP_SWEEP_COMMAND_H_
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace brakelab {
+
+struct SweepOptions {
+  std::string sweep_path;
+  std::vector<std::string> overrides;  // --set: applied to the base scene of every run
+  int jobs = 0;                        // 0: one worker per core
+  int shard_k = 1, shard_m = 1;        // --shard K/M
+  std::string out_dir = "out/sweep";
+};
+
+// Parses "K/M" with 1 <= K <= M; returns false on a malformed value.
+bool ParseShard(const std::string& text, int& k, int& m);
+
+// Runs every run of the shard not yet in DIR/results.csv, in worker processes. Each row is
+// appended as its run completes; a failed or crashed run is recorded with its error. When all
+// runs are in, results.csv is rewritten sorted by run_id (atomically).
+int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err);
+
+// Joins shard folders into OUT: same sweep (fingerprint) required, one row per run_id.
+int MergeCommand(const std::string& out_dir, const std::vector<std::string>& shard_dirs,
+                 std::ostream& out, std::ostream& err);
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_APP_SWEEP_COMMAND_H_

@@ -1,0 +1,382 @@
+#include "scenes/sweep.h"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+namespace brakelab {
+namespace {
+
+struct At {
+  std::string file;
+  int line, column;
+};
+
+At PosOf(const toml::node& n, const std::string& file) {
+  const auto& s = n.source();
+  return {s.path ? *s.path : file, static_cast<int>(std::max<toml::source_index>(s.begin.line, 1)),
+          static_cast<int>(std::max<toml::source_index>(s.begin.column, 1))};
+}
+
+[[noreturn]] void Fail(const toml::node& n, const std::string& file, const std::string& key,
+                       const std::string& msg) {
+  const At a = PosOf(n, file);
+  throw SceneError(a.file, a.line, a.column, key, msg);
+}
+
+// Shortest round-trip decimal: valid TOML for every finite double.
+std::string NumberText(double x) {
+  std::ostringstream os;
+  os.precision(17);
+  os << x;
+  std::string s = os.str();
+  return s;
+}
+
+std::string ValueText(const toml::node& n, const std::string& file, const std::string& key) {
+  if (const auto* s = n.as_string()) {
+    // A TOML basic string: "..." with \\, \" and control characters escaped.
+    std::string out = "\"";
+    for (unsigned char c : s->get()) {
+      if (c == '"' || c == '\\') {
+        out += '\\';
+        out += static_cast<char>(c);
+      } else if (c < 0x20 || c == 0x7f) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\u%04x", c);
+        out += buf;
+      } else {
+        out += static_cast<char>(c);
+      }
+    }
+    return out + "\"";
+  }
+  if (const auto* i = n.as_integer()) return std::to_string(i->get());
+  if (const auto* f = n.as_floating_point()) return NumberText(f->get());
+  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+  Fail(n, file, key, "expected a number, a string or a boolean value");
+}
+
+double Num(const toml::node* n, const std::string& file, const std::string& key) {
+  if (!n) return std::numeric_limits<double>::quiet_NaN();
+  if (const auto* f = n->as_floating_point()) return f->get();
+  if (const auto* i = n->as_integer()) return static_cast<double>(i->get());
+  Fail(*n, file, key, "expected a number");
+}
+
+struct Axis {
+  std::string key;
+  const toml::node* node;
+  std::vector<std::string> values;
+};
+
+// {from, to, steps} (inclusive linspace) or {from, to, step}.
+std::vector<std::string> RangeValues(const toml::table& t, const std::string& file,
+                                     const std::string& key) {
+  for (const auto& [k, v] : t) {
+    const std::string name(k.str());
+    if (name != "from" && name != "to" && name != "steps" && name != "step") {
+      Fail(v, file, key + "." + name, "unknown range key; a range is {from, to, steps} or {from, to, step}");
+    }
+  }
+  const double from = Num(t.get("from"), file, key + ".from");
+  const double to = Num(t.get("to"), file, key + ".to");
+  if (!std::isfinite(from) || !std::isfinite(to)) Fail(t, file, key, "expected finite from and to");
+  std::vector<std::string> out;
+  if (const toml::node* s = t.get("steps")) {
+    const auto* i = s->as_integer();
+    if (!i || i->get() < 1 || i->get() > 1000000) Fail(*s, file, key + ".steps", "expected an integer in [1, 1000000]");
+    const long n = static_cast<long>(i->get());
+    for (long k = 0; k < n; ++k) out.push_back(NumberText(n == 1 ? from : from + (to - from) * k / (n - 1)));
+  } else if (const toml::node* st = t.get("step")) {
+    const double step = Num(st, file, key + ".step");
+    if (!(step > 0) || !std::isfinite(step)) Fail(*st, file, key + ".step", "expected a number > 0");
+    const double n = std::floor((to - from) / step * (1 + 1e-12)) + 1;
+    if (!(n >= 1) || n > 1e6) Fail(t, file, key, "expected from <= to and at most 1000000 values");
+    for (long k = 0; k < static_cast<long>(n); ++k) out.push_back(NumberText(from + k * step));
+  } else {
+    Fail(t, file, key, "expected steps or step in the range");
+  }
+  return out;
+}
+
+// Flattens [axes] into dotted scene keys; a table holding `from` is a range, not a sub-table.
+void CollectAxes(const toml::table& t, const std::string& prefix, const std::string& file,
+                 std::vector<Axis>& out) {
+  for (const auto& [k, v] : t) {
+    const std::string key = prefix + std::string(k.str());
+    if (const auto* sub = v.as_table()) {
+      if (sub->contains("from")) {
+        out.push_back({key, &v, RangeValues(*sub, file, key)});
+      } else {
+        CollectAxes(*sub, key + ".", file, out);
+      }
+    } else if (const auto* arr = v.as_array()) {
+      if (arr->empty()) Fail(v, file, key, "expected a non-empty list of values");
+      Axis a{key, &v, {}};
+      for (const toml::node& e : *arr) a.values.push_back(ValueText(e, file, key));
+      out.push_back(std::move(a));
+    } else {
+      Fail(v, file, key, "expected a list of values or a range {from, to, steps}");
+    }
+  }
+}
+
+// splitmix64: a seeded, platform-independent stream per run (std distributions are not portable).
+struct Rng {
+  std::uint64_t s;
+  std::uint64_t Next() {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
+  double Normal() {  // Box–Muller
+    const double u1 = 1.0 - Uniform(), u2 = Uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+};
+
+struct Distribution {
+  std::string key, kind;
+  const toml::node* node = nullptr;
+  double a = 0, b = 0;
+  std::vector<std::string> choices;
+};
+
+Distribution ReadDistribution(const std::string& key, const toml::node& v, const std::string& file) {
+  const auto* t = v.as_table();
+  if (!t || t->size() != 1) {
+    Fail(v, file, key, "expected one of {uniform = [a, b]}, {loguniform = [a, b]}, {normal = [mean, sd]}, {choice = [...]}");
+  }
+  const auto it = t->begin();  // keep the iterator: its proxy pair lives inside it
+  const toml::node& spec = it->second;
+  Distribution d;
+  d.key = key;
+  d.kind = std::string(it->first.str());
+  d.node = &v;
+  const auto* arr = spec.as_array();
+  if (!arr) Fail(spec, file, key + "." + d.kind, "expected an array");
+  if (d.kind == "choice") {
+    if (arr->empty()) Fail(spec, file, key + ".choice", "expected a non-empty list");
+    for (const toml::node& e : *arr) d.choices.push_back(ValueText(e, file, key));
+    return d;
+  }
+  if (d.kind != "uniform" && d.kind != "loguniform" && d.kind != "normal") {
+    Fail(spec, file, key + "." + d.kind, "expected uniform, loguniform, normal or choice");
+  }
+  if (arr->size() != 2) Fail(spec, file, key + "." + d.kind, "expected two numbers");
+  d.a = Num(arr->get(0), file, key);
+  d.b = Num(arr->get(1), file, key);
+  if (!std::isfinite(d.a) || !std::isfinite(d.b)) Fail(spec, file, key, "expected finite numbers");
+  if ((d.kind == "uniform" || d.kind == "loguniform") && !(d.a <= d.b)) Fail(spec, file, key, "expected a <= b");
+  if (d.kind == "loguniform" && !(d.a > 0)) Fail(spec, file, key, "expected 0 < a <= b");
+  if (d.kind == "normal" && !(d.b >= 0)) Fail(spec, file, key, "expected sd >= 0");
+  return d;
+}
+
+std::string Draw(const Distribution& d, Rng& rng) {
+  if (d.kind == "choice") return d.choices[rng.Next() % d.choices.size()];
+  if (d.kind == "uniform") return NumberText(d.a + (d.b - d.a) * rng.Uniform());
+  if (d.kind == "loguniform") return NumberText(std::exp(std::log(d.a) + (std::log(d.b) - std::log(d.a)) * rng.Uniform()));
+  return NumberText(d.a + d.b * rng.Normal());
+}
+
+std::uint64_t Fnv(std::uint64_t h, std::string_view s) {
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h ^ 0xff;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+std::vector<std::string> SweepRun::Overrides() const {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : values) out.push_back(k + "=" + v);
+  return out;
+}
+
+Sweep LoadSweepFromString(std::string_view text, const std::string& file, const std::string& base_dir,
+                          const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw SceneError(file, static_cast<int>(e.source().begin.line),
+                     static_cast<int>(e.source().begin.column), "",
+                     "TOML syntax error: " + std::string(e.description()));
+  }
+  Sweep sw;
+  sw.source = file;
+  sw.base_overrides = overrides;
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "base" && key != "axes" && key != "samples" && key != "seed" && key != "distributions" &&
+        key != "description") {
+      const std::vector<std::string> known = {"base", "axes", "samples", "seed", "distributions", "description"};
+      std::string best;
+      size_t bd = 99;
+      for (const auto& o : known) {
+        if (EditDistance(key, o) < bd) bd = EditDistance(key, o), best = o;
+      }
+      Fail(v, file, key, "unknown key" + (bd <= 2 ? "; did you mean '" + best + "'?" : std::string()));
+    }
+  }
+  const toml::node* base = root.get("base");
+  if (!base || !base->is_string()) {
+    if (base) Fail(*base, file, "base", "expected a string: the base scene path");
+    throw SceneError(file, 1, 1, "base", "expected base = \"scene path\"");
+  }
+  std::filesystem::path bp(base->as_string()->get());
+  if (bp.is_relative()) bp = std::filesystem::path(base_dir) / bp;
+  sw.base_path = bp.lexically_normal().string();
+  if (!std::filesystem::exists(sw.base_path)) Fail(*base, file, "base", "an existing scene file, not found: " + sw.base_path);
+
+  const toml::node* axes = root.get("axes");
+  const toml::node* samples = root.get("samples");
+  if (axes && samples) Fail(*samples, file, "samples", "either [axes] or samples, not both");
+  if (!axes && !samples) throw SceneError(file, 1, 1, "axes", "expected [axes] or samples = N");
+
+  std::vector<Axis> grid;
+  std::vector<Distribution> dists;
+  std::vector<const toml::node*> column_nodes;  // where each axis is written, for messages
+  if (axes) {
+    if (!axes->is_table()) Fail(*axes, file, "axes", "expected a table");
+    CollectAxes(*axes->as_table(), "", file, grid);
+    if (grid.empty()) Fail(*axes, file, "axes", "expected at least one axis");
+    double total = 1;
+    for (const Axis& a : grid) total *= static_cast<double>(a.values.size());
+    if (total > 1e7) Fail(*axes, file, "axes", "at most 10 000 000 runs");
+    for (const Axis& a : grid) {
+      sw.columns.push_back(a.key);
+      column_nodes.push_back(a.node);
+    }
+    std::vector<size_t> idx(grid.size(), 0);
+    for (long id = 0; id < static_cast<long>(total); ++id) {
+      SweepRun run;
+      run.id = id;
+      for (size_t i = 0; i < grid.size(); ++i) run.values.emplace_back(grid[i].key, grid[i].values[idx[i]]);
+      sw.runs.push_back(std::move(run));
+      for (size_t i = grid.size(); i-- > 0;) {  // last axis fastest
+        if (++idx[i] < grid[i].values.size()) break;
+        idx[i] = 0;
+      }
+    }
+  } else {
+    const auto* n = samples->as_integer();
+    if (!n || n->get() < 1 || n->get() > 10000000) Fail(*samples, file, "samples", "expected an integer in [1, 10000000]");
+    std::uint64_t seed = 1;
+    if (const toml::node* s = root.get("seed")) {
+      const auto* si = s->as_integer();
+      if (!si || si->get() < 0) Fail(*s, file, "seed", "expected an integer >= 0");
+      seed = static_cast<std::uint64_t>(si->get());
+    }
+    const toml::node* dn = root.get("distributions");
+    if (!dn || !dn->is_table() || dn->as_table()->empty()) {
+      if (dn) Fail(*dn, file, "distributions", "expected a table of key = {distribution}");
+      Fail(*samples, file, "distributions", "expected a [distributions] table with samples");
+    }
+    // Flatten like [axes]: a table with one of the distribution names is a leaf.
+    std::function<void(const toml::table&, const std::string&)> collect = [&](const toml::table& t, const std::string& prefix) {
+      for (const auto& [k, v] : t) {
+        const std::string key = prefix + std::string(k.str());
+        const auto* sub = v.as_table();
+        if (sub && !sub->contains("uniform") && !sub->contains("normal") && !sub->contains("choice") &&
+            !sub->contains("loguniform")) {
+          collect(*sub, key + ".");
+        } else {
+          dists.push_back(ReadDistribution(key, v, file));
+        }
+      }
+    };
+    collect(*dn->as_table(), "");
+    for (const Distribution& d : dists) {
+      sw.columns.push_back(d.key);
+      column_nodes.push_back(d.node);
+    }
+    for (long id = 0; id < n->get(); ++id) {
+      Rng rng{seed * 0x100000001B3ull + static_cast<std::uint64_t>(id) * 0x9E3779B97F4A7C15ull};
+      SweepRun run;
+      run.id = id;
+      for (const Distribution& d : dists) run.values.emplace_back(d.key, Draw(d, rng));
+      sw.runs.push_back(std::move(run));
+    }
+  }
+
+  // Every axis must name a scene key: try the base scene with the first value of each axis. Only
+  // an unknown key or a wrong type is an input error here; a range error belongs to its run.
+  std::vector<std::string> base_set = overrides;
+  for (size_t i = 0; i < sw.columns.size(); ++i) {
+    std::vector<std::string> o = base_set;
+    o.push_back(sw.runs.front().values[i].first + "=" + sw.runs.front().values[i].second);
+    try {
+      LoadScene(sw.base_path, o);
+    } catch (const SceneError& e) {
+      const std::string msg = e.what();
+      if (e.key() == sw.columns[i] && (msg.find("unknown key") != std::string::npos ||
+                                       msg.find("expected a") != std::string::npos ||
+                                       msg.find("expected one of") != std::string::npos)) {
+        const toml::node* where = column_nodes[i];
+        const bool unknown = msg.find("unknown key") != std::string::npos;
+        Fail(*where, file, sw.columns[i],
+             unknown ? "not a scene key (" + msg + ")" : "a value the scene accepts (" + msg + ")");
+      }
+      if (e.file() == sw.base_path || e.file().rfind("--set", 0) == 0) {
+        if (e.key() != sw.columns[i]) throw;  // the base scene itself is bad
+      }
+    }
+  }
+
+  std::uint64_t h = Fnv(1469598103934665603ull, ReadFile(sw.base_path));
+  for (const auto& o : overrides) h = Fnv(h, o);
+  for (const SweepRun& r : sw.runs) {
+    for (const auto& o : r.Overrides()) h = Fnv(h, o);
+  }
+  sw.fingerprint = h;
+  return sw;
+}
+
+Sweep LoadSweep(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path, 1, 1, "", "cannot open sweep file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return LoadSweepFromString(ss.str(), path, std::filesystem::path(path).parent_path().string(),
+                             overrides);
+}
+
+bool LooksLikeSweep(const std::string& path) {
+  try {
+    const toml::table t = toml::parse_file(path);
+    return t.contains("base");
+  } catch (...) {
+    return false;
+  }
+}
+
+std::vector<SweepRun> ShardRuns(const Sweep& sweep, int k, int m) {
+  std::vector<SweepRun> out;
+  for (const SweepRun& r : sweep.runs) {
+    if (r.id % m == k - 1) out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace brakelab

@@ -1,0 +1,98 @@
+#include "scenes/sweep.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace brakelab {
+namespace {
+
+const std::string kDir = BRAKELAB_SOURCE_DIR "/scenes";
+
+Sweep Load(const std::string& text) { return LoadSweepFromString(text, "s.toml", kDir); }
+
+SceneError Refused(const std::string& text) {
+  try {
+    Load(text);
+  } catch (const SceneError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return SceneError("", 0, 0, "", "");
+}
+
+TEST(Sweep, ExpandsAGridAsACartesianProductWithTheLastAxisFastest) {
+  const Sweep s = Load(
+      "base = \"ecu_1khz.toml\"\n[axes]\n\"vehicle.initial_speed_mps\" = [10.0, 20.0]\n"
+      "\"road.surface\" = [\"dry_asphalt\", \"ice\", \"snow\"]\n");
+  ASSERT_EQ(s.runs.size(), 6u);
+  ASSERT_EQ(s.columns.size(), 2u);
+  EXPECT_EQ(s.columns[0], "road.surface");  // keys in TOML table order (sorted)
+  EXPECT_EQ(s.runs[0].Overrides()[0], "road.surface=\"dry_asphalt\"");
+  EXPECT_EQ(s.runs[1].Overrides()[1], "vehicle.initial_speed_mps=20");
+  EXPECT_EQ(s.runs[5].id, 5);
+}
+
+TEST(Sweep, ResolvesTheBaseSceneRelativeToTheSweepFile) {
+  const Sweep s = Load("base = \"ecu_1khz.toml\"\n[axes]\n\"tire.theta\" = [0.5]\n");
+  EXPECT_EQ(s.base_path, kDir + "/ecu_1khz.toml");
+}
+
+TEST(Sweep, ExpandsARangeInclusively) {
+  const Sweep s = Load("base = \"ecu_1khz.toml\"\n[axes]\n\"tire.theta\" = {from = 0.5, to = 1.0, steps = 6}\n");
+  ASSERT_EQ(s.runs.size(), 6u);
+  EXPECT_EQ(s.runs.front().values[0].second, "0.5");
+  EXPECT_EQ(s.runs.back().values[0].second, "1");
+}
+
+TEST(Sweep, DrawsReproducibleSamplesInsideTheirDistributions) {
+  const std::string text =
+      "base = \"ecu_1khz.toml\"\nsamples = 200\nseed = 7\n[distributions]\n"
+      "\"tire.theta\" = {uniform = [0.3, 1.2]}\n\"road.surface\" = {choice = [\"ice\", \"snow\"]}\n";
+  const Sweep a = Load(text), b = Load(text);
+  ASSERT_EQ(a.runs.size(), 200u);
+  std::set<std::string> surfaces;
+  for (size_t i = 0; i < a.runs.size(); ++i) {
+    EXPECT_EQ(a.runs[i].Overrides(), b.runs[i].Overrides());
+    const double theta = std::stod(a.runs[i].values[1].second);
+    EXPECT_GE(theta, 0.3);
+    EXPECT_LE(theta, 1.2);
+    surfaces.insert(a.runs[i].values[0].second);
+  }
+  EXPECT_EQ(surfaces.size(), 2u);
+  EXPECT_EQ(a.fingerprint, b.fingerprint);
+  const Sweep c = Load(text.substr(0, text.find("seed = 7")) + "seed = 8" + text.substr(text.find("seed = 7") + 8));
+  EXPECT_NE(c.runs[0].Overrides(), a.runs[0].Overrides());
+  EXPECT_NE(c.fingerprint, a.fingerprint);
+}
+
+TEST(Sweep, RefusesAnAxisThatIsNotASceneKeyAtItsPosition) {
+  const SceneError e = Refused("base = \"ecu_1khz.toml\"\n[axes]\n\"vehicle.sped\" = [1.0]\n");
+  EXPECT_EQ(e.file(), "s.toml");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_EQ(e.key(), "vehicle.sped");
+}
+
+TEST(Sweep, RefusesAMissingBaseScene) {
+  const SceneError e = Refused("base = \"nope.toml\"\n[axes]\n\"tire.theta\" = [1.0]\n");
+  EXPECT_EQ(e.key(), "base");
+  EXPECT_EQ(e.line(), 1);
+}
+
+TEST(Sweep, RefusesAnUnknownTopLevelKeyWithASuggestion) {
+  const SceneError e = Refused("base = \"ecu_1khz.toml\"\naxis = 3\n");
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_NE(std::string(e.what()).find("did you mean 'axes'"), std::string::npos) << e.what();
+}
+
+TEST(Sweep, ShardsPartitionTheRunsWithoutOverlap) {
+  const Sweep s = Load("base = \"ecu_1khz.toml\"\n[axes]\n\"tire.theta\" = {from = 0.1, to = 1.0, steps = 10}\n");
+  std::set<long> seen;
+  for (int k = 1; k <= 3; ++k) {
+    for (const SweepRun& r : ShardRuns(s, k, 3)) EXPECT_TRUE(seen.insert(r.id).second);
+  }
+  EXPECT_EQ(seen.size(), 10u);
+}
+
+}  // namespace
+}  // namespace brakelab
