@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
 
   SweepOptions sweep;
   std::string shard = "1/1";
-  CLI::App* sweep_cmd = app.add_subcommand("sweep", "Run a parameter sweep across cores (resumable)");
+  CLI::App* sweep_cmd =
+      app.add_subcommand("sweep", "Run a parameter sweep across cores (resumable)");
   sweep_cmd->add_option("sweep", sweep.sweep_path, "Sweep file (TOML)")->required();
   sweep_cmd->add_option("--jobs", sweep.jobs, "Worker processes (default: one per core)")
       ->check(CLI::Range(1, 1024));
@@ -50,13 +51,15 @@ int main(int argc, char** argv) {
 
   std::string merge_out;
   std::vector<std::string> merge_dirs;
-  CLI::App* merge_cmd = app.add_subcommand("merge", "Join sweep shard folders into one results.csv");
+  CLI::App* merge_cmd =
+      app.add_subcommand("merge", "Join sweep shard folders into one results.csv");
   merge_cmd->add_option("--out", merge_out, "Merged output folder")->required();
   merge_cmd->add_option("shards", merge_dirs, "Shard output folders")->required();
 
   std::string validate_path;
   std::vector<std::string> validate_sets;
-  CLI::App* validate_cmd = app.add_subcommand("validate", "Check a scene or sweep file without running it");
+  CLI::App* validate_cmd =
+      app.add_subcommand("validate", "Check a scene or sweep file without running it");
   validate_cmd->add_option("file", validate_path, "Scene or sweep file (TOML)")->required();
   validate_cmd->add_option("--set", validate_sets, "Override a scene key: section.key=value")
       ->allow_extra_args(false);

@@ -149,7 +149,8 @@ Worker Spawn(const Sweep& sw, const std::vector<SweepRun>& runs, std::vector<Wor
     while (ReadAll(cmd[0], &index, sizeof index)) {
       const std::string row = RunOne(sw, runs[static_cast<size_t>(index)]);
       const std::uint32_t len = static_cast<std::uint32_t>(row.size());
-      if (!WriteAll(res[1], &len, sizeof len) || !WriteAll(res[1], row.data(), row.size())) _exit(3);
+      if (!WriteAll(res[1], &len, sizeof len) || !WriteAll(res[1], row.data(), row.size()))
+        _exit(3);
     }
     _exit(0);
   }
@@ -241,7 +242,8 @@ int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err)
   const std::vector<SweepRun> runs = ShardRuns(sw, opts.shard_k, opts.shard_m);
   const fs::path dir(opts.out_dir);
   const fs::path results = dir / "results.csv", manifest = dir / "sweep.manifest";
-  const std::string header = Header(sw), manifest_text = ManifestText(sw, opts.shard_k, opts.shard_m);
+  const std::string header = Header(sw),
+                    manifest_text = ManifestText(sw, opts.shard_k, opts.shard_m);
 
   // Resume: the folder must hold this very sweep and shard.
   std::set<long> done;
@@ -281,8 +283,9 @@ int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err)
   const long already = static_cast<long>(runs.size() - todo.size());
   out << "sweep " << sw.source << ": " << sw.runs.size() << " runs, shard " << opts.shard_k << "/"
       << opts.shard_m << " has " << runs.size() << ", " << already << " already done\n";
-  const int jobs = opts.jobs > 0 ? opts.jobs
-                                 : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int jobs = opts.jobs > 0
+                       ? opts.jobs
+                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   signal(SIGPIPE, SIG_IGN);
   ProgressBar bar("sweep", static_cast<long>(runs.size()), already);
   long finished = already, failed = 0;
@@ -340,10 +343,11 @@ int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err)
         const long lost = w.busy;
         workers.erase(workers.begin() + static_cast<long>(i));
         if (lost >= 0) {
-          const std::string why = WIFSIGNALED(status)
-                                      ? "worker crashed: signal " + std::to_string(WTERMSIG(status)) +
-                                            " (" + strsignal(WTERMSIG(status)) + ")"
-                                      : "worker exited with code " + std::to_string(WEXITSTATUS(status));
+          const std::string why =
+              WIFSIGNALED(status)
+                  ? "worker crashed: signal " + std::to_string(WTERMSIG(status)) + " (" +
+                        strsignal(WTERMSIG(status)) + ")"
+                  : "worker exited with code " + std::to_string(WEXITSTATUS(status));
           record(FailedRow(runs[static_cast<size_t>(lost)], why));
           if (next < todo.size()) {
             workers.push_back(Spawn(sw, runs, workers));

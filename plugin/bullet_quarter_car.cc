@@ -193,15 +193,10 @@ void BulletQuarterCar::updateAction(btCollisionWorld*, btScalar step_s) {
   // (−R ẑ) × (−Fx x̂) = +R Fx ŷ spins the wheel up (paper eq. 1).
   wheel_->applyImpulse(btVector3(-fx * h, 0.0, 0.0), btVector3(0.0, 0.0, -r));
 
-  // Known wheel-torque disturbance (plugin/core/quarter_car_def.h), also as an impulse.
-  const double td = def_.disturbance.TorqueAt(time_s_ + 0.5 * h);  // midpoint of the next substep
-  if (td != 0.0) {
-    wheel_->applyTorqueImpulse(btVector3(0.0, td * h, 0.0));
-    ledger_.disturbance_work_j += td * omega * h;
-  }
-
-  // 4. Friction brake for the next substep (DESIGN §4): motor to 0 rad/s, |impulse| ≤ Tb·h.
-  hinge_->enableAngularMotor(true, 0.0, brake_torque_nm_ * h);
+  // 4. Friction brake for the next substep (DESIGN §4): motor to 0 rad/s, |impulse| ≤ C·h, with
+  //    C = max(0, Tb + T_d) the capacity under the brake-torque ripple at the substep's midpoint.
+  const double capacity = def_.disturbance.BrakeCapacity(brake_torque_nm_, time_s_ + 0.5 * h);
+  hinge_->enableAngularMotor(true, 0.0, capacity * h);
 }
 
 PlantState BulletQuarterCar::State() const {

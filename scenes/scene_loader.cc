@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -400,9 +401,9 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
   }
   if (const toml::table* t = top.Table("disturbance")) {
     Reader r(*t, "disturbance.", file, pos);
-    r.Number("wheel_torque_bias_nm", sc.vehicle.disturbance.bias_nm);
-    r.Number("wheel_torque_amplitude_nm", sc.vehicle.disturbance.amplitude_nm);
-    r.Number("wheel_torque_frequency_hz", sc.vehicle.disturbance.frequency_hz);
+    r.Number("brake_torque_bias_nm", sc.vehicle.disturbance.bias_nm);
+    r.Number("brake_torque_amplitude_nm", sc.vehicle.disturbance.amplitude_nm);
+    r.Number("brake_torque_frequency_hz", sc.vehicle.disturbance.frequency_hz);
     r.Finish();
   }
   if (const toml::table* t = top.Table("sim")) {
@@ -487,12 +488,26 @@ Scene LoadSceneFromString(std::string_view toml_text, const std::string& source_
   return ReadScene(root, source_name);
 }
 
-Scene LoadScene(const std::string& path, const std::vector<std::string>& overrides) {
+std::string ReadSceneFile(const std::string& path) {
+  std::error_code ec;
+  // Only regular files: a FIFO or /dev/zero would block or never end.
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw SceneError(
+        path, 1, 1, "",
+        std::filesystem::exists(path, ec) ? "not a regular file" : "cannot open: no such file");
+  }
+  if (std::filesystem::file_size(path, ec) > kMaxSceneFileBytes) {
+    throw SceneError(path, 1, 1, "", "file larger than 16 MiB");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(path, 1, 1, "", "cannot open scene file");
+  if (!in) throw SceneError(path, 1, 1, "", "cannot open file");
   std::ostringstream ss;
   ss << in.rdbuf();
-  return LoadSceneFromString(ss.str(), path, overrides);
+  return ss.str();
+}
+
+Scene LoadScene(const std::string& path, const std::vector<std::string>& overrides) {
+  return LoadSceneFromString(ReadSceneFile(path), path, overrides);
 }
 
 }  // namespace brakelab

@@ -3,6 +3,7 @@
 #ifndef BRAKELAB_SCENES_SCENE_LOADER_H_
 #define BRAKELAB_SCENES_SCENE_LOADER_H_
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -33,6 +34,12 @@ Scene LoadScene(const std::string& path, const std::vector<std::string>& overrid
 // Same, from TOML text; `source_name` is used in messages in place of a path.
 Scene LoadSceneFromString(std::string_view toml_text, const std::string& source_name,
                           const std::vector<std::string>& overrides = {});
+
+// Scene and sweep files are read only if they are regular files of at most this size.
+inline constexpr std::uintmax_t kMaxSceneFileBytes = 16u << 20;
+
+// Reads a scene or sweep file (regular file, size-capped); throws SceneError.
+std::string ReadSceneFile(const std::string& path);
 
 // Levenshtein distance, for "did you mean" suggestions.
 size_t EditDistance(std::string_view a, std::string_view b);

@@ -83,7 +83,8 @@ std::vector<std::string> RangeValues(const toml::table& t, const std::string& fi
   for (const auto& [k, v] : t) {
     const std::string name(k.str());
     if (name != "from" && name != "to" && name != "steps" && name != "step") {
-      Fail(v, file, key + "." + name, "unknown range key; a range is {from, to, steps} or {from, to, step}");
+      Fail(v, file, key + "." + name,
+           "unknown range key; a range is {from, to, steps} or {from, to, step}");
     }
   }
   const double from = Num(t.get("from"), file, key + ".from");
@@ -92,12 +93,15 @@ std::vector<std::string> RangeValues(const toml::table& t, const std::string& fi
   std::vector<std::string> out;
   if (const toml::node* s = t.get("steps")) {
     const auto* i = s->as_integer();
-    if (!i || i->get() < 1 || i->get() > 1000000) Fail(*s, file, key + ".steps", "expected an integer in [1, 1000000]");
+    if (!i || i->get() < 1 || i->get() > 1000000)
+      Fail(*s, file, key + ".steps", "expected an integer in [1, 1000000]");
     const long n = static_cast<long>(i->get());
-    for (long k = 0; k < n; ++k) out.push_back(NumberText(n == 1 ? from : from + (to - from) * k / (n - 1)));
+    for (long k = 0; k < n; ++k)
+      out.push_back(NumberText(n == 1 ? from : from + (to - from) * k / (n - 1)));
   } else if (const toml::node* st = t.get("step")) {
     const double step = Num(st, file, key + ".step");
-    if (!(step > 0) || !std::isfinite(step)) Fail(*st, file, key + ".step", "expected a number > 0");
+    if (!(step > 0) || !std::isfinite(step))
+      Fail(*st, file, key + ".step", "expected a number > 0");
     const double n = std::floor((to - from) / step * (1 + 1e-12)) + 1;
     if (!(n >= 1) || n > 1e6) Fail(t, file, key, "expected from <= to and at most 1000000 values");
     for (long k = 0; k < static_cast<long>(n); ++k) out.push_back(NumberText(from + k * step));
@@ -152,10 +156,13 @@ struct Distribution {
   std::vector<std::string> choices;
 };
 
-Distribution ReadDistribution(const std::string& key, const toml::node& v, const std::string& file) {
+Distribution ReadDistribution(const std::string& key, const toml::node& v,
+                              const std::string& file) {
   const auto* t = v.as_table();
   if (!t || t->size() != 1) {
-    Fail(v, file, key, "expected one of {uniform = [a, b]}, {loguniform = [a, b]}, {normal = [mean, sd]}, {choice = [...]}");
+    Fail(v, file, key,
+         "expected one of {uniform = [a, b]}, {loguniform = [a, b]}, {normal = [mean, sd]}, "
+         "{choice = [...]}");
   }
   const auto it = t->begin();  // keep the iterator: its proxy pair lives inside it
   const toml::node& spec = it->second;
@@ -177,7 +184,8 @@ Distribution ReadDistribution(const std::string& key, const toml::node& v, const
   d.a = Num(arr->get(0), file, key);
   d.b = Num(arr->get(1), file, key);
   if (!std::isfinite(d.a) || !std::isfinite(d.b)) Fail(spec, file, key, "expected finite numbers");
-  if ((d.kind == "uniform" || d.kind == "loguniform") && !(d.a <= d.b)) Fail(spec, file, key, "expected a <= b");
+  if ((d.kind == "uniform" || d.kind == "loguniform") && !(d.a <= d.b))
+    Fail(spec, file, key, "expected a <= b");
   if (d.kind == "loguniform" && !(d.a > 0)) Fail(spec, file, key, "expected 0 < a <= b");
   if (d.kind == "normal" && !(d.b >= 0)) Fail(spec, file, key, "expected sd >= 0");
   return d;
@@ -186,7 +194,8 @@ Distribution ReadDistribution(const std::string& key, const toml::node& v, const
 std::string Draw(const Distribution& d, Rng& rng) {
   if (d.kind == "choice") return d.choices[rng.Next() % d.choices.size()];
   if (d.kind == "uniform") return NumberText(d.a + (d.b - d.a) * rng.Uniform());
-  if (d.kind == "loguniform") return NumberText(std::exp(std::log(d.a) + (std::log(d.b) - std::log(d.a)) * rng.Uniform()));
+  if (d.kind == "loguniform")
+    return NumberText(std::exp(std::log(d.a) + (std::log(d.b) - std::log(d.a)) * rng.Uniform()));
   return NumberText(d.a + d.b * rng.Normal());
 }
 
@@ -198,13 +207,6 @@ std::uint64_t Fnv(std::uint64_t h, std::string_view s) {
   return h ^ 0xff;
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 std::vector<std::string> SweepRun::Overrides() const {
@@ -213,8 +215,8 @@ std::vector<std::string> SweepRun::Overrides() const {
   return out;
 }
 
-Sweep LoadSweepFromString(std::string_view text, const std::string& file, const std::string& base_dir,
-                          const std::vector<std::string>& overrides) {
+Sweep LoadSweepFromString(std::string_view text, const std::string& file,
+                          const std::string& base_dir, const std::vector<std::string>& overrides) {
   toml::table root;
   try {
     root = toml::parse(text, file);
@@ -228,15 +230,17 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file, const 
   sw.base_overrides = overrides;
   for (const auto& [k, v] : root) {
     const std::string key(k.str());
-    if (key != "base" && key != "axes" && key != "samples" && key != "seed" && key != "distributions" &&
-        key != "description") {
-      const std::vector<std::string> known = {"base", "axes", "samples", "seed", "distributions", "description"};
+    if (key != "base" && key != "axes" && key != "samples" && key != "seed" &&
+        key != "distributions" && key != "description") {
+      const std::vector<std::string> known = {"base", "axes",          "samples",
+                                              "seed", "distributions", "description"};
       std::string best;
       size_t bd = 99;
       for (const auto& o : known) {
         if (EditDistance(key, o) < bd) bd = EditDistance(key, o), best = o;
       }
-      Fail(v, file, key, "unknown key" + (bd <= 2 ? "; did you mean '" + best + "'?" : std::string()));
+      Fail(v, file, key,
+           "unknown key" + (bd <= 2 ? "; did you mean '" + best + "'?" : std::string()));
     }
   }
   const toml::node* base = root.get("base");
@@ -247,7 +251,10 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file, const 
   std::filesystem::path bp(base->as_string()->get());
   if (bp.is_relative()) bp = std::filesystem::path(base_dir) / bp;
   sw.base_path = bp.lexically_normal().string();
-  if (!std::filesystem::exists(sw.base_path)) Fail(*base, file, "base", "an existing scene file, not found: " + sw.base_path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(sw.base_path, ec)) {
+    Fail(*base, file, "base", "an existing scene file, not found: " + sw.base_path);
+  }
 
   const toml::node* axes = root.get("axes");
   const toml::node* samples = root.get("samples");
@@ -263,7 +270,7 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file, const 
     if (grid.empty()) Fail(*axes, file, "axes", "expected at least one axis");
     double total = 1;
     for (const Axis& a : grid) total *= static_cast<double>(a.values.size());
-    if (total > 1e7) Fail(*axes, file, "axes", "at most 10 000 000 runs");
+    if (total > 1e6) Fail(*axes, file, "axes", "at most 1 000 000 runs (shard larger studies)");
     for (const Axis& a : grid) {
       sw.columns.push_back(a.key);
       column_nodes.push_back(a.node);
@@ -272,7 +279,8 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file, const 
     for (long id = 0; id < static_cast<long>(total); ++id) {
       SweepRun run;
       run.id = id;
-      for (size_t i = 0; i < grid.size(); ++i) run.values.emplace_back(grid[i].key, grid[i].values[idx[i]]);
+      for (size_t i = 0; i < grid.size(); ++i)
+        run.values.emplace_back(grid[i].key, grid[i].values[idx[i]]);
       sw.runs.push_back(std::move(run));
       for (size_t i = grid.size(); i-- > 0;) {  // last axis fastest
         if (++idx[i] < grid[i].values.size()) break;
@@ -281,7 +289,8 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file, const 
     }
   } else {
     const auto* n = samples->as_integer();
-    if (!n || n->get() < 1 || n->get() > 10000000) Fail(*samples, file, "samples", "expected an integer in [1, 10000000]");
+    if (!n || n->get() < 1 || n->get() > 1000000)
+      Fail(*samples, file, "samples", "expected an integer in [1, 1000000]");
     std::uint64_t seed = 1;
     if (const toml::node* s = root.get("seed")) {
       const auto* si = s->as_integer();
@@ -294,18 +303,19 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file, const 
       Fail(*samples, file, "distributions", "expected a [distributions] table with samples");
     }
     // Flatten like [axes]: a table with one of the distribution names is a leaf.
-    std::function<void(const toml::table&, const std::string&)> collect = [&](const toml::table& t, const std::string& prefix) {
-      for (const auto& [k, v] : t) {
-        const std::string key = prefix + std::string(k.str());
-        const auto* sub = v.as_table();
-        if (sub && !sub->contains("uniform") && !sub->contains("normal") && !sub->contains("choice") &&
-            !sub->contains("loguniform")) {
-          collect(*sub, key + ".");
-        } else {
-          dists.push_back(ReadDistribution(key, v, file));
-        }
-      }
-    };
+    std::function<void(const toml::table&, const std::string&)> collect =
+        [&](const toml::table& t, const std::string& prefix) {
+          for (const auto& [k, v] : t) {
+            const std::string key = prefix + std::string(k.str());
+            const auto* sub = v.as_table();
+            if (sub && !sub->contains("uniform") && !sub->contains("normal") &&
+                !sub->contains("choice") && !sub->contains("loguniform")) {
+              collect(*sub, key + ".");
+            } else {
+              dists.push_back(ReadDistribution(key, v, file));
+            }
+          }
+        };
     collect(*dn->as_table(), "");
     for (const Distribution& d : dists) {
       sw.columns.push_back(d.key);
@@ -344,7 +354,7 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file, const 
     }
   }
 
-  std::uint64_t h = Fnv(1469598103934665603ull, ReadFile(sw.base_path));
+  std::uint64_t h = Fnv(1469598103934665603ull, ReadSceneFile(sw.base_path));
   for (const auto& o : overrides) h = Fnv(h, o);
   for (const SweepRun& r : sw.runs) {
     for (const auto& o : r.Overrides()) h = Fnv(h, o);
@@ -354,17 +364,13 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file, const 
 }
 
 Sweep LoadSweep(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError(path, 1, 1, "", "cannot open sweep file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return LoadSweepFromString(ss.str(), path, std::filesystem::path(path).parent_path().string(),
-                             overrides);
+  return LoadSweepFromString(ReadSceneFile(path), path,
+                             std::filesystem::path(path).parent_path().string(), overrides);
 }
 
 bool LooksLikeSweep(const std::string& path) {
   try {
-    const toml::table t = toml::parse_file(path);
+    const toml::table t = toml::parse(ReadSceneFile(path), path);
     return t.contains("base");
   } catch (...) {
     return false;

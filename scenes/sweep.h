@@ -23,8 +23,8 @@ struct SweepRun {
 };
 
 struct Sweep {
-  std::string source;     // the sweep file
-  std::string base_path;  // resolved base scene path
+  std::string source;                       // the sweep file
+  std::string base_path;                    // resolved base scene path
   std::vector<std::string> base_overrides;  // --set given to the sweep command: apply to every run
   std::vector<std::string> columns;         // axis keys, in order
   std::vector<SweepRun> runs;
@@ -36,7 +36,8 @@ struct Sweep {
 // error: that run fails and is recorded as such.
 Sweep LoadSweep(const std::string& path, const std::vector<std::string>& overrides = {});
 Sweep LoadSweepFromString(std::string_view text, const std::string& source_name,
-                          const std::string& base_dir, const std::vector<std::string>& overrides = {});
+                          const std::string& base_dir,
+                          const std::vector<std::string>& overrides = {});
 
 // True if the TOML text has a top-level `base` key (a sweep, not a scene).
 bool LooksLikeSweep(const std::string& path);

@@ -12,7 +12,7 @@ AnalyticPlant::AnalyticPlant(const QuarterCarDef& def, Road road, double step_s)
     : def_(def), road_(std::move(road)), h_(step_s) {
   ValidateQuarterCarDef(def);
   RequirePositive(step_s, "sim.physics_step_s");
-  y_ = {0.0, def.initial_speed_mps, def.initial_speed_mps / def.wheel_radius_m, 0.0, 0.0, 0.0, 0.0};
+  y_ = {0.0, def.initial_speed_mps, def.initial_speed_mps / def.wheel_radius_m, 0.0, 0.0, 0.0};
 }
 
 AnalyticPlant::Y AnalyticPlant::Derivative(const Y& y, double t_s, double tb_nm) const {
@@ -21,13 +21,13 @@ AnalyticPlant::Y AnalyticPlant::Derivative(const Y& y, double t_s, double tb_nm)
   const double r = def_.wheel_radius_m;
   const double fz = def_.mass_kg * def_.gravity_mps2;
   const double fx = fz * road_.TireAt(y[0]).Mu(BrakingSlip(v, w, r, def_.slip_speed_floor_mps));
-  // Friction brake (see header): full Tb while spinning, a holding torque of at most Tb at rest.
-  const double td = def_.disturbance.TorqueAt(t_s);
-  double tb_f = tb_nm;
-  if (w <= 0.0) tb_f = std::clamp(r * fx + td, -tb_nm, tb_nm);
-  return {v,     -fx / def_.mass_kg, (r * fx - tb_f + td) / def_.wheel_inertia_kgm2,
-          fx,    tb_f * w,           fx * (v - w * r),
-          td * w};
+  // Friction brake (see header): full capacity while spinning, a holding torque of at most the
+  // capacity at rest. The ripple is part of the capacity (quarter_car_def.h).
+  const double cap = def_.disturbance.BrakeCapacity(tb_nm, t_s);
+  double tb_f = cap;
+  if (w <= 0.0) tb_f = std::clamp(r * fx, -cap, cap);
+  return {v,  -fx / def_.mass_kg, (r * fx - tb_f) / def_.wheel_inertia_kgm2,
+          fx, tb_f * w,           fx * (v - w * r)};
 }
 
 void AnalyticPlant::Advance(double brake_torque_nm) {
@@ -71,7 +71,6 @@ PlantLedger AnalyticPlant::Ledger() const {
   l.tire_impulse_ns = y_[3];
   l.brake_work_j = y_[4];
   l.slip_work_j = y_[5];
-  l.disturbance_work_j = y_[6];
   l.mechanical_energy_j =
       0.5 * def_.mass_kg * y_[1] * y_[1] + 0.5 * def_.wheel_inertia_kgm2 * y_[2] * y_[2];
   l.momentum_nsx = def_.mass_kg * y_[1];

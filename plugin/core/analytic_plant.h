@@ -1,7 +1,8 @@
 // Analytic reference plant: paper eqs. 1–7, integrated with fixed-step RK4 (DESIGN §2).
-//   J ω' = R Fx − Tb_f + T_d(t)     m v' = −Fx     x' = v     Fx = Fz μ(λ),  Fz = m g (flat)
-// Brake semantics match the Bullet plant: Tb_f is a friction torque. While ω > 0 it is Tb; at
-// ω = 0 it holds the wheel with whatever torque up to Tb is needed, so it never spins the wheel
+//   J ω' = R Fx − Tb_f     m v' = −Fx     x' = v     Fx = Fz μ(λ),  Fz = m g (flat road)
+// Brake semantics match the Bullet plant: Tb_f is a friction torque of capacity
+// C = max(0, Tb + T_d(t)) (T_d: the brake-torque ripple). While ω > 0 it is C; at
+// ω = 0 it holds the wheel with whatever torque up to C is needed, so it never spins the wheel
 // backwards. The RK4 stage derivatives use that rule, and ω is clamped at 0 after each step.
 // The ledger integrals (impulse, brake and slip work) are part of the RK4 state, so their error is
 // that of the integrator, not of a separate quadrature.
@@ -28,8 +29,8 @@ class AnalyticPlant final : public Plant {
   std::string Name() const override { return "analytic"; }
 
  private:
-  // y = [x, v, ω, ∫Fx, ∫Tb_f ω, ∫Fx(v−ωR), ∫T_d ω]
-  using Y = std::array<double, 7>;
+  // y = [x, v, ω, ∫Fx, ∫Tb_f ω, ∫Fx(v−ωR)]
+  using Y = std::array<double, 6>;
   Y Derivative(const Y& y, double t_s, double tb_nm) const;
 
   QuarterCarDef def_;

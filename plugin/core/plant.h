@@ -29,7 +29,6 @@ struct PlantLedger {
   double tire_impulse_ns = 0.0;  // ∫ Fx dt
   double brake_work_j = 0.0;     // ∫ Tb_applied ω dt  (Tb_applied: torque the brake delivered)
   double slip_work_j = 0.0;      // ∫ Fx (v_hub − ωR) dt  (dissipated in the contact patch)
-  double disturbance_work_j = 0.0;   // ∫ T_d ω dt  (work done on the wheel by the disturbance)
   double mechanical_energy_j = 0.0;  // kinetic (translation + spin) plus potential, now
   double momentum_nsx = 0.0;         // total x momentum, now
 };

@@ -1,5 +1,6 @@
 #include "plugin/core/quarter_car_def.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -26,10 +27,14 @@ double DisturbanceDef::TorqueAt(double t_s) const {
   return bias_nm + amplitude_nm * std::sin(2.0 * std::numbers::pi * frequency_hz * t_s);
 }
 
+double DisturbanceDef::BrakeCapacity(double tb_nm, double t_s) const {
+  return std::max(0.0, tb_nm + TorqueAt(t_s));
+}
+
 void ValidateDisturbanceDef(const DisturbanceDef& def) {
-  RequireFinite(def.bias_nm, "disturbance.wheel_torque_bias_nm");
-  RequireFinite(def.amplitude_nm, "disturbance.wheel_torque_amplitude_nm");
-  RequireNonNegative(def.frequency_hz, "disturbance.wheel_torque_frequency_hz");
+  RequireFinite(def.bias_nm, "disturbance.brake_torque_bias_nm");
+  RequireFinite(def.amplitude_nm, "disturbance.brake_torque_amplitude_nm");
+  RequireNonNegative(def.frequency_hz, "disturbance.brake_torque_frequency_hz");
 }
 
 }  // namespace brakelab

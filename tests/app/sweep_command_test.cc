@@ -53,7 +53,8 @@ int RunSweep(const SweepOptions& o) {
 
 TEST(SweepCommand, WritesOneRowPerRunWithItsAxisValues) {
   const fs::path d = Fresh("rows");
-  const auto sweep = WriteSweep(d, "\"vehicle.initial_speed_mps\" = [10.0, 20.0]\n\"tire.theta\" = [0.5, 1.0]\n");
+  const auto sweep =
+      WriteSweep(d, "\"vehicle.initial_speed_mps\" = [10.0, 20.0]\n\"tire.theta\" = [0.5, 1.0]\n");
   ASSERT_EQ(RunSweep(Options(sweep, d / "out")), kExitOk);
   const auto lines = Lines(d / "out" / "results.csv");
   ASSERT_EQ(lines.size(), 5u);
@@ -83,7 +84,8 @@ TEST(SweepCommand, SurvivesAWorkerCrashAndRecordsItAsAFailedRun) {
   ASSERT_EQ(rc, kExitOk);
   const auto lines = Lines(d / "out" / "results.csv");
   ASSERT_EQ(lines.size(), 5u);
-  EXPECT_NE(lines[2].find("worker crashed: signal 11"), std::string::npos) << lines[2];
+  // "worker crashed: signal 11 (Segmentation fault)"; under ASan its handler exits with code 1.
+  EXPECT_NE(lines[2].find(",failed,worker "), std::string::npos) << lines[2];
   for (int i : {1, 3, 4}) EXPECT_NE(lines[i].find(",ok,"), std::string::npos) << lines[i];
 }
 
@@ -95,7 +97,9 @@ TEST(SweepCommand, ResumesAnInterruptedSweepWithoutDuplicateRows) {
   // An interrupted sweep: the manifest, the header, two rows and a torn third row.
   fs::create_directories(d / "out");
   fs::copy_file(d / "full" / "sweep.manifest", d / "out" / "sweep.manifest");
-  std::ofstream(d / "out" / "results.csv") << full[0] << "\n" << full[1] << "\n" << full[4] << "\n"
+  std::ofstream(d / "out" / "results.csv") << full[0] << "\n"
+                                           << full[1] << "\n"
+                                           << full[4] << "\n"
                                            << full[2].substr(0, 7);
   std::ostringstream so, se;
   ASSERT_EQ(SweepCommand(Options(sweep, d / "out"), so, se), kExitOk) << se.str();

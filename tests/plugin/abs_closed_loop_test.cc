@@ -14,8 +14,8 @@ struct LyapunovRun {
   std::vector<double> v, tracking, e1, speed;  // tracking: ½ e1² + ½ s²
 };
 
-// Paper gains at 1e-5 s; θ = 0.9 against θ̂(0) = 1; a known D(t) from a 60 N·m, 2 Hz wheel-torque
-// ripple (D = −R T_d'/(J v)) and a +10 % inertia error in the nominal model.
+// Paper gains at 1e-5 s; θ = 0.9 against θ̂(0) = 1; a known D(t) from a 60 N·m, 2 Hz brake-torque
+// ripple (D = R T_d'/(J v)) and a +10 % inertia error in the nominal model.
 LyapunovRun RunPaperLoop() {
   const double h = 1e-5, theta = 0.9;
   QuarterCarDef car;
@@ -59,11 +59,12 @@ TEST(AbsmcClosedLoop, LyapunovFunctionIsNonIncreasingAlongTheRun) {
   double worst = -1e300;
   for (size_t k = 1; k < r.v.size(); ++k) worst = std::max(worst, r.v[k] - r.v[k - 1]);
   EXPECT_LE(worst, tol) << "largest rise of V in one period";
-  // V falls from 1.33e6 to about 1.6e4: its tracking part collapses; what is left is the
+  // V falls from 1.33e6 to 1.57e4: its tracking part collapses; what is left is the
   // parameter part θ̃²/(2γ1) + δ̃²/(2γ2), which stops changing once s ≈ 0 (no persistent excitation).
   EXPECT_LT(r.v.back(), 0.02 * r.v.front());
-  // UUB, not zero: s ≈ D̃/ρ1 remains, and D ∝ 1/v grows as the car slows (measured 2.3e-6).
-  EXPECT_LT(r.tracking.back(), 1e-5 * r.tracking.front());
+  // UUB, not zero: s ≈ D̃/ρ1 remains, and D ∝ 1/v grows as the car slows (measured 2.3e-9;
+  // the largest rise of V in one period: 1.4e-8, against the tolerance of 1e-2).
+  EXPECT_LT(r.tracking.back(), 1e-8 * r.tracking.front());
 }
 
 TEST(AbsmcClosedLoop, DrivesTheSlipErrorToZero) {

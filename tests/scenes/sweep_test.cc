@@ -39,7 +39,8 @@ TEST(Sweep, ResolvesTheBaseSceneRelativeToTheSweepFile) {
 }
 
 TEST(Sweep, ExpandsARangeInclusively) {
-  const Sweep s = Load("base = \"ecu_1khz.toml\"\n[axes]\n\"tire.theta\" = {from = 0.5, to = 1.0, steps = 6}\n");
+  const Sweep s = Load(
+      "base = \"ecu_1khz.toml\"\n[axes]\n\"tire.theta\" = {from = 0.5, to = 1.0, steps = 6}\n");
   ASSERT_EQ(s.runs.size(), 6u);
   EXPECT_EQ(s.runs.front().values[0].second, "0.5");
   EXPECT_EQ(s.runs.back().values[0].second, "1");
@@ -48,7 +49,8 @@ TEST(Sweep, ExpandsARangeInclusively) {
 TEST(Sweep, DrawsReproducibleSamplesInsideTheirDistributions) {
   const std::string text =
       "base = \"ecu_1khz.toml\"\nsamples = 200\nseed = 7\n[distributions]\n"
-      "\"tire.theta\" = {uniform = [0.3, 1.2]}\n\"road.surface\" = {choice = [\"ice\", \"snow\"]}\n";
+      "\"tire.theta\" = {uniform = [0.3, 1.2]}\n\"road.surface\" = {choice = [\"ice\", "
+      "\"snow\"]}\n";
   const Sweep a = Load(text), b = Load(text);
   ASSERT_EQ(a.runs.size(), 200u);
   std::set<std::string> surfaces;
@@ -61,7 +63,8 @@ TEST(Sweep, DrawsReproducibleSamplesInsideTheirDistributions) {
   }
   EXPECT_EQ(surfaces.size(), 2u);
   EXPECT_EQ(a.fingerprint, b.fingerprint);
-  const Sweep c = Load(text.substr(0, text.find("seed = 7")) + "seed = 8" + text.substr(text.find("seed = 7") + 8));
+  const Sweep c = Load(text.substr(0, text.find("seed = 7")) + "seed = 8" +
+                       text.substr(text.find("seed = 7") + 8));
   EXPECT_NE(c.runs[0].Overrides(), a.runs[0].Overrides());
   EXPECT_NE(c.fingerprint, a.fingerprint);
 }
@@ -86,7 +89,8 @@ TEST(Sweep, RefusesAnUnknownTopLevelKeyWithASuggestion) {
 }
 
 TEST(Sweep, ShardsPartitionTheRunsWithoutOverlap) {
-  const Sweep s = Load("base = \"ecu_1khz.toml\"\n[axes]\n\"tire.theta\" = {from = 0.1, to = 1.0, steps = 10}\n");
+  const Sweep s = Load(
+      "base = \"ecu_1khz.toml\"\n[axes]\n\"tire.theta\" = {from = 0.1, to = 1.0, steps = 10}\n");
   std::set<long> seen;
   for (int k = 1; k <= 3; ++k) {
     for (const SweepRun& r : ShardRuns(s, k, 3)) EXPECT_TRUE(seen.insert(r.id).second);
