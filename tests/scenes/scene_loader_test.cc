@@ -149,7 +149,7 @@ TEST(SceneLoader, AcceptsEveryShippedScene) {
     EXPECT_NO_THROW(LoadScene(f.path().string())) << f.path();
     ++n;
   }
-  EXPECT_GE(n, 9);
+  EXPECT_GE(n, 29);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <set>
 
 namespace brakelab {
@@ -96,6 +97,21 @@ TEST(Sweep, ShardsPartitionTheRunsWithoutOverlap) {
     for (const SweepRun& r : ShardRuns(s, k, 3)) EXPECT_TRUE(seen.insert(r.id).second);
   }
   EXPECT_EQ(seen.size(), 10u);
+}
+
+}  // namespace
+}  // namespace brakelab
+
+namespace brakelab {
+namespace {
+
+TEST(Sweep, EveryShippedSweepLoads) {
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(BRAKELAB_SOURCE_DIR "/scenes/sweeps")) {
+    EXPECT_NO_THROW(LoadSweep(f.path().string())) << f.path();
+    ++n;
+  }
+  EXPECT_GE(n, 3);
 }
 
 }  // namespace
