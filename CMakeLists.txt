@@ -46,6 +46,7 @@ add_subdirectory(plugin/tire)
 add_subdirectory(plugin/core)
 add_subdirectory(plugin)
 add_subdirectory(scenes)
+add_subdirectory(render)
 add_subdirectory(app)
 add_subdirectory(examples)
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/render_command.h"
 #include "app/sweep_command.h"
 
 int main(int argc, char** argv) {
@@ -56,6 +57,23 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("--out", merge_out, "Merged output folder")->required();
   merge_cmd->add_option("shards", merge_dirs, "Shard output folders")->required();
 
+  RenderOptions rnd;
+  std::string rnd_plant, rnd_list;
+  CLI::App* render_cmd =
+      app.add_subcommand("render", "Run a scene and render it off-screen to MP4");
+  render_cmd->add_option("scene", rnd.scene_path, "Scene file (TOML)")->required();
+  render_cmd->add_option("--plant", rnd_plant, "Plant: bullet (default) or analytic");
+  render_cmd->add_option("--set", rnd.overrides, "Override a scene key: section.key=value")
+      ->allow_extra_args(false);
+  render_cmd->add_option("--controllers", rnd_list, "Comma-separated: one vehicle per lane");
+  render_cmd->add_option("--out", rnd.out_dir, "Output folder (default: out)");
+  render_cmd->add_option("--width", rnd.width, "Frame width (even)");
+  render_cmd->add_option("--height", rnd.height, "Frame height (even)");
+  render_cmd->add_option("--fps", rnd.fps, "Frames per second");
+  render_cmd->add_flag("--frames", rnd.frames, "Also write PNG frames to DIR/frames/");
+  render_cmd->add_option("--gl", rnd.gl, "OpenGL backend: osmesa, egl or auto");
+  render_cmd->add_option("--camera", rnd.camera, "Camera: side (default), chase or fixed");
+
   std::string validate_path;
   std::vector<std::string> validate_sets;
   CLI::App* validate_cmd =
@@ -82,6 +100,14 @@ int main(int argc, char** argv) {
       if (!name.empty()) cmp.controllers.push_back(name);
     }
     return CompareCommand(cmp, std::cout, std::cerr);
+  }
+  if (*render_cmd) {
+    if (!rnd_plant.empty()) rnd.plant = rnd_plant;
+    std::stringstream list(rnd_list);
+    for (std::string name; std::getline(list, name, ',');) {
+      if (!name.empty()) rnd.controllers.push_back(name);
+    }
+    return RenderCommand(rnd, std::cout, std::cerr);
   }
   if (*sweep_cmd) {
     if (!ParseShard(shard, sweep.shard_k, sweep.shard_m)) {

@@ -1,0 +1,132 @@
+#include "app/render_command.h"
+
+#include <cmath>
+#include <filesystem>
+#include <ostream>
+
+#include "app/commands.h"
+#include "app/output.h"
+#include "app/progress.h"
+#include "controller/validate.h"
+#include "plugin/core/run.h"
+#include "render/renderer.h"
+#include "render/video_writer.h"
+#include "scenes/scene_loader.h"
+
+namespace brakelab {
+
+int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& err) {
+  namespace fs = std::filesystem;
+  GlBackend backend;
+  CameraMode camera;
+  try {
+    backend = ParseGlBackend(opts.gl);
+    camera = ParseCameraMode(opts.camera);
+  } catch (const std::invalid_argument& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (opts.width < 16 || opts.height < 16 || opts.width % 2 || opts.height % 2 ||
+      opts.width > 7680 || opts.height > 4320 || opts.fps < 1 || opts.fps > 240) {
+    err << "error: --width/--height: expected even sizes in [16, 7680]x[16, 4320]; --fps in [1, "
+           "240]\n";
+    return kExitBadInput;
+  }
+  std::vector<std::string> overrides = opts.overrides;
+  if (opts.plant) overrides.push_back("sim.plant=\"" + *opts.plant + "\"");
+  Scene base;
+  try {
+    base = LoadScene(opts.scene_path, overrides);
+  } catch (const SceneError& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::vector<std::string> names = opts.controllers;
+  std::vector<Scene> scenes;
+  try {
+    if (names.empty()) {
+      scenes.push_back(base);
+    } else {
+      for (const auto& n : names) {
+        scenes.push_back(WithController(base, n));
+        ValidateScene(scenes.back());
+      }
+    }
+  } catch (const ConfigError& e) {
+    err << "error: --controllers: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  // Physics first, exactly as `run` does it: the renderer only reads the finished traces.
+  std::vector<RunResult> results(scenes.size());
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    try {
+      auto plant = BuildPlant(scenes[i]);
+      auto loop = BuildControlLoop(scenes[i]);
+      results[i] = RunBraking(*plant, *loop, BuildRoad(scenes[i]), scenes[i].run);
+    } catch (const std::exception& e) {
+      err << "error: run failed: " << e.what() << "\n";
+      return kExitRunFailed;
+    }
+  }
+
+  try {
+    const fs::path dir(opts.out_dir);
+    fs::create_directories(dir);
+    std::vector<RenderLane> lanes;
+    for (size_t i = 0; i < scenes.size(); ++i) {
+      const fs::path run_dir = names.empty() ? dir : dir / names[i];
+      fs::create_directories(run_dir);
+      WriteFileAtomic(run_dir / "trace.csv", TraceCsv(results[i].trace));
+      WriteFileAtomic(run_dir / "summary.json", SummaryJson(results[i], scenes[i]));
+      lanes.push_back({names.empty() ? results[i].summary.controller : names[i], &results[i].trace,
+                       scenes[i].vehicle.wheel_radius_m});
+    }
+    RenderDef def;
+    def.width = opts.width;
+    def.height = opts.height;
+    def.camera = camera;
+    def.title = fs::path(base.source).filename().string();
+    for (const SurfaceSpec& s : base.road) {
+      def.road.push_back({s.start_m, base.tire_model == "tabulated" ? "tabulated"
+                                     : s.has_coefficients           ? "custom"
+                                                                    : s.preset});
+    }
+    auto context = CreateGlContext(backend, opts.width, opts.height);
+    Renderer renderer(*context, def, lanes);
+    const double end = renderer.EndTime() + opts.hold_s;
+    const long n = static_cast<long>(std::ceil(end * opts.fps));
+    VideoWriter video(dir / "video.mp4", opts.width, opts.height, opts.fps);
+    if (opts.frames) fs::create_directories(dir / "frames");
+    ProgressBar bar("render", n);
+    for (long k = 0; k < n; ++k) {
+      const auto& img = renderer.Render(static_cast<double>(k) / opts.fps);
+      video.AddFrame(img.data());
+      if (opts.frames) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05ld.png", k);
+        WritePng(dir / "frames" / name, opts.width, opts.height, img.data());
+      }
+      bar.Update(k + 1);
+    }
+    bar.Finish();
+    video.Close();
+    out << "rendered " << n << " frames (" << opts.width << "x" << opts.height << " @ " << opts.fps
+        << " fps, " << context->Name() << ", " << video.EncoderName() << ") to "
+        << (dir / "video.mp4").string() << "\n";
+    for (size_t i = 0; i < results.size(); ++i) {
+      out << "  " << lanes[i].label << ": stopped in "
+          << FormatDouble(results[i].summary.stopping_distance_m) << " m, ratio "
+          << FormatDouble(results[i].summary.distance_ratio) << "\n";
+    }
+  } catch (const GlContextError& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitRunFailed;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace brakelab

@@ -1,0 +1,29 @@
+// `brakelab render`: runs a scene (or several controllers on it) and renders the runs to MP4.
+#ifndef BRAKELAB_APP_RENDER_COMMAND_H_
+#define BRAKELAB_APP_RENDER_COMMAND_H_
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace brakelab {
+
+struct RenderOptions {
+  std::string scene_path;
+  std::vector<std::string> overrides;
+  std::optional<std::string> plant;
+  std::vector<std::string> controllers;  // empty: the scene's own controller
+  std::string out_dir = "out";
+  int width = 1280, height = 720, fps = 60;
+  bool frames = false;  // also write DIR/frames/frame_NNNNN.png
+  std::string gl = "auto";
+  std::string camera = "side";
+  double hold_s = 1.0;  // seconds of the final state after the last stop
+};
+
+int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& err);
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_APP_RENDER_COMMAND_H_

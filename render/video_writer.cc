@@ -1,0 +1,212 @@
+#include "render/video_writer.h"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/imgutils.h>
+#include <libavutil/opt.h>
+#include <libswscale/swscale.h>
+}
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <stdexcept>
+
+namespace brakelab {
+namespace {
+
+std::string AvError(int code) {
+  char buf[AV_ERROR_MAX_STRING_SIZE] = {};
+  av_strerror(code, buf, sizeof buf);
+  return buf;
+}
+
+void Check(int code, const char* what) {
+  if (code < 0) throw std::runtime_error(std::string("video: ") + what + ": " + AvError(code));
+}
+
+std::filesystem::path TempBeside(const std::filesystem::path& p) {
+  std::string name = p.filename().string();
+  name.insert(0, 1, '.');
+  name.append(".tmp.").append(std::to_string(getpid())).append(p.extension().string());
+  return p.parent_path() / name;
+}
+
+}  // namespace
+
+struct VideoWriter::Impl {
+  std::filesystem::path path, tmp;
+  int width, height;
+  AVFormatContext* fmt = nullptr;
+  AVCodecContext* enc = nullptr;
+  AVStream* stream = nullptr;
+  SwsContext* sws = nullptr;
+  AVFrame* frame = nullptr;
+  AVPacket* pkt = nullptr;
+  long next_pts = 0;
+  bool closed = false;
+
+  void Drain(bool flush) {
+    if (flush) Check(avcodec_send_frame(enc, nullptr), "flush");
+    while (true) {
+      const int r = avcodec_receive_packet(enc, pkt);
+      if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
+      Check(r, "encode");
+      av_packet_rescale_ts(pkt, enc->time_base, stream->time_base);
+      pkt->stream_index = stream->index;
+      Check(av_interleaved_write_frame(fmt, pkt), "write packet");
+    }
+  }
+
+  ~Impl() {
+    av_packet_free(&pkt);
+    av_frame_free(&frame);
+    sws_freeContext(sws);
+    avcodec_free_context(&enc);
+    if (fmt) {
+      if (fmt->pb) avio_closep(&fmt->pb);
+      avformat_free_context(fmt);
+    }
+    if (!closed) std::filesystem::remove(tmp);
+  }
+};
+
+VideoWriter::VideoWriter(const std::filesystem::path& path, int width, int height, int fps)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  av_log_set_level(AV_LOG_ERROR);  // libx264's statistics are noise on a user's terminal
+  if (width % 2 || height % 2)
+    throw std::runtime_error("video: width and height must be even (yuv420p)");
+  m.path = path;
+  m.tmp = TempBeside(path);
+  m.width = width;
+  m.height = height;
+  Check(avformat_alloc_output_context2(&m.fmt, nullptr, "mp4", m.tmp.c_str()), "mp4 muxer");
+  const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
+  if (!codec) codec = avcodec_find_encoder(AV_CODEC_ID_H264);
+  if (!codec)
+    throw std::runtime_error(
+        "video: no H.264 encoder in this FFmpeg (Debian's libavcodec has libx264)");
+  m.stream = avformat_new_stream(m.fmt, nullptr);
+  m.enc = avcodec_alloc_context3(codec);
+  m.enc->width = width;
+  m.enc->height = height;
+  m.enc->pix_fmt = AV_PIX_FMT_YUV420P;
+  m.enc->time_base = AVRational{1, fps};
+  m.enc->framerate = AVRational{fps, 1};
+  m.enc->gop_size = fps;
+  m.enc->max_b_frames = 0;
+  if (m.fmt->oformat->flags & AVFMT_GLOBALHEADER) m.enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  // Fast and clean for synthetic scenes; plays in common players (yuv420p, no B-frames needed).
+  av_opt_set(m.enc->priv_data, "preset", "veryfast", 0);
+  av_opt_set(m.enc->priv_data, "crf", "20", 0);
+  Check(avcodec_open2(m.enc, codec, nullptr), "open encoder");
+  Check(avcodec_parameters_from_context(m.stream->codecpar, m.enc), "stream parameters");
+  m.stream->time_base = m.enc->time_base;
+  Check(avio_open(&m.fmt->pb, m.tmp.c_str(), AVIO_FLAG_WRITE), "open output file");
+  Check(avformat_write_header(m.fmt, nullptr), "mp4 header");
+  m.sws = sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, AV_PIX_FMT_YUV420P,
+                         SWS_BILINEAR, nullptr, nullptr, nullptr);
+  m.frame = av_frame_alloc();
+  m.frame->format = AV_PIX_FMT_YUV420P;
+  m.frame->width = width;
+  m.frame->height = height;
+  Check(av_frame_get_buffer(m.frame, 0), "frame buffer");
+  m.pkt = av_packet_alloc();
+}
+
+VideoWriter::~VideoWriter() = default;
+
+void VideoWriter::AddFrame(const std::uint8_t* rgba) {
+  Impl& m = *impl_;
+  Check(av_frame_make_writable(m.frame), "frame writable");
+  const std::uint8_t* src[1] = {rgba};
+  const int stride[1] = {m.width * 4};
+  sws_scale(m.sws, src, stride, 0, m.height, m.frame->data, m.frame->linesize);
+  m.frame->pts = m.next_pts++;
+  Check(avcodec_send_frame(m.enc, m.frame), "send frame");
+  m.Drain(false);
+}
+
+void VideoWriter::Close() {
+  Impl& m = *impl_;
+  if (m.closed) return;
+  m.Drain(true);
+  Check(av_write_trailer(m.fmt), "mp4 trailer");
+  avio_closep(&m.fmt->pb);
+  std::filesystem::rename(m.tmp, m.path);
+  m.closed = true;
+}
+
+std::string VideoWriter::EncoderName() const { return impl_->enc->codec->name; }
+
+void WritePng(const std::filesystem::path& path, int width, int height, const std::uint8_t* rgba) {
+  const AVCodec* codec = avcodec_find_encoder(AV_CODEC_ID_PNG);
+  if (!codec) throw std::runtime_error("png: FFmpeg has no PNG encoder");
+  AVCodecContext* ctx = avcodec_alloc_context3(codec);
+  ctx->width = width;
+  ctx->height = height;
+  ctx->pix_fmt = AV_PIX_FMT_RGBA;
+  ctx->time_base = AVRational{1, 25};
+  AVFrame* frame = av_frame_alloc();
+  AVPacket* pkt = av_packet_alloc();
+  try {
+    Check(avcodec_open2(ctx, codec, nullptr), "png encoder");
+    frame->format = AV_PIX_FMT_RGBA;
+    frame->width = width;
+    frame->height = height;
+    Check(av_frame_get_buffer(frame, 0), "png frame");
+    for (int y = 0; y < height; ++y) {
+      std::copy_n(rgba + static_cast<size_t>(y) * width * 4, static_cast<size_t>(width) * 4,
+                  frame->data[0] + static_cast<size_t>(y) * frame->linesize[0]);
+    }
+    Check(avcodec_send_frame(ctx, frame), "png encode");
+    Check(avcodec_receive_packet(ctx, pkt), "png packet");
+    const std::filesystem::path tmp = TempBeside(path);
+    {
+      std::ofstream out(tmp, std::ios::binary);
+      out.write(reinterpret_cast<const char*>(pkt->data), pkt->size);
+      if (!out) throw std::runtime_error("png: cannot write " + tmp.string());
+    }
+    std::filesystem::rename(tmp, path);
+  } catch (...) {
+    av_packet_free(&pkt);
+    av_frame_free(&frame);
+    avcodec_free_context(&ctx);
+    throw;
+  }
+  av_packet_free(&pkt);
+  av_frame_free(&frame);
+  avcodec_free_context(&ctx);
+}
+
+VideoInfo ProbeVideo(const std::filesystem::path& path) {
+  AVFormatContext* fmt = nullptr;
+  Check(avformat_open_input(&fmt, path.c_str(), nullptr, nullptr), "open for probing");
+  VideoInfo info;
+  if (avformat_find_stream_info(fmt, nullptr) >= 0) {
+    const int s = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+    if (s >= 0) {
+      const AVStream* st = fmt->streams[s];
+      info.width = st->codecpar->width;
+      info.height = st->codecpar->height;
+      info.codec = avcodec_get_name(st->codecpar->codec_id);
+      const char* pf = av_get_pix_fmt_name(static_cast<AVPixelFormat>(st->codecpar->format));
+      info.pixel_format = pf ? pf : "";
+      AVPacket* pkt = av_packet_alloc();
+      while (av_read_frame(fmt, pkt) >= 0) {
+        if (pkt->stream_index == s) ++info.frames;
+        av_packet_unref(pkt);
+      }
+      av_packet_free(&pkt);
+      info.duration_s = st->duration != AV_NOPTS_VALUE ? st->duration * av_q2d(st->time_base)
+                                                       : fmt->duration / double(AV_TIME_BASE);
+    }
+  }
+  avformat_close_input(&fmt);
+  return info;
+}
+
+}  // namespace brakelab

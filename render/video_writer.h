@@ -1,0 +1,45 @@
+// H.264 MP4 (yuv420p) and PNG output through FFmpeg's libraries, in-process (DESIGN §5).
+#ifndef BRAKELAB_RENDER_VIDEO_WRITER_H_
+#define BRAKELAB_RENDER_VIDEO_WRITER_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace brakelab {
+
+class VideoWriter {
+ public:
+  // Encodes to a temporary file beside `path`; Close() renames it into place. Throws
+  // std::runtime_error when no H.264 encoder is available or the file cannot be written.
+  VideoWriter(const std::filesystem::path& path, int width, int height, int fps);
+  ~VideoWriter();  // an unclosed writer removes its temporary file
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+
+  void AddFrame(const std::uint8_t* rgba_top_down);  // width × height × 4 bytes
+  void Close();
+  std::string EncoderName() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Writes one RGBA image (top row first) as PNG, atomically.
+void WritePng(const std::filesystem::path& path, int width, int height,
+              const std::uint8_t* rgba_top_down);
+
+// Reads a video's frame count and duration back with libavformat (for tests and checks).
+struct VideoInfo {
+  long frames = 0;
+  double duration_s = 0.0;
+  int width = 0, height = 0;
+  std::string codec, pixel_format;
+};
+VideoInfo ProbeVideo(const std::filesystem::path& path);
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_RENDER_VIDEO_WRITER_H_

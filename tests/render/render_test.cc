@@ -1,0 +1,154 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/commands.h"
+#include "app/render_command.h"
+#include "render/renderer.h"
+#include "render/video_writer.h"
+#include "tests/support/braking_fixture.h"
+
+namespace brakelab {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::unique_ptr<GlContext> ContextOrSkip(int w, int h) {
+  try {
+    return CreateGlContext(GlBackend::kAuto, w, h);
+  } catch (const GlContextError& e) {
+    return nullptr;
+  }
+}
+
+#define SKIP_WITHOUT_GL(ctx) \
+  if (!(ctx)) GTEST_SKIP() << "no OpenGL backend (OSMesa or EGL) can start here"
+
+RunResult LockedRun() {
+  return testing::Brake(testing::Which::kAnalytic, MakeLockBrake({3000.0})).result;
+}
+
+struct Px {
+  int r, g, b;
+};
+Px At(const std::vector<std::uint8_t>& img, int w, int x, int y) {
+  const size_t i = (static_cast<size_t>(y) * w + x) * 4;
+  return {img[i], img[i + 1], img[i + 2]};
+}
+
+TEST(Renderer, DrawsAnImageThatIsNotBlack) {
+  auto ctx = ContextOrSkip(320, 180);
+  SKIP_WITHOUT_GL(ctx);
+  const RunResult run = LockedRun();
+  Renderer r(*ctx, {320, 180, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "test", true},
+             {{"lock", &run.trace, 0.33}});
+  const auto& img = r.Render(0.5);
+  long lit = 0;
+  for (size_t i = 0; i < img.size(); i += 4) lit += (img[i] + img[i + 1] + img[i + 2]) > 60;
+  EXPECT_GT(lit, static_cast<long>(img.size() / 4 / 2));
+}
+
+TEST(Renderer, ChangesTheImageAsTheStateChanges) {
+  auto ctx = ContextOrSkip(320, 180);
+  SKIP_WITHOUT_GL(ctx);
+  const RunResult run = LockedRun();
+  Renderer r(*ctx, {320, 180, CameraMode::kFixed, {{0.0, "dry_asphalt"}}, "test", false},
+             {{"lock", &run.trace, 0.33}});
+  const std::vector<std::uint8_t> a = r.Render(0.0), b = r.Render(1.0);
+  long differ = 0;
+  for (size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
+  EXPECT_GT(differ, 500);  // the car moved ~16 m in the fixed view
+}
+
+TEST(Renderer, PutsTheSkyAtTheTopOfTheImage) {
+  // Orientation: GL reads bottom-up; the renderer flips, so the sky (the clear colour, the top of
+  // the world) is in the first rows and the ground in the last.
+  auto ctx = ContextOrSkip(320, 180);
+  SKIP_WITHOUT_GL(ctx);
+  const RunResult run = LockedRun();
+  Renderer r(*ctx, {320, 180, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "test", false},
+             {{"lock", &run.trace, 0.33}});
+  const auto& img = r.Render(0.2);
+  const Px top = At(img, 320, 160, 2), bottom = At(img, 320, 160, 177);
+  EXPECT_NEAR(top.r, 158, 3);  // clear colour (0.62, 0.78, 0.92)
+  EXPECT_NEAR(top.g, 199, 3);
+  EXPECT_NEAR(top.b, 235, 3);
+  EXPECT_FALSE(std::abs(bottom.b - 235) < 10 && std::abs(bottom.g - 199) < 10)
+      << "sky at the bottom";
+}
+
+TEST(Renderer, SamplesTheStateAtRestAfterTheStop) {
+  auto ctx = ContextOrSkip(64, 64);
+  SKIP_WITHOUT_GL(ctx);
+  const RunResult run = LockedRun();
+  Renderer r(*ctx, {64, 64, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "t", false},
+             {{"lock", &run.trace, 0.33}});
+  const LaneFrame f = r.Sample(0, run.trace.back().t_s + 1.0);
+  EXPECT_TRUE(f.stopped);
+  EXPECT_DOUBLE_EQ(f.row.x_m, run.trace.back().x_m);
+  // Between two trace rows the state is interpolated linearly; at a row it is that row.
+  const TraceRow &a = run.trace[500], &b = run.trace[501];
+  EXPECT_DOUBLE_EQ(r.Sample(0, a.t_s).row.x_m, a.x_m);
+  EXPECT_NEAR(r.Sample(0, 0.5 * (a.t_s + b.t_s)).row.x_m, 0.5 * (a.x_m + b.x_m), 1e-9);
+}
+
+TEST(RenderCommand, WritesAnMp4WithTheExpectedFrameCountAndDuration) {
+  if (!ContextOrSkip(64, 64)) GTEST_SKIP() << "no OpenGL backend";
+  const fs::path out = fs::temp_directory_path() / "brakelab_render_test_mp4";
+  fs::remove_all(out);
+  RenderOptions o;
+  o.scene_path = BRAKELAB_SOURCE_DIR "/scenes/locked_wheel.toml";
+  o.plant = "analytic";
+  o.out_dir = out.string();
+  o.width = 320;
+  o.height = 180;
+  o.fps = 30;
+  o.frames = true;
+  std::ostringstream so, se;
+  ASSERT_EQ(RenderCommand(o, so, se), kExitOk) << se.str();
+  const VideoInfo v = ProbeVideo(out / "video.mp4");
+  // Locked wheel stops at 2.88 s; plus the 1 s hold: ceil(3.88 · 30) frames.
+  std::ifstream summary(out / "summary.json");
+  std::stringstream js;
+  js << summary.rdbuf();
+  const std::string j = js.str();
+  const double t_stop = std::stod(j.substr(j.find("\"stopping_time_s\": ") + 19));
+  const long expected = static_cast<long>(std::ceil((t_stop + 1.0) * 30));
+  EXPECT_EQ(v.frames, expected);
+  EXPECT_NEAR(v.duration_s, expected / 30.0, 1.0 / 30.0 + 1e-6);
+  EXPECT_EQ(v.codec, "h264");
+  EXPECT_EQ(v.pixel_format, "yuv420p");
+  EXPECT_EQ(v.width, 320);
+  EXPECT_TRUE(fs::exists(out / "frames" / "frame_00000.png"));
+  EXPECT_TRUE(fs::exists(out / "trace.csv"));
+}
+
+TEST(RenderCommand, LeavesTheTraceBitIdenticalToAPlainRun) {
+  if (!ContextOrSkip(64, 64)) GTEST_SKIP() << "no OpenGL backend";
+  const fs::path base = fs::temp_directory_path() / "brakelab_render_test_same";
+  fs::remove_all(base);
+  RunOptions run;
+  run.scene_path = BRAKELAB_SOURCE_DIR "/scenes/paper_dry_asphalt_constant.toml";
+  run.out_dir = (base / "run").string();
+  std::ostringstream so, se;
+  ASSERT_EQ(RunCommand(run, so, se), kExitOk) << se.str();
+  RenderOptions r;
+  r.scene_path = run.scene_path;
+  r.out_dir = (base / "render").string();
+  r.width = 160;
+  r.height = 90;
+  r.fps = 10;
+  ASSERT_EQ(RenderCommand(r, so, se), kExitOk) << se.str();
+  auto read = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  EXPECT_EQ(read(base / "run" / "trace.csv"), read(base / "render" / "trace.csv"));
+}
+
+}  // namespace
+}  // namespace brakelab
