@@ -11,16 +11,15 @@ namespace brakelab {
 
 #define BRAKELAB_GL_FUNCTIONS(X)                                                                   \
   X(PFNGLVIEWPORTPROC, Viewport)                                                                   \
-  X(PFNGLCLEARCOLORPROC, ClearColor) X(PFNGLCLEARPROC, Clear) X(PFNGLENABLEPROC, Enable) X(        \
-      PFNGLDISABLEPROC, Disable) X(PFNGLBLENDFUNCPROC,                                             \
-                                   BlendFunc) X(PFNGLDEPTHMASKPROC,                                \
-                                                DepthMask) X(PFNGLREADPIXELSPROC, ReadPixels)      \
-      X(PFNGLFINISHPROC, Finish) X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers) X(                   \
-          PFNGLBINDFRAMEBUFFERPROC,                                                                \
-          BindFramebuffer) X(PFNGLDELETEFRAMEBUFFERSPROC,                                          \
-                             DeleteFramebuffers) X(PFNGLGENRENDERBUFFERSPROC,                      \
-                                                   GenRenderbuffers) X(PFNGLBINDRENDERBUFFERPROC,  \
-                                                                       BindRenderbuffer)           \
+  X(PFNGLCLEARCOLORPROC, ClearColor)                                                               \
+  X(PFNGLCLEARPROC, Clear) X(PFNGLENABLEPROC, Enable) X(PFNGLDISABLEPROC, Disable) X(              \
+      PFNGLBLENDFUNCPROC, BlendFunc) X(PFNGLDEPTHMASKPROC,                                         \
+                                       DepthMask) X(PFNGLREADPIXELSPROC,                           \
+                                                    ReadPixels) X(PFNGLFINISHPROC, Finish)         \
+      X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers) X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer) X( \
+          PFNGLDELETEFRAMEBUFFERSPROC,                                                             \
+          DeleteFramebuffers) X(PFNGLGENRENDERBUFFERSPROC,                                         \
+                                GenRenderbuffers) X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)   \
           X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers) X(                                  \
               PFNGLRENDERBUFFERSTORAGEPROC,                                                        \
               RenderbufferStorage) X(PFNGLFRAMEBUFFERRENDERBUFFERPROC,                             \

@@ -54,7 +54,9 @@ class EglContext final : public GlContext {
     if (display_ == EGL_NO_DISPLAY) throw GlContextError("egl: no display");
     if (!eglInitialize(display_, nullptr, nullptr))
       throw GlContextError("egl: eglInitialize failed");
-    const EGLint config_attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    // The default EGL_SURFACE_TYPE is EGL_WINDOW_BIT, which a surfaceless display has none of.
+    const EGLint config_attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE,
+                                     EGL_PBUFFER_BIT, EGL_NONE};
     EGLConfig config;
     EGLint n = 0;
     if (!eglChooseConfig(display_, config_attribs, &config, 1, &n) || n < 1) {

@@ -608,6 +608,19 @@ const std::vector<std::uint8_t>& Renderer::Render(double t_s) {
     if (sx > 0 && sx < d.width)
       m.Text(std::to_string(metres) + " m", sx - 12, sy, {0.1f, 0.1f, 0.1f, 1});
   }
+  // Surface labels at the start of each visible road segment, on the far verge.
+  for (const RoadStripe& seg : d.road) {
+    const float sx0 = std::max(static_cast<float>(seg.start_m), cx - 8.0f);  // ~ the left edge
+    if (sx0 > x_hi) continue;
+    const Eigen::Vector4f c =
+        m.view_proj *
+        Eigen::Vector4f(sx0 + 0.5f, 0.5f * lanes_y + 0.5f * road_w - 0.6f, 0.0f, 1.0f);
+    if (c.w() <= 0) continue;
+    const float px = (c.x() / c.w() * 0.5f + 0.5f) * d.width,
+                py = (0.5f - c.y() / c.w() * 0.5f) * d.height;
+    if (px > -200 && px < d.width)
+      m.Text(seg.label, std::max(px, 4.0f), py, {1.0f, 0.95f, 0.55f, 1});
+  }
   // Lane labels above each vehicle.
   for (const auto& [p, k] : lane_labels) {
     const Eigen::Vector4f c = m.view_proj * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.0f);

@@ -182,6 +182,45 @@ void WritePng(const std::filesystem::path& path, int width, int height, const st
   avcodec_free_context(&ctx);
 }
 
+std::vector<std::uint8_t> ReadPng(const std::filesystem::path& path, int& width, int& height) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("png: cannot open " + path.string());
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                  std::istreambuf_iterator<char>());
+  const AVCodec* codec = avcodec_find_decoder(AV_CODEC_ID_PNG);
+  AVCodecContext* ctx = avcodec_alloc_context3(codec);
+  AVPacket* pkt = av_packet_alloc();
+  AVFrame* frame = av_frame_alloc();
+  SwsContext* sws = nullptr;
+  std::vector<std::uint8_t> out;
+  try {
+    Check(avcodec_open2(ctx, codec, nullptr), "png decoder");
+    Check(av_new_packet(pkt, static_cast<int>(bytes.size())), "png packet");
+    std::copy(bytes.begin(), bytes.end(), pkt->data);
+    Check(avcodec_send_packet(ctx, pkt), "png decode");
+    Check(avcodec_receive_frame(ctx, frame), "png frame");
+    width = frame->width;
+    height = frame->height;
+    out.resize(static_cast<size_t>(width) * height * 4);
+    sws = sws_getContext(width, height, static_cast<AVPixelFormat>(frame->format), width, height,
+                         AV_PIX_FMT_RGBA, SWS_POINT, nullptr, nullptr, nullptr);
+    std::uint8_t* dst[1] = {out.data()};
+    const int stride[1] = {width * 4};
+    sws_scale(sws, frame->data, frame->linesize, 0, height, dst, stride);
+  } catch (...) {
+    sws_freeContext(sws);
+    av_frame_free(&frame);
+    av_packet_free(&pkt);
+    avcodec_free_context(&ctx);
+    throw;
+  }
+  sws_freeContext(sws);
+  av_frame_free(&frame);
+  av_packet_free(&pkt);
+  avcodec_free_context(&ctx);
+  return out;
+}
+
 VideoInfo ProbeVideo(const std::filesystem::path& path) {
   AVFormatContext* fmt = nullptr;
   Check(avformat_open_input(&fmt, path.c_str(), nullptr, nullptr), "open for probing");

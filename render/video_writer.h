@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace brakelab {
 
@@ -30,6 +31,9 @@ class VideoWriter {
 // Writes one RGBA image (top row first) as PNG, atomically.
 void WritePng(const std::filesystem::path& path, int width, int height,
               const std::uint8_t* rgba_top_down);
+
+// Reads a PNG into RGBA (top row first) through FFmpeg's PNG decoder; throws on failure.
+std::vector<std::uint8_t> ReadPng(const std::filesystem::path& path, int& width, int& height);
 
 // Reads a video's frame count and duration back with libavformat (for tests and checks).
 struct VideoInfo {

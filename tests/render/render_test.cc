@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -148,6 +149,81 @@ TEST(RenderCommand, LeavesTheTraceBitIdenticalToAPlainRun) {
     return ss.str();
   };
   EXPECT_EQ(read(base / "run" / "trace.csv"), read(base / "render" / "trace.csv"));
+}
+
+}  // namespace
+}  // namespace brakelab
+
+namespace brakelab {
+namespace {
+
+// A fixed state rendered at 320x180 against tests/testdata/render_reference.png.
+// Tolerance: a pixel differs if any channel is off by more than 8/255, and at most 1 % of pixels
+// may differ. llvmpipe's rasterisation and FreeType's anti-aliasing may shift edges by a pixel
+// across Mesa/FreeType versions and CPU code paths (AVX2 vs AVX-512); a real regression (a moved
+// camera, a missing object, a colour change) changes far more than 1 % of the image.
+TEST(Renderer, MatchesTheReferenceImageOfAFixedState) {
+  auto ctx = ContextOrSkip(320, 180);
+  SKIP_WITHOUT_GL(ctx);
+  const RunResult run = LockedRun();
+  Renderer r(
+      *ctx, {320, 180, CameraMode::kSide, {{0.0, "dry_asphalt"}, {20.0, "ice"}}, "reference", true},
+      {{"lock", &run.trace, 0.33}});
+  const auto& img = r.Render(1.0);
+  const fs::path ref = BRAKELAB_SOURCE_DIR "/tests/testdata/render_reference.png";
+  if (std::getenv("BRAKELAB_UPDATE_REFERENCE")) WritePng(ref, 320, 180, img.data());
+  int w = 0, h = 0;
+  const std::vector<std::uint8_t> expected = ReadPng(ref, w, h);
+  ASSERT_EQ(w, 320);
+  ASSERT_EQ(h, 180);
+  long differ = 0;
+  for (size_t i = 0; i < img.size(); i += 4) {
+    for (int c = 0; c < 3; ++c) {
+      if (std::abs(int(img[i + c]) - int(expected[i + c])) > 8) {
+        ++differ;
+        break;
+      }
+    }
+  }
+  EXPECT_LE(differ, 320 * 180 / 100) << differ << " pixels differ";
+}
+
+TEST(Renderer, GivesTheSameImageOnOsMesaAndEgl) {
+  std::unique_ptr<GlContext> a, b;
+  try {
+    a = CreateGlContext(GlBackend::kOsMesa, 160, 90);
+  } catch (const GlContextError&) {
+    GTEST_SKIP() << "no OSMesa";
+  }
+  const RunResult run = LockedRun();
+  const std::vector<std::uint8_t> img_a =
+      Renderer(*a, {160, 90, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "t", true},
+               {{"lock", &run.trace, 0.33}})
+          .Render(0.7);
+  a.reset();
+  try {
+    b = CreateGlContext(GlBackend::kEgl, 160, 90);
+  } catch (const GlContextError&) {
+    GTEST_SKIP() << "no EGL";
+  }
+  const std::vector<std::uint8_t> img_b =
+      Renderer(*b, {160, 90, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "t", true},
+               {{"lock", &run.trace, 0.33}})
+          .Render(0.7);
+  EXPECT_EQ(img_a, img_b);
+}
+
+TEST(RenderCommand, RefusesAnUnknownBackendWithoutWritingAnything) {
+  const fs::path out = fs::temp_directory_path() / "brakelab_render_test_bad_gl";
+  fs::remove_all(out);
+  RenderOptions o;
+  o.scene_path = BRAKELAB_SOURCE_DIR "/scenes/locked_wheel.toml";
+  o.gl = "vulkan";
+  o.out_dir = out.string();
+  std::ostringstream so, se;
+  EXPECT_EQ(RenderCommand(o, so, se), kExitBadInput);
+  EXPECT_NE(se.str().find("--gl"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace
