@@ -1,2 +1,12 @@
-brakelab_test(render_test SOURCES render_test.cc LIBS brakelab_app)
+add_executable(render_test render_test.cc)
+target_link_libraries(render_test PRIVATE brakelab_app GTest::gtest_main)
 target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(render_test PRIVATE BRAKELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set(render_env "")
+if(BRAKELAB_SANITIZE)
+  # Mesa's GL drivers (OSMesa, EGL) keep per-context allocations that LeakSanitizer reports and
+  # cannot attribute (Mesa has no frame pointers). ASan's memory checks and UBSan still run here;
+  # leak checking stays on for every other suite.
+  set(render_env "ASAN_OPTIONS=detect_leaks=0")
+endif()
+gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${render_env}")
