@@ -1,5 +1,5 @@
-// Cost per physics step of each plant, and the default scene end to end (issue #2 targets:
-// Bullet quarter-car step ≤ 1.25× the bare-Bullet step; default scene ≥ 50× real time).
+// Cost per physics step of each plant, and the constant-torque scene end to end (issue #2 targets:
+// Bullet quarter-car step ≤ 1.25× the bare-Bullet step; that scene ≥ 50× real time).
 // Run: build/brakelab_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -60,7 +60,7 @@ void BM_BareBulletStep(benchmark::State& state) {
 }
 BENCHMARK(BM_BareBulletStep)->Unit(benchmark::kMillisecond);
 
-// The default scene (scripts/demo) from file to summary, on each plant.
+// The constant-torque scene (scenes/paper_dry_asphalt_constant.toml) from file to summary.
 void DefaultScene(benchmark::State& state, const char* plant) {
   double simulated_s = 0.0;
   for (auto _ : state) {
