@@ -74,7 +74,10 @@ int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& 
       scenes.push_back(WithController(*base, name));
       ValidateScene(scenes.back());
     } catch (const ConfigError& e) {
-      err << "error: --controllers: '" << name << "': " << e.what() << "\n";
+      // A bad name says what is expected; a bad controller parameter names its own key.
+      err << "error: --controllers: '" << name << "': "
+          << (e.key() == "--controllers" ? "expected " + e.expected() : std::string(e.what()))
+          << "\n";
       return kExitBadInput;
     }
   }

@@ -53,7 +53,9 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
       }
     }
   } catch (const ConfigError& e) {
-    err << "error: --controllers: " << e.what() << "\n";
+    err << "error: --controllers: "
+        << (e.key() == "--controllers" ? "expected " + e.expected() : std::string(e.what()))
+        << "\n";
     return kExitBadInput;
   }
 

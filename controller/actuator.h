@@ -25,7 +25,6 @@ class BrakeActuator {
   double Advance(double command_nm, double dt_s);
 
   double torque_nm() const { return torque_nm_; }
-  double max_torque_nm() const { return def_.max_torque_nm; }
 
  private:
   ActuatorDef def_;

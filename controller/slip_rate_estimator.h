@@ -15,7 +15,6 @@ class SlipRateEstimator {
     rate_ = 0.0;
   }
   double Update(double slip, double period_s);
-  double rate() const { return rate_; }
 
  private:
   double tau_;

@@ -183,7 +183,6 @@ void BulletQuarterCar::updateAction(btCollisionWorld*, btScalar step_s) {
     fault_ = os.str();
     return;
   }
-  last_slip_ = slip;
   last_mu_ = mu;
   last_fx_n_ = fx;
   last_fz_n_ = fz;

@@ -97,7 +97,7 @@ class BulletQuarterCar final : public btActionInterface {
   double time_s_ = 0.0;
   Solved solved_;
   // Last tire evaluation (the force applied for the coming substep).
-  double last_slip_ = 0.0, last_mu_ = 0.0, last_fx_n_ = 0.0, last_fz_n_ = 0.0;
+  double last_mu_ = 0.0, last_fx_n_ = 0.0, last_fz_n_ = 0.0;
   PlantLedger ledger_;
   std::string fault_;
 };

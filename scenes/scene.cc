@@ -63,8 +63,9 @@ Scene WithController(const Scene& scene, const std::string& name) {
       return out;
     }
   }
-  throw ConfigError("--controllers",
-                    "names among ndo, rbf, none, lock, bang_bang, pid, constant, ramp");
+  std::string names;
+  for (const auto& n : CompareNames()) names += (names.empty() ? "" : ", ") + n;
+  throw ConfigError("--controllers", "names among " + names);
 }
 
 namespace {
