@@ -12,8 +12,11 @@ int StepsPerControlPeriod(double control_period_s, double physics_step_s) {
   RequirePositive(control_period_s, "sim.control_period_s");
   const double ratio = control_period_s / physics_step_s;
   const double n = std::round(ratio);
-  if (n < 1.0 || std::abs(ratio - n) > 1e-6 * ratio) {
-    throw ConfigError("sim.control_period_s", "a whole multiple (>= 1) of sim.physics_step_s");
+  // The bound keeps the conversion to int defined (the fuzzer found 1e37 periods per step); a
+  // control period of a million physics steps is already far outside any ABS use.
+  if (!(n >= 1.0 && n <= kMaxStepsPerControlPeriod) || std::abs(ratio - n) > 1e-6 * ratio) {
+    throw ConfigError("sim.control_period_s",
+                      "a whole multiple (1 to 1000000 times) of sim.physics_step_s");
   }
   return static_cast<int>(n);
 }

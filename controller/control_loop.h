@@ -17,7 +17,11 @@ struct ControlLoopDef {
   ActuatorDef actuator;
 };
 
-// Number of physics steps per control period; throws ConfigError unless it is a whole number.
+// Largest accepted number of physics steps per control period.
+inline constexpr double kMaxStepsPerControlPeriod = 1e6;
+
+// Number of physics steps per control period; throws ConfigError unless it is a whole number
+// in [1, kMaxStepsPerControlPeriod].
 int StepsPerControlPeriod(double control_period_s, double physics_step_s);
 
 class ControlLoop {

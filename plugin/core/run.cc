@@ -99,9 +99,15 @@ void ValidateRunDef(const RunDef& def, double physics_step_s) {
   ValidateSlipReferenceDef(def.reference);
   RequireNonNegative(def.metrics_end_speed_mps, "sim.metrics_end_speed_mps");
   RequirePositive(def.gravity_mps2, "sim.gravity_mps2");
+  // Both counts below become integers in RunBraking; the bounds keep those conversions
+  // defined for any finite input (a run of 1e15 steps would take years anyway).
   const double ratio = def.output_period_s / physics_step_s;
-  if (ratio < 1.0 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6 * ratio) {
+  if (!(ratio >= 1.0 - 1e-9 && ratio <= kMaxRunSteps) ||
+      std::abs(ratio - std::round(ratio)) > 1e-6 * ratio) {
     throw ConfigError("sim.output_period_s", "a whole multiple (>= 1) of sim.physics_step_s");
+  }
+  if (!(def.max_time_s / physics_step_s <= kMaxRunSteps)) {
+    throw ConfigError("sim.max_time_s", "at most 1e15 physics steps (sim.physics_step_s)");
   }
 }
 

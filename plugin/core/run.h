@@ -23,6 +23,9 @@ struct RunDef {
   double gravity_mps2 = 9.8;           // for the ideal distance
 };
 
+// Largest number of physics steps a run (or one output period) may span.
+inline constexpr double kMaxRunSteps = 1e15;
+
 void ValidateRunDef(const RunDef& def, double physics_step_s);  // throws ConfigError
 
 // One trace row. The last four columns are the controller's internal signals (NaN for a

@@ -52,6 +52,13 @@ TEST(ControlLoop, RefusesAControlPeriodThatIsNotAWholeNumberOfPhysicsSteps) {
   EXPECT_EQ(StepsPerControlPeriod(1e-3, 1e-4), 10);
 }
 
+TEST(ControlLoop, RefusesAControlPeriodOfMoreThanAMillionPhysicsSteps) {
+  // Found by the fuzzer: 1e37 steps per period overflowed the int conversion (UB).
+  EXPECT_THROW(StepsPerControlPeriod(1e33, 1e-4), ConfigError);
+  EXPECT_THROW(StepsPerControlPeriod(1.0, 1e-300), ConfigError);
+  EXPECT_EQ(StepsPerControlPeriod(100.0, 1e-4), 1000000);
+}
+
 TEST(ControlLoop, PassesTheDeliveredTorqueBackToTheController) {
   class Echo final : public BrakeController {
    public:

@@ -108,6 +108,31 @@ TEST(SceneLoader, RefusesRoadSegmentsOutOfOrderPointingAtTheSegment) {
   EXPECT_GE(e.line(), 1);
 }
 
+TEST(SceneLoader, RefusesStepCountsTooLargeForAnInteger) {
+  EXPECT_EQ(Refused("[sim]\ncontrol_period_s = 1e33\n").key(), "sim.control_period_s");
+  EXPECT_EQ(Refused("[sim]\noutput_period_s = 1e296\n").key(), "sim.output_period_s");
+  EXPECT_EQ(Refused("[sim]\nmax_time_s = 1e296\n").key(), "sim.max_time_s");
+}
+
+// Every input the fuzzer ever flagged is kept in tests/fuzz/regressions/ and replayed here, so
+// the finding stays fixed under the ASan + UBSan stage too (the same property the fuzzer checks).
+TEST(SceneLoader, LoadsOrRefusesWithAPositionEveryFuzzerRegression) {
+  namespace fs = std::filesystem;
+  int replayed = 0;
+  for (const auto& entry : fs::directory_iterator(BRAKELAB_SOURCE_DIR "/tests/fuzz/regressions")) {
+    ++replayed;
+    try {
+      LoadScene(entry.path().string());
+    } catch (const SceneError& e) {
+      EXPECT_GE(e.line(), 1) << entry.path();
+      EXPECT_GE(e.column(), 1) << entry.path();
+      EXPECT_NE(std::string(e.what()).find(entry.path().string() + ":"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_GE(replayed, 3);
+}
+
 TEST(SceneLoader, AppliesASetOverrideWithTheSameValidation) {
   const Scene s = LoadSceneFromString("[vehicle]\nmass_kg = 342\n", "ok.toml",
                                       {"vehicle.initial_speed_mps=30", "road.surface=ice"});
