@@ -16,7 +16,10 @@ class BulletQuarterCar;
 
 struct BulletWorldDef {
   double physics_step_s = 1e-4;  // sim.physics_step_s: Bullet's fixed substep h
-  int solver_iterations = 10;    // sim.solver_iterations: sequential-impulse iterations
+  // sim.solver_iterations: sequential-impulse iterations per substep. 4 is converged here: the
+  // stopping distance moves < 2e-5 relative against 50 (tests/plugin/bullet_invariants_test.cc),
+  // and the step costs 30 % fewer instructions than Bullet's default of 10 (bench/README.md).
+  int solver_iterations = 4;
 };
 
 void ValidateBulletWorldDef(const BulletWorldDef& def);  // throws ConfigError

@@ -62,7 +62,7 @@ struct Scene {
   PlantKind plant = PlantKind::kBullet;
   double physics_step_s = 1e-4;
   double control_period_s = 1e-4;
-  int solver_iterations = 10;
+  int solver_iterations = 4;  // see BulletWorldDef
   RunDef run;
 };
 

@@ -71,5 +71,25 @@ TEST(BulletPlant, NeverSpinsTheWheelBackwardsUnderFullBrake) {
   for (const auto& row : o.result.trace) EXPECT_GE(row.omega_radps, -1e-9);
 }
 
+// Stopping distance with `iterations` sequential-impulse iterations per substep.
+double DistanceWithIterations(std::unique_ptr<BrakeController> controller, int iterations) {
+  const Road road = PresetRoad();
+  BulletWorldDef w;
+  w.solver_iterations = iterations;
+  BulletPlant plant(QuarterCarDef{}, road, w);
+  ControlLoop loop(std::move(controller), ControlLoopDef{});
+  return RunBraking(plant, loop, road, RunDef{}).summary.stopping_distance_m;
+}
+
+TEST(BulletPlant, HasConvergedInSolverIterationsAtTheDefault) {
+  // The default (4) must agree with a 50-iteration solve; measured 1e-8 (constant torque) and
+  // 1.6e-5 (locked wheel, the hinge motor then holds the wheel against the tire) relative.
+  const int kDefault = BulletWorldDef{}.solver_iterations;
+  EXPECT_NEAR(DistanceWithIterations(MakeConstantBrake({1000.0}), kDefault),
+              DistanceWithIterations(MakeConstantBrake({1000.0}), 50), 1e-6 * 22.97);
+  EXPECT_NEAR(DistanceWithIterations(MakeLockBrake({3000.0}), kDefault),
+              DistanceWithIterations(MakeLockBrake({3000.0}), 50), 1e-4 * 26.7);
+}
+
 }  // namespace
 }  // namespace brakelab
