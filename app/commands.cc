@@ -174,10 +174,8 @@ int ValidateCommand(const std::string& path, const std::vector<std::string>& ove
       // Every run's scene is built once (nothing runs); a bad run is reported, not fatal.
       long bad = 0;
       for (const SweepRun& r : sw.runs) {
-        std::vector<std::string> o = overrides;
-        for (const auto& x : r.Overrides()) o.push_back(x);
         try {
-          LoadScene(sw.base_path, o);
+          LoadSweepRunScene(sw, r);
         } catch (const SceneError& e) {
           if (bad++ < 5) err << "warning: run " << r.id << " will fail: " << e.what() << "\n";
         }

@@ -81,9 +81,7 @@ std::string RunOne(const Sweep& sw, const SweepRun& r) {
     if (std::strtol(crash, nullptr, 10) == r.id) raise(SIGSEGV);
   }
   try {
-    std::vector<std::string> o = sw.base_overrides;
-    for (const auto& x : r.Overrides()) o.push_back(x);
-    const Scene scene = LoadScene(sw.base_path, o);
+    const Scene scene = LoadSweepRunScene(sw, r);
     auto plant = BuildPlant(scene);
     auto loop = BuildControlLoop(scene);
     const RunResult res = RunBraking(*plant, *loop, BuildRoad(scene), scene.run);

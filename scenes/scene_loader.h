@@ -20,11 +20,14 @@ class SceneError : public std::runtime_error {
   int line() const { return line_; }
   int column() const { return column_; }
   const std::string& key() const { return key_; }
+  // What was expected, without the position and key prefix.
+  const std::string& message() const { return message_; }
 
  private:
   std::string file_;
   int line_, column_;
   std::string key_;
+  std::string message_;
 };
 
 // Parses, applies overrides in order, checks every key, value type and range, and builds each

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <regex>
 #include <sstream>
 
 namespace brakelab {
@@ -75,7 +77,19 @@ struct Axis {
   std::string key;
   const toml::node* node;
   std::vector<std::string> values;
+  std::vector<std::pair<int, int>> positions;  // per value (a range: the range's own position)
 };
+
+// The loader's wording for a value of the wrong TOML type: "expected a number, got string".
+bool IsTypeError(const std::string& message) {
+  static const std::regex kType(R"(^expected an? [a-z ]+, (got|found) [a-z -]+$)");
+  return std::regex_match(message, kType);
+}
+
+std::pair<int, int> LineColumn(const toml::node& n) {
+  const At a = PosOf(n, "");
+  return {a.line, a.column};
+}
 
 // {from, to, steps} (inclusive linspace) or {from, to, step}.
 std::vector<std::string> RangeValues(const toml::table& t, const std::string& file,
@@ -118,14 +132,19 @@ void CollectAxes(const toml::table& t, const std::string& prefix, const std::str
     const std::string key = prefix + std::string(k.str());
     if (const auto* sub = v.as_table()) {
       if (sub->contains("from")) {
-        out.push_back({key, &v, RangeValues(*sub, file, key)});
+        Axis a{key, &v, RangeValues(*sub, file, key), {}};
+        a.positions.assign(a.values.size(), LineColumn(v));
+        out.push_back(std::move(a));
       } else {
         CollectAxes(*sub, key + ".", file, out);
       }
     } else if (const auto* arr = v.as_array()) {
       if (arr->empty()) Fail(v, file, key, "expected a non-empty list of values");
-      Axis a{key, &v, {}};
-      for (const toml::node& e : *arr) a.values.push_back(ValueText(e, file, key));
+      Axis a{key, &v, {}, {}};
+      for (const toml::node& e : *arr) {
+        a.values.push_back(ValueText(e, file, key));
+        a.positions.push_back(LineColumn(e));
+      }
       out.push_back(std::move(a));
     } else {
       Fail(v, file, key, "expected a list of values or a range {from, to, steps}");
@@ -267,6 +286,11 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file,
   if (axes) {
     if (!axes->is_table()) Fail(*axes, file, "axes", "expected a table");
     CollectAxes(*axes->as_table(), "", file, grid);
+    // toml++ tables iterate in key order; the file's order is what a user reads, so the columns
+    // and the odometer (last axis fastest) follow it.
+    std::stable_sort(grid.begin(), grid.end(), [](const Axis& a, const Axis& b) {
+      return LineColumn(*a.node) < LineColumn(*b.node);
+    });
     if (grid.empty()) Fail(*axes, file, "axes", "expected at least one axis");
     double total = 1;
     for (const Axis& a : grid) total *= static_cast<double>(a.values.size());
@@ -279,8 +303,10 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file,
     for (long id = 0; id < static_cast<long>(total); ++id) {
       SweepRun run;
       run.id = id;
-      for (size_t i = 0; i < grid.size(); ++i)
+      for (size_t i = 0; i < grid.size(); ++i) {
         run.values.emplace_back(grid[i].key, grid[i].values[idx[i]]);
+        run.positions.push_back(grid[i].positions[idx[i]]);
+      }
       sw.runs.push_back(std::move(run));
       for (size_t i = grid.size(); i-- > 0;) {  // last axis fastest
         if (++idx[i] < grid[i].values.size()) break;
@@ -317,6 +343,9 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file,
           }
         };
     collect(*dn->as_table(), "");
+    std::stable_sort(dists.begin(), dists.end(), [](const Distribution& a, const Distribution& b) {
+      return LineColumn(*a.node) < LineColumn(*b.node);
+    });
     for (const Distribution& d : dists) {
       sw.columns.push_back(d.key);
       column_nodes.push_back(d.node);
@@ -325,32 +354,34 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file,
       Rng rng{seed * 0x100000001B3ull + static_cast<std::uint64_t>(id) * 0x9E3779B97F4A7C15ull};
       SweepRun run;
       run.id = id;
-      for (const Distribution& d : dists) run.values.emplace_back(d.key, Draw(d, rng));
+      for (const Distribution& d : dists) {
+        run.values.emplace_back(d.key, Draw(d, rng));
+        run.positions.push_back(LineColumn(*d.node));
+      }
       sw.runs.push_back(std::move(run));
     }
   }
 
-  // Every axis must name a scene key: try the base scene with the first value of each axis. Only
-  // an unknown key or a wrong type is an input error here; a range error belongs to its run.
-  std::vector<std::string> base_set = overrides;
+  // Every axis must name a scene key and hold values of the key's type: try the base scene with
+  // the first value of each axis. Only those are input errors here; a value out of range (a
+  // random draw below zero, say) belongs to its run, which fails and is recorded.
   for (size_t i = 0; i < sw.columns.size(); ++i) {
-    std::vector<std::string> o = base_set;
+    std::vector<std::string> o = overrides;
     o.push_back(sw.runs.front().values[i].first + "=" + sw.runs.front().values[i].second);
     try {
       LoadScene(sw.base_path, o);
     } catch (const SceneError& e) {
-      const std::string msg = e.what();
-      if (e.key() == sw.columns[i] && (msg.find("unknown key") != std::string::npos ||
-                                       msg.find("expected a") != std::string::npos ||
-                                       msg.find("expected one of") != std::string::npos)) {
-        const toml::node* where = column_nodes[i];
-        const bool unknown = msg.find("unknown key") != std::string::npos;
-        Fail(*where, file, sw.columns[i],
-             unknown ? "not a scene key (" + msg + ")" : "a value the scene accepts (" + msg + ")");
+      const bool on_axis = e.file().rfind("--set " + sw.columns[i] + "=", 0) == 0;
+      const bool unknown = e.message().rfind("unknown key", 0) == 0;
+      if (on_axis && unknown) {
+        Fail(*column_nodes[i], file, e.key(), "not a scene key (" + e.message() + ")");
       }
-      if (e.file() == sw.base_path || e.file().rfind("--set", 0) == 0) {
-        if (e.key() != sw.columns[i]) throw;  // the base scene itself is bad
+      if (on_axis && IsTypeError(e.message())) {
+        const auto [line, column] = sw.runs.front().positions[i];
+        throw SceneError(file, line, column, e.key(), e.message());
       }
+      if (!on_axis && e.file().rfind("--set ", 0) != 0) throw;  // the base scene itself is bad
+      if (!on_axis && e.key() != sw.columns[i]) throw;          // a --set given to the sweep
     }
   }
 
@@ -361,6 +392,25 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file,
   }
   sw.fingerprint = h;
   return sw;
+}
+
+Scene LoadSweepRunScene(const Sweep& sw, const SweepRun& r) {
+  std::vector<std::string> o = sw.base_overrides;
+  const std::vector<std::string> mine = r.Overrides();
+  o.insert(o.end(), mine.begin(), mine.end());
+  try {
+    return LoadScene(sw.base_path, o);
+  } catch (const SceneError& e) {
+    // The loader names an override's source "--set key=value" (scene_loader.cc).
+    for (size_t i = 0; i < mine.size() && i < r.positions.size(); ++i) {
+      if (e.file() == "--set " + mine[i]) {
+        throw SceneError(sw.source, r.positions[i].first, r.positions[i].second, e.key(),
+                         e.message() + " (run " + std::to_string(r.id) + ": " +
+                             r.values[i].second + ")");
+      }
+    }
+    throw;
+  }
 }
 
 Sweep LoadSweep(const std::string& path, const std::vector<std::string>& overrides) {

@@ -1,5 +1,5 @@
 // Sweep files: a base scene and the runs to make from it, as scene-key overrides (scenes/README.md,
-// "Sweeps"). Either a grid, [axes] (cartesian product, the last key varying fastest), or
+// "Sweeps"). Either a grid, [axes] (cartesian product, in the file's order, the last key varying fastest), or
 // `samples = N` random draws from [distributions] with a seed. Errors are SceneErrors
 // (`file:line:column: key: expected`), exactly like a scene's.
 #ifndef BRAKELAB_SCENES_SWEEP_H_
@@ -18,6 +18,9 @@ struct SweepRun {
   long id = 0;  // index in the whole sweep (shards keep the ids)
   // (scene key, TOML value text) per axis, in column order.
   std::vector<std::pair<std::string, std::string>> values;
+  // Where the sweep file writes each value (the list element, the range or the distribution),
+  // as (line, column), in the same order: errors in a run's values point there.
+  std::vector<std::pair<int, int>> positions;
   // "key=value" overrides for LoadScene.
   std::vector<std::string> Overrides() const;
 };
@@ -38,6 +41,11 @@ Sweep LoadSweep(const std::string& path, const std::vector<std::string>& overrid
 Sweep LoadSweepFromString(std::string_view text, const std::string& source_name,
                           const std::string& base_dir,
                           const std::vector<std::string>& overrides = {});
+
+// Loads run `r`'s scene: the base scene, the sweep's own overrides, then the run's values. A
+// run value the scene refuses is reported at its place in the sweep file (`sweep.toml:4:30:
+// key: expected ... (run 7: value)`), not as an anonymous override.
+Scene LoadSweepRunScene(const Sweep& sweep, const SweepRun& r);
 
 // True if the TOML text has a top-level `base` key (a sweep, not a scene).
 bool LooksLikeSweep(const std::string& path);

@@ -58,9 +58,9 @@ TEST(SweepCommand, WritesOneRowPerRunWithItsAxisValues) {
   ASSERT_EQ(RunSweep(Options(sweep, d / "out")), kExitOk);
   const auto lines = Lines(d / "out" / "results.csv");
   ASSERT_EQ(lines.size(), 5u);
-  EXPECT_EQ(lines[0].substr(0, 50), "run_id,tire.theta,vehicle.initial_speed_mps,status");
-  EXPECT_EQ(lines[1].substr(0, 12), "0,0.5,10,ok,");
-  EXPECT_EQ(lines[4].substr(0, 10), "3,1,20,ok,");
+  EXPECT_EQ(lines[0].substr(0, 50), "run_id,vehicle.initial_speed_mps,tire.theta,status");
+  EXPECT_EQ(lines[1].substr(0, 12), "0,10,0.5,ok,");
+  EXPECT_EQ(lines[4].substr(0, 10), "3,20,1,ok,");
 }
 
 TEST(SweepCommand, RecordsAFailedRunWithItsErrorAndFinishesTheOthers) {

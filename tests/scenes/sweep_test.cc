@@ -28,9 +28,11 @@ TEST(Sweep, ExpandsAGridAsACartesianProductWithTheLastAxisFastest) {
       "\"road.surface\" = [\"dry_asphalt\", \"ice\", \"snow\"]\n");
   ASSERT_EQ(s.runs.size(), 6u);
   ASSERT_EQ(s.columns.size(), 2u);
-  EXPECT_EQ(s.columns[0], "road.surface");  // keys in TOML table order (sorted)
-  EXPECT_EQ(s.runs[0].Overrides()[0], "road.surface=\"dry_asphalt\"");
-  EXPECT_EQ(s.runs[1].Overrides()[1], "vehicle.initial_speed_mps=20");
+  EXPECT_EQ(s.columns[0], "vehicle.initial_speed_mps");  // the file's order, not the key order
+  EXPECT_EQ(s.runs[0].Overrides()[0], "vehicle.initial_speed_mps=10");
+  EXPECT_EQ(s.runs[0].Overrides()[1], "road.surface=\"dry_asphalt\"");
+  EXPECT_EQ(s.runs[1].Overrides()[1], "road.surface=\"ice\"");
+  EXPECT_EQ(s.runs[3].Overrides()[0], "vehicle.initial_speed_mps=20");
   EXPECT_EQ(s.runs[5].id, 5);
 }
 
@@ -57,10 +59,10 @@ TEST(Sweep, DrawsReproducibleSamplesInsideTheirDistributions) {
   std::set<std::string> surfaces;
   for (size_t i = 0; i < a.runs.size(); ++i) {
     EXPECT_EQ(a.runs[i].Overrides(), b.runs[i].Overrides());
-    const double theta = std::stod(a.runs[i].values[1].second);
+    const double theta = std::stod(a.runs[i].values[0].second);
     EXPECT_GE(theta, 0.3);
     EXPECT_LE(theta, 1.2);
-    surfaces.insert(a.runs[i].values[0].second);
+    surfaces.insert(a.runs[i].values[1].second);
   }
   EXPECT_EQ(surfaces.size(), 2u);
   EXPECT_EQ(a.fingerprint, b.fingerprint);
@@ -75,6 +77,47 @@ TEST(Sweep, RefusesAnAxisThatIsNotASceneKeyAtItsPosition) {
   EXPECT_EQ(e.file(), "s.toml");
   EXPECT_EQ(e.line(), 3);
   EXPECT_EQ(e.key(), "vehicle.sped");
+}
+
+TEST(Sweep, RefusesAValueOfTheWrongTypeAtTheValue) {
+  const SceneError e = Refused(
+      "base = \"ecu_1khz.toml\"\n[axes]\n\"vehicle.initial_speed_mps\" = [\"fast\", 3.0]\n");
+  EXPECT_EQ(e.file(), "s.toml");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_EQ(e.column(), 32);  // the element "fast", not the axis
+  EXPECT_EQ(e.message(), "expected a number, got a string");
+}
+
+TEST(Sweep, ReportsARunValueOutOfRangeAtItsPlaceInTheSweepFile) {
+  // Out of range is not an input error (a random draw may cross it): the run fails, and its
+  // error points at the value in the sweep file, not at an anonymous override.
+  // Runs: (-5, ice), (-5, icee), (10, ice), (10, icee).
+  const Sweep sw = Load("base = \"ecu_1khz.toml\"\n[axes]\n\"vehicle.initial_speed_mps\" = "
+                        "[-5.0, 10.0]\n\"road.surface\" = [\"ice\", \"icee\"]\n");
+  ASSERT_EQ(sw.runs.size(), 4u);
+  try {
+    LoadSweepRunScene(sw, sw.runs[0]);
+    ADD_FAILURE() << "run 0 loaded";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.file(), "s.toml");
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.column(), 32);
+    EXPECT_EQ(e.key(), "vehicle.initial_speed_mps");
+    EXPECT_NE(e.message().find("(run 0: -5)"), std::string::npos) << e.what();
+  }
+  try {
+    LoadSweepRunScene(sw, sw.runs[3]);
+    ADD_FAILURE() << "run 3 loaded";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_EQ(e.column(), 26);
+    EXPECT_EQ(e.key(), "road.surface");
+  }
+  try {
+    LoadSweepRunScene(sw, sw.runs[2]);
+  } catch (const SceneError& e) {
+    ADD_FAILURE() << e.what();
+  }
 }
 
 TEST(Sweep, RefusesAMissingBaseScene) {
