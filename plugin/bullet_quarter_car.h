@@ -1,6 +1,7 @@
-// The brakelab Bullet plug-in: a quarter vehicle (chassis + spinning wheel) that attaches to a
-// user's btDiscreteDynamicsWorld and applies Burckhardt/tabulated tire forces at the contact patch
-// every internal substep. See plugin/README.md for the equations, the tick order and the choices.
+// The brakelab Bullet plug-in's quarter vehicle: a chassis body plus one BulletWheel (the braked
+// wheel, its hinge and its tire), attached to a user's btDiscreteDynamicsWorld. The wheel applies
+// Burckhardt/tabulated tire forces at the contact patch every internal substep. See
+// plugin/README.md for the equations, the tick order and the choices.
 //
 //   chassis (mass m − m_w, no rotation, moves in x–z)
 //      │  btHingeConstraint about y at the wheel centre; its angular motor (target 0 rad/s,
@@ -17,6 +18,7 @@
 
 #include "controller/control_loop.h"
 #include "controller/slip_reference.h"
+#include "plugin/bullet_wheel.h"
 #include "plugin/core/plant.h"
 #include "plugin/core/quarter_car_def.h"
 #include "plugin/tire/road.h"
@@ -30,76 +32,48 @@ struct BulletQuarterCarPlacement {
   double chassis_height_m = 0.5;  // chassis centre of mass above the wheel centre
 };
 
-class BulletQuarterCar final : public btActionInterface {
+class BulletQuarterCar {
  public:
-  // Creates the bodies and the hinge, adds them and this action to `world`, and sets the wheel
+  // Creates the chassis and its wheel (a BulletWheel), adds them to `world`, and sets the wheel
   // rolling freely at vehicle.initial_speed_mps. The world's gravity must point along −z.
   // The world must outlive the returned object, which removes everything it added on destruction.
   // Validates `def` (throws ConfigError).
   static std::unique_ptr<BulletQuarterCar> Attach(btDiscreteDynamicsWorld& world,
                                                   const QuarterCarDef& def, Road road,
                                                   const BulletQuarterCarPlacement& place = {});
-  ~BulletQuarterCar() override;
+  ~BulletQuarterCar();
   BulletQuarterCar(const BulletQuarterCar&) = delete;
   BulletQuarterCar& operator=(const BulletQuarterCar&) = delete;
 
   // Brake torque capacity [N·m] for the following substeps (≥ 0).
-  void SetBrakeTorque(double torque_nm);
+  void SetBrakeTorque(double torque_nm) { wheel_->SetBrakeTorque(torque_nm); }
 
-  // Optional: run `loop` inside every substep (zero-order hold at its control period), so the ABS
-  // runs at its own rate however the caller steps the world. Pass nullptr to go back to
-  // SetBrakeTorque. The loop's physics_step_s must equal the world's fixed substep.
-  // The slip reference λd(t) given to the controller (default: the paper's step to 0.1).
-  void SetControlLoop(std::unique_ptr<ControlLoop> loop, const SlipReferenceDef& reference = {});
+  // Optional: run `loop` inside every substep (BulletWheel::SetControlLoop).
+  void SetControlLoop(std::unique_ptr<ControlLoop> loop, const SlipReferenceDef& reference = {}) {
+    wheel_->SetControlLoop(std::move(loop), reference);
+  }
 
   PlantState State() const;
   PlantLedger Ledger() const;
 
   // Non-empty after the tire callback met a non-finite value; forces are then no longer applied.
-  const std::string& fault() const { return fault_; }
+  const std::string& fault() const { return wheel_->fault(); }
 
   const btRigidBody& chassis() const { return *chassis_; }
-  const btRigidBody& wheel() const { return *wheel_; }
+  const btRigidBody& wheel() const { return wheel_->body(); }
+  const BulletWheel& wheel_unit() const { return *wheel_; }
   const QuarterCarDef& def() const { return def_; }
-  const Road& road() const { return road_; }
-
-  // btActionInterface: called by Bullet once per internal substep, after integrateTransforms.
-  void updateAction(btCollisionWorld* world, btScalar step_s) override;
-  void debugDraw(btIDebugDraw*) override {}
+  const Road& road() const { return wheel_->road(); }
 
  private:
   BulletQuarterCar(btDiscreteDynamicsWorld& world, const QuarterCarDef& def, Road road,
                    const BulletQuarterCarPlacement& place);
-  double NormalLoadFromContacts(btScalar step_s) const;
 
   btDiscreteDynamicsWorld& world_;
   QuarterCarDef def_;
-  Road road_;
-  BulletQuarterCarPlacement place_;
-
   std::unique_ptr<btCollisionShape> chassis_shape_;
-  std::unique_ptr<btCollisionShape> wheel_shape_;
   std::unique_ptr<btRigidBody> chassis_;
-  std::unique_ptr<btRigidBody> wheel_;
-  std::unique_ptr<btHingeConstraint> hinge_;
-  btJointFeedback feedback_{};
-  std::unique_ptr<ControlLoop> loop_;
-  SlipReferenceDef reference_;
-
-  // The state Bullet solved in the last substep, captured before the tire impulse for the next
-  // substep changes the velocities: every constraint holds in it, so it is what sensors read.
-  struct Solved {
-    double x_m = 0.0, v_mps = 0.0, v_hub_mps = 0.0, omega_radps = 0.0;
-  };
-  Solved Capture() const;
-
-  double brake_torque_nm_ = 0.0;
-  double time_s_ = 0.0;
-  Solved solved_;
-  // Last tire evaluation (the force applied for the coming substep).
-  double last_mu_ = 0.0, last_fx_n_ = 0.0, last_fz_n_ = 0.0;
-  PlantLedger ledger_;
-  std::string fault_;
+  std::unique_ptr<BulletWheel> wheel_;  // after chassis_: destroyed first, it hinges to it
 };
 
 }  // namespace brakelab

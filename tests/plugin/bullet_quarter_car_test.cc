@@ -6,23 +6,12 @@
 #include <limits>
 
 #include "tests/support/braking_fixture.h"
+#include "tests/support/user_world.h"
 
 namespace brakelab {
 namespace {
 
-struct UserWorld {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
-  btRigidBody ground{btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &ground_shape)};
-  UserWorld() {
-    world.setGravity(btVector3(0, 0, -9.8));
-    world.addRigidBody(&ground);
-  }
-};
+using testing::UserWorld;
 
 TEST(BulletQuarterCar, GivesTheSameMotionWhetherTheWorldTakesOneOrManySubstepsPerCall) {
   const double h = 1e-4;
