@@ -18,11 +18,12 @@ struct BareBulletWorld::Impl {
   std::unique_ptr<btHingeConstraint> hinge;
 };
 
-BareBulletWorld::BareBulletWorld(double step_s) : impl_(std::make_unique<Impl>()) {
+BareBulletWorld::BareBulletWorld(double step_s, int solver_iterations)
+    : impl_(std::make_unique<Impl>()) {
   Impl& w = *impl_;
   w.h = step_s;
   w.world.setGravity(btVector3(0, 0, -9.8));
-  w.world.getSolverInfo().m_numIterations = 4;  // the plug-in's default (BulletWorldDef)
+  w.world.getSolverInfo().m_numIterations = solver_iterations;
   w.ground = std::make_unique<btRigidBody>(
       btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &w.ground_shape));
   w.world.addRigidBody(w.ground.get());

@@ -9,7 +9,7 @@ namespace brakelab::bench {
 
 class BareBulletWorld {
  public:
-  explicit BareBulletWorld(double step_s);
+  BareBulletWorld(double step_s, int solver_iterations);
   ~BareBulletWorld();
   void Step();
 

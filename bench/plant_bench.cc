@@ -46,19 +46,23 @@ void BM_AnalyticPlantStep(benchmark::State& state) {
 }
 BENCHMARK(BM_AnalyticPlantStep)->Unit(benchmark::kMillisecond);
 
+// Argument: sequential-impulse iterations per substep (4: brakelab's default; 10: Bullet's).
 void BM_BulletQuarterCarStep(benchmark::State& state) {
+  BulletWorldDef w;
+  w.solver_iterations = static_cast<int>(state.range(0));
   StepLoop(
-      state, [] { return std::make_unique<BulletPlant>(QuarterCarDef{}, DryAsphalt()); },
+      state, [&] { return std::make_unique<BulletPlant>(QuarterCarDef{}, DryAsphalt(), w); },
       [](Plant& p) { p.Advance(1000.0); });
 }
-BENCHMARK(BM_BulletQuarterCarStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BulletQuarterCarStep)->Arg(4)->Arg(10)->Unit(benchmark::kMillisecond);
 
 void BM_BareBulletStep(benchmark::State& state) {
+  const int iterations = static_cast<int>(state.range(0));
   StepLoop(
-      state, [] { return std::make_unique<bench::BareBulletWorld>(kStep); },
+      state, [&] { return std::make_unique<bench::BareBulletWorld>(kStep, iterations); },
       [](bench::BareBulletWorld& w) { w.Step(); });
 }
-BENCHMARK(BM_BareBulletStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BareBulletStep)->Arg(4)->Arg(10)->Unit(benchmark::kMillisecond);
 
 // The constant-torque scene (scenes/paper_dry_asphalt_constant.toml) from file to summary.
 void DefaultScene(benchmark::State& state, const char* plant) {

@@ -119,7 +119,8 @@ BulletWheel::Solved BulletWheel::Capture() const {
   s.x_m = wheel_->getCenterOfMassPosition().x() - road_origin_x_m_;
   s.hub_speed_mps = wheel_->getLinearVelocity().dot(Forward(chassis_));
   s.chassis_speed_mps = chassis_.getLinearVelocity().dot(Forward(chassis_));
-  s.omega_radps = (wheel_->getAngularVelocity() - chassis_.getAngularVelocity()).dot(Axle(chassis_));
+  s.omega_radps =
+      (wheel_->getAngularVelocity() - chassis_.getAngularVelocity()).dot(Axle(chassis_));
   return s;
 }
 

@@ -24,9 +24,9 @@
 namespace brakelab {
 
 struct WheelDef {
-  double mass_kg = 20.0;         // vehicle.wheel_mass_kg
-  double inertia_kgm2 = 0.65;    // vehicle.wheel_inertia_kgm2: spin inertia J
-  double radius_m = 0.33;        // vehicle.wheel_radius_m: rolling radius R
+  double mass_kg = 20.0;       // vehicle.wheel_mass_kg
+  double inertia_kgm2 = 0.65;  // vehicle.wheel_inertia_kgm2: spin inertia J
+  double radius_m = 0.33;      // vehicle.wheel_radius_m: rolling radius R
   double slip_speed_floor_mps = kDefaultSlipSpeedFloorMps;  // tire.slip_speed_floor_mps
   DisturbanceDef disturbance;                               // brake-torque ripple of this brake
 };
@@ -38,12 +38,12 @@ void ValidateWheelDef(const WheelDef& def);  // throws ConfigError naming the sc
 
 // What the wheel's sensors and tire saw in the last substep.
 struct WheelState {
-  double t_s = 0.0;            // time since Attach
-  double x_m = 0.0;            // hub position along the road (world x − road origin)
-  double hub_speed_mps = 0.0;  // hub velocity along the forward direction
+  double t_s = 0.0;                // time since Attach
+  double x_m = 0.0;                // hub position along the road (world x − road origin)
+  double hub_speed_mps = 0.0;      // hub velocity along the forward direction
   double chassis_speed_mps = 0.0;  // the chassis's centre-of-mass velocity along it, same instant
-  double omega_radps = 0.0;    // spin relative to the chassis, about the axle
-  double slip = 0.0;           // braking slip (controller/slip.h)
+  double omega_radps = 0.0;        // spin relative to the chassis, about the axle
+  double slip = 0.0;               // braking slip (controller/slip.h)
   double mu = 0.0, fx_n = 0.0, fz_n = 0.0;  // the tire force applied for the coming substep
   double brake_torque_nm = 0.0;             // brake capacity commanded for the coming substep
 };
@@ -93,9 +93,8 @@ class BulletWheel final : public btActionInterface {
   void debugDraw(btIDebugDraw*) override {}
 
  private:
-  BulletWheel(btDiscreteDynamicsWorld& world, btRigidBody& chassis,
-              const btVector3& hub_in_chassis, const WheelDef& def, Road road,
-              double road_origin_x_m);
+  BulletWheel(btDiscreteDynamicsWorld& world, btRigidBody& chassis, const btVector3& hub_in_chassis,
+              const WheelDef& def, Road road, double road_origin_x_m);
   double NormalLoadFromContacts(btScalar step_s) const;
 
   // The state Bullet solved in the last substep, captured before the tire impulse for the next

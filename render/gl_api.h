@@ -9,57 +9,65 @@
 
 namespace brakelab {
 
-#define BRAKELAB_GL_FUNCTIONS(X)                                                                   \
-  X(PFNGLVIEWPORTPROC, Viewport)                                                                   \
-  X(PFNGLCLEARCOLORPROC, ClearColor)                                                               \
-  X(PFNGLCLEARPROC, Clear) X(PFNGLENABLEPROC, Enable) X(PFNGLDISABLEPROC, Disable) X(              \
-      PFNGLBLENDFUNCPROC, BlendFunc) X(PFNGLDEPTHMASKPROC,                                         \
-                                       DepthMask) X(PFNGLREADPIXELSPROC,                           \
-                                                    ReadPixels) X(PFNGLFINISHPROC, Finish)         \
-      X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers) X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer) X( \
-          PFNGLDELETEFRAMEBUFFERSPROC,                                                             \
-          DeleteFramebuffers) X(PFNGLGENRENDERBUFFERSPROC,                                         \
-                                GenRenderbuffers) X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)   \
-          X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers) X(                                  \
-              PFNGLRENDERBUFFERSTORAGEPROC,                                                        \
-              RenderbufferStorage) X(PFNGLFRAMEBUFFERRENDERBUFFERPROC,                             \
-                                     FramebufferRenderbuffer) X(PFNGLCHECKFRAMEBUFFERSTATUSPROC,   \
-                                                                CheckFramebufferStatus)            \
-              X(PFNGLCREATESHADERPROC, CreateShader) X(PFNGLSHADERSOURCEPROC, ShaderSource) X(     \
-                  PFNGLCOMPILESHADERPROC,                                                          \
-                  CompileShader) X(PFNGLGETSHADERIVPROC,                                           \
-                                   GetShaderiv) X(PFNGLGETSHADERINFOLOGPROC,                       \
-                                                  GetShaderInfoLog) X(PFNGLCREATEPROGRAMPROC,      \
-                                                                      CreateProgram)               \
-                  X(PFNGLATTACHSHADERPROC, AttachShader) X(PFNGLLINKPROGRAMPROC, LinkProgram) X(   \
-                      PFNGLGETPROGRAMIVPROC,                                                       \
-                      GetProgramiv) X(PFNGLGETPROGRAMINFOLOGPROC,                                  \
-                                      GetProgramInfoLog) X(PFNGLDELETESHADERPROC, DeleteShader)    \
-                      X(PFNGLDELETEPROGRAMPROC, DeleteProgram) X(PFNGLUSEPROGRAMPROC, UseProgram)  \
-                          X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation) X(                    \
-                              PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv) X(PFNGLUNIFORM4FPROC,   \
-                                                                             Uniform4f)            \
-                              X(PFNGLUNIFORM3FPROC, Uniform3f) X(PFNGLUNIFORM1IPROC, Uniform1i) X( \
-                                  PFNGLGENVERTEXARRAYSPROC,                                        \
-                                  GenVertexArrays) X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)    \
-                                  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays) X(            \
-                                      PFNGLGENBUFFERSPROC,                                         \
-                                      GenBuffers) X(PFNGLBINDBUFFERPROC,                           \
-                                                    BindBuffer) X(PFNGLBUFFERDATAPROC, BufferData) \
-                                      X(PFNGLDELETEBUFFERSPROC, DeleteBuffers) X(                  \
-                                          PFNGLENABLEVERTEXATTRIBARRAYPROC,                        \
-                                          EnableVertexAttribArray)                                 \
-                                          X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer) X(  \
-                                              PFNGLDRAWARRAYSPROC, DrawArrays)                     \
-                                              X(PFNGLGENTEXTURESPROC, GenTextures) X(              \
-                                                  PFNGLBINDTEXTUREPROC, BindTexture)               \
-                                                  X(PFNGLDELETETEXTURESPROC, DeleteTextures) X(    \
-                                                      PFNGLTEXIMAGE2DPROC, TexImage2D)             \
-                                                      X(PFNGLTEXPARAMETERIPROC, TexParameteri) X(  \
-                                                          PFNGLPIXELSTOREIPROC, PixelStorei)       \
-                                                          X(PFNGLACTIVETEXTUREPROC, ActiveTexture) \
-                                                              X(PFNGLLINEWIDTHPROC, LineWidth)     \
-                                                                  X(PFNGLGETERRORPROC, GetError)
+// One X(type, name) per function. clang-format cannot lay out an X-macro list readably.
+// clang-format off
+#define BRAKELAB_GL_FUNCTIONS(X) \
+  X(PFNGLVIEWPORTPROC, Viewport) \
+  X(PFNGLCLEARCOLORPROC, ClearColor) \
+  X(PFNGLCLEARPROC, Clear) \
+  X(PFNGLENABLEPROC, Enable) \
+  X(PFNGLDISABLEPROC, Disable) \
+  X(PFNGLBLENDFUNCPROC, BlendFunc) \
+  X(PFNGLDEPTHMASKPROC, DepthMask) \
+  X(PFNGLREADPIXELSPROC, ReadPixels) \
+  X(PFNGLFINISHPROC, Finish) \
+  X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers) \
+  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer) \
+  X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers) \
+  X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers) \
+  X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer) \
+  X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers) \
+  X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage) \
+  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer) \
+  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus) \
+  X(PFNGLCREATESHADERPROC, CreateShader) \
+  X(PFNGLSHADERSOURCEPROC, ShaderSource) \
+  X(PFNGLCOMPILESHADERPROC, CompileShader) \
+  X(PFNGLGETSHADERIVPROC, GetShaderiv) \
+  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog) \
+  X(PFNGLCREATEPROGRAMPROC, CreateProgram) \
+  X(PFNGLATTACHSHADERPROC, AttachShader) \
+  X(PFNGLLINKPROGRAMPROC, LinkProgram) \
+  X(PFNGLGETPROGRAMIVPROC, GetProgramiv) \
+  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog) \
+  X(PFNGLDELETESHADERPROC, DeleteShader) \
+  X(PFNGLDELETEPROGRAMPROC, DeleteProgram) \
+  X(PFNGLUSEPROGRAMPROC, UseProgram) \
+  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation) \
+  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv) \
+  X(PFNGLUNIFORM4FPROC, Uniform4f) \
+  X(PFNGLUNIFORM3FPROC, Uniform3f) \
+  X(PFNGLUNIFORM1IPROC, Uniform1i) \
+  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays) \
+  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray) \
+  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays) \
+  X(PFNGLGENBUFFERSPROC, GenBuffers) \
+  X(PFNGLBINDBUFFERPROC, BindBuffer) \
+  X(PFNGLBUFFERDATAPROC, BufferData) \
+  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers) \
+  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray) \
+  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer) \
+  X(PFNGLDRAWARRAYSPROC, DrawArrays) \
+  X(PFNGLGENTEXTURESPROC, GenTextures) \
+  X(PFNGLBINDTEXTUREPROC, BindTexture) \
+  X(PFNGLDELETETEXTURESPROC, DeleteTextures) \
+  X(PFNGLTEXIMAGE2DPROC, TexImage2D) \
+  X(PFNGLTEXPARAMETERIPROC, TexParameteri) \
+  X(PFNGLPIXELSTOREIPROC, PixelStorei) \
+  X(PFNGLACTIVETEXTUREPROC, ActiveTexture) \
+  X(PFNGLLINEWIDTHPROC, LineWidth) \
+  X(PFNGLGETERRORPROC, GetError)
+// clang-format on
 
 struct GlApi {
 #define BRAKELAB_GL_MEMBER(type, name) type name = nullptr;

@@ -404,9 +404,9 @@ Scene LoadSweepRunScene(const Sweep& sw, const SweepRun& r) {
     // The loader names an override's source "--set key=value" (scene_loader.cc).
     for (size_t i = 0; i < mine.size() && i < r.positions.size(); ++i) {
       if (e.file() == "--set " + mine[i]) {
-        throw SceneError(sw.source, r.positions[i].first, r.positions[i].second, e.key(),
-                         e.message() + " (run " + std::to_string(r.id) + ": " +
-                             r.values[i].second + ")");
+        throw SceneError(
+            sw.source, r.positions[i].first, r.positions[i].second, e.key(),
+            e.message() + " (run " + std::to_string(r.id) + ": " + r.values[i].second + ")");
       }
     }
     throw;

@@ -1,6 +1,6 @@
 // Sweep files: a base scene and the runs to make from it, as scene-key overrides (scenes/README.md,
-// "Sweeps"). Either a grid, [axes] (cartesian product, in the file's order, the last key varying fastest), or
-// `samples = N` random draws from [distributions] with a seed. Errors are SceneErrors
+// "Sweeps"). Either a grid, [axes] (cartesian product, in the file's order, the last key varying
+// fastest), or `samples = N` random draws from [distributions] with a seed. Errors are SceneErrors
 // (`file:line:column: key: expected`), exactly like a scene's.
 #ifndef BRAKELAB_SCENES_SWEEP_H_
 #define BRAKELAB_SCENES_SWEEP_H_

@@ -84,8 +84,8 @@ TEST(BulletWheel, BrakingOneWheelLeavesTheOtherRollingWithOnlyTheSlipItsSpinDown
   EXPECT_GT(front.slip, 0.01);
   const double fx_rear = car.wheel.inertia_kgm2 * decel / (car.wheel.radius_m * car.wheel.radius_m);
   const double slope = car.wheels[1]->road().TireAt(rear.x_m).MuSlope(0.0);
-  EXPECT_NEAR(rear.fx_n, -fx_rear, 0.01 * fx_rear);  // measured: 0.03 % off
-  const double slip_rear = -fx_rear / (rear.fz_n * slope);  // linear tire: μ ≈ μ'(0) λ
+  EXPECT_NEAR(rear.fx_n, -fx_rear, 0.01 * fx_rear);               // measured: 0.03 % off
+  const double slip_rear = -fx_rear / (rear.fz_n * slope);        // linear tire: μ ≈ μ'(0) λ
   EXPECT_NEAR(rear.slip, slip_rear, 0.01 * std::abs(slip_rear));  // measured: 0.3 % off
   // The front wheel is ahead of the rear by the wheel base, on the road's own x.
   EXPECT_NEAR(front.x_m - rear.x_m, 2 * kWheelBaseHalfM, 1e-6);
@@ -97,8 +97,8 @@ TEST(BulletWheel, ChangesTheVehicleMomentumByTheSumOfTheTireImpulses) {
   car.wheels[0]->SetBrakeTorque(1500.0);
   car.wheels[1]->SetBrakeTorque(700.0);
   for (int i = 0; i < 10000; ++i) car.Step();
-  const double impulse = car.wheels[0]->Ledger().tire_impulse_ns +
-                         car.wheels[1]->Ledger().tire_impulse_ns;
+  const double impulse =
+      car.wheels[0]->Ledger().tire_impulse_ns + car.wheels[1]->Ledger().tire_impulse_ns;
   EXPECT_GT(impulse, 1000.0);
   EXPECT_NEAR(p0 - car.MomentumNs(), impulse, 1e-9 * impulse);
 }

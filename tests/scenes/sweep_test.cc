@@ -92,8 +92,9 @@ TEST(Sweep, ReportsARunValueOutOfRangeAtItsPlaceInTheSweepFile) {
   // Out of range is not an input error (a random draw may cross it): the run fails, and its
   // error points at the value in the sweep file, not at an anonymous override.
   // Runs: (-5, ice), (-5, icee), (10, ice), (10, icee).
-  const Sweep sw = Load("base = \"ecu_1khz.toml\"\n[axes]\n\"vehicle.initial_speed_mps\" = "
-                        "[-5.0, 10.0]\n\"road.surface\" = [\"ice\", \"icee\"]\n");
+  const Sweep sw = Load(
+      "base = \"ecu_1khz.toml\"\n[axes]\n\"vehicle.initial_speed_mps\" = "
+      "[-5.0, 10.0]\n\"road.surface\" = [\"ice\", \"icee\"]\n");
   ASSERT_EQ(sw.runs.size(), 4u);
   try {
     LoadSweepRunScene(sw, sw.runs[0]);
