@@ -1,11 +1,37 @@
-// brakelab: the command-line tool. Sub-commands: run, validate. See README.md.
+// brakelab: the command-line tool. Sub-commands: run, compare, sweep, merge, render, validate.
+// See README.md. Built twice from this file: `brakelab` without the renderer, which hands
+// `render` to `brakelab-render` (BRAKELAB_WITH_RENDER) in its own folder; see app/CMakeLists.txt.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "app/commands.h"
-#include "app/render_command.h"
+#include "app/render_command.h"  // options only in `brakelab`; RenderCommand in brakelab-render
 #include "app/sweep_command.h"
+
+namespace {
+
+#ifndef BRAKELAB_WITH_RENDER
+// Replaces this process with brakelab-render from this executable's folder, same arguments.
+int ExecRenderer(char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path renderer =
+      (ec ? std::filesystem::path(argv[0]) : self).parent_path() / "brakelab-render";
+  argv[0] = const_cast<char*>("brakelab");
+  execv(renderer.c_str(), argv);
+  std::cerr << "error: render: cannot start " << renderer.string() << ": " << std::strerror(errno)
+            << " (it is built beside brakelab)\n";
+  return 1;
+}
+#endif
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace brakelab;
@@ -102,12 +128,16 @@ int main(int argc, char** argv) {
     return CompareCommand(cmp, std::cout, std::cerr);
   }
   if (*render_cmd) {
+#ifndef BRAKELAB_WITH_RENDER
+    return ExecRenderer(argv);
+#else
     if (!rnd_plant.empty()) rnd.plant = rnd_plant;
     std::stringstream list(rnd_list);
     for (std::string name; std::getline(list, name, ',');) {
       if (!name.empty()) rnd.controllers.push_back(name);
     }
     return RenderCommand(rnd, std::cout, std::cerr);
+#endif
   }
   if (*sweep_cmd) {
     if (!ParseShard(shard, sweep.shard_k, sweep.shard_m)) {

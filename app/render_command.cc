@@ -1,6 +1,7 @@
 #include "app/render_command.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <ostream>
 
@@ -117,9 +118,13 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
         << " fps, " << context->Name() << ", " << video.EncoderName() << ") to "
         << (dir / "video.mp4").string() << "\n";
     for (size_t i = 0; i < results.size(); ++i) {
-      out << "  " << lanes[i].label << ": stopped in "
-          << FormatDouble(results[i].summary.stopping_distance_m) << " m, ratio "
-          << FormatDouble(results[i].summary.distance_ratio) << "\n";
+      char line[160];
+      std::snprintf(line, sizeof line, "  %s: %s %.3f m in %.3f s, distance ratio %.4f\n",
+                    lanes[i].label.c_str(),
+                    results[i].summary.stopped ? "stopped in" : "not stopped after",
+                    results[i].summary.stopping_distance_m, results[i].summary.stopping_time_s,
+                    results[i].summary.distance_ratio);
+      out << line;
     }
   } catch (const GlContextError& e) {
     err << "error: " << e.what() << "\n";

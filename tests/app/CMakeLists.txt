@@ -1,2 +1,2 @@
 brakelab_test(app_test SOURCES run_command_test.cc sweep_command_test.cc LIBS brakelab_app)
-add_dependencies(app_test brakelab)
+add_dependencies(app_test brakelab brakelab-render)

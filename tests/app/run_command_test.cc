@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -88,6 +90,23 @@ TEST(BrakelabBinary, ExitsNonZeroOnABadSetOverride) {
                           out.string() + " 2>/dev/null";
   const int status = std::system(cmd.c_str());
   EXPECT_NE(status, 0);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(BrakelabBinary, HandsRenderToBrakelabRenderWithTheSameArguments) {
+  // `brakelab` is built without the renderer; only brakelab-render can read this scene and
+  // refuse its bad override, so the refusal proves the hand-over (with argv intact).
+  const fs::path out = FreshDir("render_handover");
+  const std::string log = (out.parent_path() / "render_handover.log").string();
+  const std::string cmd = std::string(BRAKELAB_BINARY) + " render " + BRAKELAB_SOURCE_DIR +
+                          "/scenes/locked_wheel.toml --set vehicle.mass_kg=-1 --out " +
+                          out.string() + " 2>" + log;
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), kExitBadInput);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("vehicle.mass_kg"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(out));
 }
 
