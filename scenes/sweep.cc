@@ -10,7 +10,6 @@
 #include <functional>
 #include <limits>
 #include <numbers>
-#include <regex>
 #include <sstream>
 
 namespace brakelab {
@@ -80,10 +79,16 @@ struct Axis {
   std::vector<std::pair<int, int>> positions;  // per value (a range: the range's own position)
 };
 
-// The loader's wording for a value of the wrong TOML type: "expected a number, got string".
+// The loader's wording for a value of the wrong TOML type: "expected a number, got a string"
+// (scene_loader.cc, TypeName). A value error reads differently: "..., got 'icee'; did you mean".
 bool IsTypeError(const std::string& message) {
-  static const std::regex kType(R"(^expected an? [a-z ]+, (got|found) [a-z -]+$)");
-  return std::regex_match(message, kType);
+  const bool expects_type =
+      message.rfind("expected a ", 0) == 0 || message.rfind("expected an ", 0) == 0;
+  const size_t got = message.find(", got a");
+  const size_t found = message.find(", found a");
+  const size_t at = got != std::string::npos ? got : found;
+  return expects_type && at != std::string::npos &&
+         message.find_first_of("';", at) == std::string::npos;
 }
 
 std::pair<int, int> LineColumn(const toml::node& n) {
