@@ -75,6 +75,12 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--set", sweep.overrides, "Override a base-scene key for every run")
       ->allow_extra_args(false);
   sweep_cmd->add_option("--out", sweep.out_dir, "Output folder (default: out/sweep)");
+  sweep_cmd
+      ->add_option("--run-timeout", sweep.run_timeout_s,
+                   "Wall seconds a run may take before it is killed and recorded as failed")
+      ->check(CLI::PositiveNumber);
+  sweep_cmd->add_flag("--retry-failed", sweep.retry_failed,
+                      "On resume, run the runs recorded as failed again");
 
   std::string merge_out;
   std::vector<std::string> merge_dirs;

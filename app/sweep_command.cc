@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -126,7 +128,9 @@ bool ReadAll(int fd, void* data, size_t n) {
 struct Worker {
   pid_t pid = -1;
   int cmd = -1, res = -1;
-  long busy = -1;  // index into the shard's runs, or -1
+  long busy = -1;                                 // index into the shard's runs, or -1
+  std::chrono::steady_clock::time_point started;  // of the busy run
+  bool killed_for_time = false;                   // --run-timeout expired on the busy run
 };
 
 Worker Spawn(const Sweep& sw, const std::vector<SweepRun>& runs, std::vector<Worker>& all) {
@@ -161,6 +165,27 @@ Worker Spawn(const Sweep& sw, const std::vector<SweepRun>& runs, std::vector<Wor
   return w;
 }
 
+// The status field of a results row: after run_id and the `axes` axis values, which CsvField
+// quotes when they hold a comma or a quote.
+std::string StatusOf(const std::string& row, size_t axes) {
+  size_t field = 0, i = 0;
+  while (i < row.size() && field < axes + 1) {
+    if (row[i] == '"') {  // a quoted field: "" is an escaped quote
+      for (++i; i < row.size() && !(row[i] == '"' && (i + 1 >= row.size() || row[i + 1] != '"'));
+           i += row[i] == '"' ? 2 : 1) {
+      }
+      ++i;
+    } else {
+      while (i < row.size() && row[i] != ',') ++i;
+    }
+    ++i;  // the comma
+    ++field;
+  }
+  const size_t end = row.find(',', i);
+  return i < row.size() ? row.substr(i, end == std::string::npos ? std::string::npos : end - i)
+                        : std::string();
+}
+
 struct Existing {
   std::string header;
   std::map<long, std::string> rows;  // run_id → full line with '\n'
@@ -185,7 +210,7 @@ Existing ReadResults(const fs::path& path, bool truncate_torn) {
     }
     if (line.empty()) continue;
     const long id = std::strtol(line.c_str(), nullptr, 10);
-    e.rows.emplace(id, line + "\n");
+    e.rows.insert_or_assign(id, line + "\n");  // a retried run: its latest row counts
   }
   return e;
 }
@@ -261,7 +286,9 @@ int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err)
         err << "error: " << results.string() << " has another header; use a new --out\n";
         return kExitBadInput;
       }
-      for (const auto& [id, row] : e.rows) done.insert(id);
+      for (const auto& [id, row] : e.rows) {
+        if (!(opts.retry_failed && StatusOf(row, sw.columns.size()) == "failed")) done.insert(id);
+      }
     }
   }
   std::vector<long> todo;
@@ -293,6 +320,7 @@ int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err)
     if (next < todo.size()) {
       const std::int64_t index = todo[next++];
       w.busy = index;
+      w.started = std::chrono::steady_clock::now();
       WriteAll(w.cmd, &index, sizeof index);
     } else if (w.cmd >= 0) {
       close(w.cmd);  // no more work: the worker exits
@@ -303,7 +331,7 @@ int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err)
   auto record = [&](const std::string& row) {
     WriteAll(fd, row.data(), row.size());  // one write per row: O_APPEND keeps rows whole
     ++finished;
-    if (row.find(",failed,") != std::string::npos) ++failed;
+    if (StatusOf(row, sw.columns.size()) == "failed") ++failed;
     bar.Update(finished);
   };
   try {
@@ -314,7 +342,25 @@ int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err)
     while (!workers.empty()) {
       std::vector<pollfd> fds;
       for (const Worker& w : workers) fds.push_back({w.res, POLLIN, 0});
-      if (poll(fds.data(), fds.size(), -1) < 0) {
+      // With --run-timeout, wake up when the oldest busy run is due, and kill any run past it:
+      // its worker's pipe then reads EOF below, and the run is recorded as timed out.
+      int wait_ms = -1;
+      if (opts.run_timeout_s > 0) {
+        const auto now = std::chrono::steady_clock::now();
+        for (Worker& w : workers) {
+          if (w.busy < 0 || w.killed_for_time) continue;
+          const double left_s =
+              opts.run_timeout_s - std::chrono::duration<double>(now - w.started).count();
+          if (left_s <= 0) {
+            kill(w.pid, SIGKILL);
+            w.killed_for_time = true;
+            continue;
+          }
+          const int ms = static_cast<int>(std::ceil(std::min(left_s, 3600.0) * 1000.0));
+          wait_ms = wait_ms < 0 ? ms : std::min(wait_ms, ms);
+        }
+      }
+      if (poll(fds.data(), fds.size(), wait_ms) < 0) {
         if (errno == EINTR) continue;
         throw std::runtime_error("poll failed");
       }
@@ -339,10 +385,14 @@ int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err)
         close(w.res);
         if (w.cmd >= 0) close(w.cmd);
         const long lost = w.busy;
+        const bool timed_out = w.killed_for_time;
         workers.erase(workers.begin() + static_cast<long>(i));
         if (lost >= 0) {
+          std::ostringstream limit;
+          limit << "timed out after " << opts.run_timeout_s << " s (--run-timeout)";
           const std::string why =
-              WIFSIGNALED(status)
+              timed_out ? limit.str()
+              : WIFSIGNALED(status)
                   ? "worker crashed: signal " + std::to_string(WTERMSIG(status)) + " (" +
                         strsignal(WTERMSIG(status)) + ")"
                   : "worker exited with code " + std::to_string(WEXITSTATUS(status));

@@ -14,14 +14,17 @@ struct SweepOptions {
   int jobs = 0;                        // 0: one worker per core
   int shard_k = 1, shard_m = 1;        // --shard K/M
   std::string out_dir = "out/sweep";
+  double run_timeout_s = 0.0;  // --run-timeout: wall seconds per run, then it is killed (0: none)
+  bool retry_failed = false;   // --retry-failed: on resume, run the failed runs again
 };
 
 // Parses "K/M" with 1 <= K <= M; returns false on a malformed value.
 bool ParseShard(const std::string& text, int& k, int& m);
 
 // Runs every run of the shard not yet in DIR/results.csv, in worker processes. Each row is
-// appended as its run completes; a failed or crashed run is recorded with its error. When all
-// runs are in, results.csv is rewritten sorted by run_id (atomically).
+// appended as its run completes; a failed, crashed or timed-out run is recorded with its error.
+// When all runs are in, results.csv is rewritten sorted by run_id (atomically), keeping the
+// latest row of a run that was retried.
 int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err);
 
 // Joins shard folders into OUT: same sweep (fingerprint) required, one row per run_id.

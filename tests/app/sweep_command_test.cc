@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -87,6 +88,42 @@ TEST(SweepCommand, SurvivesAWorkerCrashAndRecordsItAsAFailedRun) {
   // "worker crashed: signal 11 (Segmentation fault)"; under ASan its handler exits with code 1.
   EXPECT_NE(lines[2].find(",failed,worker "), std::string::npos) << lines[2];
   for (int i : {1, 3, 4}) EXPECT_NE(lines[i].find(",ok,"), std::string::npos) << lines[i];
+}
+
+TEST(SweepCommand, KillsARunPastItsTimeoutAndRecordsIt) {
+  // Run 1 needs 1e7 physics steps (seconds of wall time); run 0 needs 1e4.
+  const fs::path d = Fresh("timeout");
+  const auto sweep = WriteSweep(d, "\"sim.physics_step_s\" = [1e-4, 1e-7]\n");
+  SweepOptions o = Options(sweep, d / "out");
+  o.run_timeout_s = 0.5;
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(RunSweep(o), kExitOk);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  const auto lines = Lines(d / "out" / "results.csv");
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_NE(lines[1].find(",ok,"), std::string::npos) << lines[1];
+  EXPECT_NE(lines[2].find(",failed,timed out after 0.5 s (--run-timeout)"), std::string::npos)
+      << lines[2];
+}
+
+TEST(SweepCommand, RetriesTheFailedRunsOnResumeWhenAsked) {
+  const fs::path d = Fresh("retry");
+  const auto sweep = WriteSweep(d, "\"tire.theta\" = [0.6, 0.7, 0.8]\n");
+  setenv("BRAKELAB_TEST_CRASH_RUN", "1", 1);
+  ASSERT_EQ(RunSweep(Options(sweep, d / "out")), kExitOk);
+  unsetenv("BRAKELAB_TEST_CRASH_RUN");
+  ASSERT_NE(Lines(d / "out" / "results.csv")[2].find(",failed,"), std::string::npos);
+  // A plain resume keeps the failure; --retry-failed runs it again and keeps the new row only.
+  ASSERT_EQ(RunSweep(Options(sweep, d / "out")), kExitOk);
+  ASSERT_NE(Lines(d / "out" / "results.csv")[2].find(",failed,"), std::string::npos);
+  SweepOptions o = Options(sweep, d / "out");
+  o.retry_failed = true;
+  std::ostringstream so, se;
+  ASSERT_EQ(SweepCommand(o, so, se), kExitOk) << se.str();
+  EXPECT_NE(so.str().find("2 already done"), std::string::npos) << so.str();
+  const auto lines = Lines(d / "out" / "results.csv");
+  ASSERT_EQ(lines.size(), 4u);
+  for (int i : {1, 2, 3}) EXPECT_NE(lines[i].find(",ok,"), std::string::npos) << lines[i];
 }
 
 TEST(SweepCommand, ResumesAnInterruptedSweepWithoutDuplicateRows) {
