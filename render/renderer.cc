@@ -15,6 +15,17 @@
 namespace brakelab {
 namespace {
 
+// The smallest of 1, 1.5, 2, 3, 5, 6 × 10^k at or above x (x ≤ 0 gives 1): a chart axis top
+// that reads in round numbers and splits into three ticks of round values (3000 → 0, 1000, 2000).
+double NiceCeiling(double x) {
+  if (!(x > 0)) return 1.0;
+  const double decade = std::pow(10.0, std::floor(std::log10(x)));
+  for (double m : {1.0, 1.5, 2.0, 3.0, 5.0, 6.0, 10.0}) {
+    if (m * decade >= x * (1 - 1e-12)) return m * decade;
+  }
+  return 10.0 * decade;
+}
+
 using Mat4 = Eigen::Matrix4f;
 using Vec3 = Eigen::Vector3f;
 
@@ -143,6 +154,8 @@ struct Renderer::Impl {
   };
   std::map<unsigned, Glyph> glyphs;
   float line_height = 16;
+  double peak_torque_nm = 0.0;     // over every lane's trace
+  double torque_axis_nm = 3000.0;  // top of the torque chart: NiceCeiling(peak)
   std::vector<std::uint8_t> pixels, flipped;
   Mat4 view_proj;
 
@@ -167,7 +180,9 @@ struct Renderer::Impl {
         on = skid;
       }
       skids.push_back(std::move(sk));
+      for (const TraceRow& r : tr) peak_torque_nm = std::max(peak_torque_nm, r.brake_torque_nm);
     }
+    torque_axis_nm = NiceCeiling(peak_torque_nm);
     CreateTargets();
     mesh_prog = Program(kMeshVs, kMeshFs);
     hud_prog = Program(kHudVs, kHudFs);
@@ -658,16 +673,39 @@ const std::vector<std::uint8_t>& Renderer::Render(double t_s) {
       m.Text(buf, 2 * pad, ty, dim);
       ty += lh * 1.6f;
     }
-    // Strip charts: slip (with its reference) and brake torque over the last 3 s.
+    // Strip charts: slip (with its reference) and brake torque over the last 3 s, on fixed
+    // axes with gridlines and tick values, so a viewer reads numbers, not just shapes. Slip is
+    // drawn on [0, 0.3] (an ABS band; a locking wheel pins the line at the top, labelled 0.3+);
+    // torque on [0, NiceCeiling of the runs' peak].
     const float cw = d.width * 0.30f, ch = d.height * 0.16f, cx0 = d.width - cw - pad;
     const double t1 = std::max(t_s, 3.0), t0 = t1 - 3.0;
     const char* names[] = {"slip λ (dashed: λd)", "brake torque [N·m]"};
+    const Color grid{0.55f, 0.6f, 0.65f, 0.45f}, tick{0.75f, 0.8f, 0.85f, 1};
     for (int chart = 0; chart < 2; ++chart) {
-      const float cy = pad + chart * (ch + 2.2f * lh);
-      m.Rect(cx0, cy, cw, ch + 1.4f * lh, {0.05f, 0.07f, 0.10f, 0.72f});
+      const float cy = pad + chart * (ch + 3.6f * lh);
+      m.Rect(cx0, cy, cw, ch + 2.8f * lh, {0.05f, 0.07f, 0.10f, 0.72f});
       m.Text(names[chart], cx0 + pad, cy + lh, white);
-      const float py = cy + 1.3f * lh, phh = ch - 0.2f * lh;
-      const double lo = 0.0, hi = chart == 0 ? 0.3 : 3000.0;
+      const float label_w = 3.2f * lh;  // room for the tick values on the left
+      const float px0 = cx0 + pad + label_w, pw = cw - 2 * pad - label_w;
+      const float py = cy + 1.9f * lh, phh = ch - 0.2f * lh;
+      const double lo = 0.0, hi = chart == 0 ? 0.3 : m.torque_axis_nm;
+      for (int k = 0; k <= 3; ++k) {
+        const double value = lo + (hi - lo) * k / 3.0;
+        m.StripChart(px0, py, pw, phh, {{t0, value}, {t1, value}}, t0, t1, lo, hi, grid);
+        char label[32];
+        if (chart == 0) {
+          std::snprintf(label, sizeof label, k == 3 ? "%.1f+" : "%.1f", value);
+        } else {
+          std::snprintf(label, sizeof label, "%.0f", value);
+        }
+        const float yy = py + phh - static_cast<float>(k) / 3.0f * phh + 0.35f * lh;
+        m.Text(label, cx0 + pad, yy, tick);
+      }
+      char tl[32], tr[32];
+      std::snprintf(tl, sizeof tl, "%.1f s", t0);
+      std::snprintf(tr, sizeof tr, "%.1f s", t1);
+      m.Text(tl, px0, py + phh + 1.05f * lh, tick);
+      m.Text(tr, px0 + pw - 2.6f * lh, py + phh + 1.05f * lh, tick);
       for (size_t k = 0; k < m.lanes.size(); ++k) {
         std::vector<std::pair<double, double>> pts, ref;
         for (const TraceRow& r : *m.lanes[k].trace) {
@@ -675,14 +713,16 @@ const std::vector<std::uint8_t>& Renderer::Render(double t_s) {
           pts.push_back({r.t_s, chart == 0 ? r.slip : r.brake_torque_nm});
           if (chart == 0 && k == 0) ref.push_back({r.t_s, r.slip_ref});
         }
-        m.StripChart(cx0 + pad, py, cw - 2 * pad, phh, pts, t0, t1, lo, hi,
+        gl.LineWidth(2.0f);  // the data lines stand out from the 1-pixel grid
+        m.StripChart(px0, py, pw, phh, pts, t0, t1, lo, hi,
                      kLaneColors[k % std::size(kLaneColors)]);
+        gl.LineWidth(1.0f);
         if (!ref.empty()) {
           std::vector<std::pair<double, double>> dashes;
           for (size_t i = 0; i < ref.size(); i += 80) {
             dashes.assign(ref.begin() + static_cast<long>(i),
                           ref.begin() + static_cast<long>(std::min(i + 40, ref.size())));
-            m.StripChart(cx0 + pad, py, cw - 2 * pad, phh, dashes, t0, t1, lo, hi, white);
+            m.StripChart(px0, py, pw, phh, dashes, t0, t1, lo, hi, white);
           }
         }
       }
