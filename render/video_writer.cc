@@ -11,8 +11,13 @@ extern "C" {
 #include <unistd.h>
 
 #include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <fstream>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 namespace brakelab {
 namespace {
@@ -48,6 +53,62 @@ struct VideoWriter::Impl {
   long next_pts = 0;
   bool closed = false;
 
+  // Encoding runs on its own thread, so that colour conversion and x264 overlap the rendering of
+  // the next frame (measured: 1.47 of 2 cores busy without it). AddFrame copies the frame into
+  // one of kSlots buffers and returns; it waits only when every slot is still queued.
+  static constexpr size_t kSlots = 2;
+  std::thread worker;
+  std::mutex mu;
+  std::condition_variable changed;
+  std::deque<std::vector<std::uint8_t>> queued, spare;
+  bool finishing = false;
+  std::exception_ptr error;  // the encoder thread's failure, rethrown by AddFrame or Close
+
+  void Encode(const std::uint8_t* rgba) {
+    Check(av_frame_make_writable(frame), "frame writable");
+    const std::uint8_t* src[1] = {rgba};
+    const int stride[1] = {width * 4};
+    sws_scale(sws, src, stride, 0, height, frame->data, frame->linesize);
+    frame->pts = next_pts++;
+    Check(avcodec_send_frame(enc, frame), "send frame");
+    Drain(false);
+  }
+
+  void Work() {
+    while (true) {
+      std::vector<std::uint8_t> image;
+      {
+        std::unique_lock lock(mu);
+        changed.wait(lock, [&] { return !queued.empty() || finishing; });
+        if (queued.empty()) return;  // finishing, and everything is encoded
+        image = std::move(queued.front());
+        queued.pop_front();
+      }
+      try {
+        Encode(image.data());
+      } catch (...) {
+        std::lock_guard lock(mu);
+        error = std::current_exception();
+        queued.clear();
+        finishing = true;
+        changed.notify_all();
+        return;
+      }
+      std::lock_guard lock(mu);
+      spare.push_back(std::move(image));
+      changed.notify_all();
+    }
+  }
+
+  void StopWorker() {
+    {
+      std::lock_guard lock(mu);
+      finishing = true;
+    }
+    changed.notify_all();
+    if (worker.joinable()) worker.join();
+  }
+
   void Drain(bool flush) {
     if (flush) Check(avcodec_send_frame(enc, nullptr), "flush");
     while (true) {
@@ -61,6 +122,11 @@ struct VideoWriter::Impl {
   }
 
   ~Impl() {
+    if (!closed) {
+      std::lock_guard lock(mu);
+      queued.clear();  // an abandoned video: do not encode what is left
+    }
+    StopWorker();
     av_packet_free(&pkt);
     av_frame_free(&frame);
     sws_freeContext(sws);
@@ -115,24 +181,38 @@ VideoWriter::VideoWriter(const std::filesystem::path& path, int width, int heigh
   m.frame->height = height;
   Check(av_frame_get_buffer(m.frame, 0), "frame buffer");
   m.pkt = av_packet_alloc();
+  m.worker = std::thread([&m] { m.Work(); });
 }
 
 VideoWriter::~VideoWriter() = default;
 
 void VideoWriter::AddFrame(const std::uint8_t* rgba) {
   Impl& m = *impl_;
-  Check(av_frame_make_writable(m.frame), "frame writable");
-  const std::uint8_t* src[1] = {rgba};
-  const int stride[1] = {m.width * 4};
-  sws_scale(m.sws, src, stride, 0, m.height, m.frame->data, m.frame->linesize);
-  m.frame->pts = m.next_pts++;
-  Check(avcodec_send_frame(m.enc, m.frame), "send frame");
-  m.Drain(false);
+  const size_t bytes = static_cast<size_t>(m.width) * m.height * 4;
+  std::vector<std::uint8_t> slot;
+  {
+    std::unique_lock lock(m.mu);
+    m.changed.wait(lock, [&] { return m.queued.size() < Impl::kSlots || m.error; });
+    if (m.error) std::rethrow_exception(m.error);
+    if (m.closed || m.finishing) throw std::logic_error("video: AddFrame after Close");
+    if (!m.spare.empty()) {
+      slot = std::move(m.spare.front());
+      m.spare.pop_front();
+    }
+  }
+  slot.assign(rgba, rgba + bytes);
+  {
+    std::lock_guard lock(m.mu);
+    m.queued.push_back(std::move(slot));
+  }
+  m.changed.notify_all();
 }
 
 void VideoWriter::Close() {
   Impl& m = *impl_;
   if (m.closed) return;
+  m.StopWorker();  // encodes what is queued, then exits
+  if (m.error) std::rethrow_exception(m.error);
   m.Drain(true);
   Check(av_write_trailer(m.fmt), "mp4 trailer");
   avio_closep(&m.fmt->pb);
