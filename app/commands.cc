@@ -7,6 +7,7 @@
 
 #include "app/figures.h"
 #include "app/output.h"
+#include "app/parallel_runs.h"
 #include "controller/validate.h"
 #include "plugin/core/run.h"
 #include "scenes/scene_loader.h"
@@ -37,12 +38,6 @@ bool PlantOk(const std::optional<std::string>& plant, std::ostream& err) {
     return false;
   }
   return true;
-}
-
-RunResult RunScene(const Scene& scene) {
-  auto plant = BuildPlant(scene);
-  auto loop = BuildControlLoop(scene);
-  return RunBraking(*plant, *loop, BuildRoad(scene), scene.run);
 }
 
 void WriteRunOutputs(const std::filesystem::path& dir, const RunResult& result,
@@ -82,14 +77,15 @@ int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& 
     }
   }
 
-  std::vector<RunResult> results(scenes.size());
-  for (size_t i = 0; i < scenes.size(); ++i) {
-    try {
-      results[i] = RunScene(scenes[i]);
-    } catch (const std::exception& e) {
-      err << "error: run failed for " << opts.controllers[i] << ": " << e.what() << "\n";
-      return kExitRunFailed;
-    }
+  std::vector<RunResult> results;
+  try {
+    results = RunScenes(scenes, opts.jobs);
+  } catch (const RunFailure& e) {
+    err << "error: run failed for " << opts.controllers[e.index()] << ": " << e.what() << "\n";
+    return kExitRunFailed;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitRunFailed;
   }
 
   const std::filesystem::path dir(opts.out_dir);

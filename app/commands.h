@@ -33,6 +33,7 @@ struct CompareOptions {
   std::optional<std::string> plant;
   std::string out_dir = "out/compare";
   bool figures = true;  // run gnuplot on the figure scripts
+  int jobs = 0;         // --jobs: controllers run in parallel worker processes (0: one per core)
 };
 
 // Runs each controller on the same scene. Writes DIR/comparison.csv, DIR/NAME/{trace.csv,

@@ -63,6 +63,11 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   compare_cmd->add_option("--out", cmp.out_dir, "Output folder (default: out/compare)");
   compare_cmd->add_flag("--no-figures", no_figures, "Write figure data and scripts, skip gnuplot");
+  compare_cmd
+      ->add_option("--jobs", cmp.jobs,
+                   "Controllers run at once, each in a worker process "
+                   "(default: one per core)")
+      ->check(CLI::Range(1, 1024));
 
   SweepOptions sweep;
   std::string shard = "1/1";
@@ -105,6 +110,11 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--frames", rnd.frames, "Also write PNG frames to DIR/frames/");
   render_cmd->add_option("--gl", rnd.gl, "OpenGL backend: osmesa, egl or auto");
   render_cmd->add_option("--camera", rnd.camera, "Camera: side (default), chase or fixed");
+  render_cmd
+      ->add_option("--jobs", rnd.jobs,
+                   "Lanes' runs at once, each in a worker process "
+                   "(default: one per core)")
+      ->check(CLI::Range(1, 1024));
 
   std::string validate_path;
   std::vector<std::string> validate_sets;

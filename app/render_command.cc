@@ -7,6 +7,7 @@
 
 #include "app/commands.h"
 #include "app/output.h"
+#include "app/parallel_runs.h"
 #include "app/progress.h"
 #include "controller/validate.h"
 #include "plugin/core/run.h"
@@ -61,16 +62,12 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
   }
 
   // Physics first, exactly as `run` does it: the renderer only reads the finished traces.
-  std::vector<RunResult> results(scenes.size());
-  for (size_t i = 0; i < scenes.size(); ++i) {
-    try {
-      auto plant = BuildPlant(scenes[i]);
-      auto loop = BuildControlLoop(scenes[i]);
-      results[i] = RunBraking(*plant, *loop, BuildRoad(scenes[i]), scenes[i].run);
-    } catch (const std::exception& e) {
-      err << "error: run failed: " << e.what() << "\n";
-      return kExitRunFailed;
-    }
+  std::vector<RunResult> results;
+  try {
+    results = RunScenes(scenes, opts.jobs);
+  } catch (const std::exception& e) {
+    err << "error: run failed: " << e.what() << "\n";
+    return kExitRunFailed;
   }
 
   try {

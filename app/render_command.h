@@ -20,6 +20,7 @@ struct RenderOptions {
   std::string gl = "auto";
   std::string camera = "side";
   double hold_s = 1.0;  // seconds of the final state after the last stop
+  int jobs = 0;         // lanes' runs in parallel worker processes (0: one per core)
 };
 
 int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& err);

@@ -1,0 +1,244 @@
+#include "app/parallel_runs.h"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <optional>
+#include <thread>
+#include <type_traits>
+
+namespace brakelab {
+namespace {
+
+static_assert(std::is_trivially_copyable_v<TraceRow>, "trace rows travel as raw bytes");
+static_assert(std::is_trivially_copyable_v<PlantLedger>, "the ledger travels as raw bytes");
+
+// The wire format between a worker and the parent: a status byte, then either the error text or
+// the result (strings length-prefixed, plain fields and the trace rows as raw bytes: both ends
+// are the same executable).
+class Writer {
+ public:
+  void Bytes(const void* p, size_t n) {
+    const auto* c = static_cast<const char*>(p);
+    buf_.append(c, n);
+  }
+  template <typename T>
+  void Pod(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    Bytes(&v, sizeof v);
+  }
+  void String(const std::string& s) {
+    Pod(static_cast<std::uint64_t>(s.size()));
+    Bytes(s.data(), s.size());
+  }
+  const std::string& data() const { return buf_; }
+
+ private:
+  std::string buf_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::string& data) : data_(data) {}
+  void Bytes(void* p, size_t n) {
+    if (n > data_.size() - at_) throw std::runtime_error("truncated result from a worker");
+    std::memcpy(p, data_.data() + at_, n);
+    at_ += n;
+  }
+  template <typename T>
+  T Pod() {
+    T v;
+    Bytes(&v, sizeof v);
+    return v;
+  }
+  std::string String() {
+    std::string s(Pod<std::uint64_t>(), '\0');
+    Bytes(s.data(), s.size());
+    return s;
+  }
+
+ private:
+  const std::string& data_;
+  size_t at_ = 0;
+};
+
+std::string Encode(const RunResult& r) {
+  Writer w;
+  w.Pod(std::uint8_t{1});
+  const RunSummary& s = r.summary;
+  w.String(s.plant);
+  w.String(s.controller);
+  w.Pod(s.stopped);
+  w.Pod(s.stopping_distance_m);
+  w.Pod(s.stopping_time_s);
+  w.Pod(s.ideal_distance_m);
+  w.Pod(s.distance_ratio);
+  w.Pod(s.wheel_locked);
+  w.Pod(s.peak_brake_torque_nm);
+  w.Pod(s.slip_rms_error);
+  w.Pod(s.slip_overshoot_pct);
+  w.Pod(s.settling_time_s);
+  w.Pod(s.metrics_window_s);
+  w.Pod(s.wall_time_s);
+  w.Pod(s.physics_steps);
+  w.Pod(r.ledger);
+  w.Pod(static_cast<std::uint64_t>(r.trace.size()));
+  w.Bytes(r.trace.data(), r.trace.size() * sizeof(TraceRow));
+  return w.data();
+}
+
+RunResult Decode(const std::string& data) {
+  Reader in(data);
+  RunResult r;
+  RunSummary& s = r.summary;
+  s.plant = in.String();
+  s.controller = in.String();
+  s.stopped = in.Pod<bool>();
+  s.stopping_distance_m = in.Pod<double>();
+  s.stopping_time_s = in.Pod<double>();
+  s.ideal_distance_m = in.Pod<double>();
+  s.distance_ratio = in.Pod<double>();
+  s.wheel_locked = in.Pod<bool>();
+  s.peak_brake_torque_nm = in.Pod<double>();
+  s.slip_rms_error = in.Pod<double>();
+  s.slip_overshoot_pct = in.Pod<double>();
+  s.settling_time_s = in.Pod<double>();
+  s.metrics_window_s = in.Pod<double>();
+  s.wall_time_s = in.Pod<double>();
+  s.physics_steps = in.Pod<long>();
+  r.ledger = in.Pod<PlantLedger>();
+  r.trace.resize(in.Pod<std::uint64_t>());
+  in.Bytes(r.trace.data(), r.trace.size() * sizeof(TraceRow));
+  return r;
+}
+
+bool WriteAll(int fd, const char* p, size_t n) {
+  while (n > 0) {
+    const ssize_t w = write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    p += w;
+    n -= static_cast<size_t>(w);
+  }
+  return true;
+}
+
+struct Child {
+  pid_t pid = -1;
+  int fd = -1;
+  size_t index = 0;
+  std::string data;
+};
+
+Child Start(const Scene& scene, size_t index) {
+  int p[2];
+  if (pipe(p) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    close(p[0]);
+    std::string out;
+    try {
+      out = Encode(RunScene(scene));
+    } catch (const std::exception& e) {
+      Writer w;
+      w.Pod(std::uint8_t{0});
+      w.String(e.what());
+      out = w.data();
+    }
+    _exit(WriteAll(p[1], out.data(), out.size()) ? 0 : 3);
+  }
+  close(p[1]);
+  return {pid, p[0], index, {}};
+}
+
+// Reads what the child wrote, reaps it, and turns it into a result or a failure message.
+std::optional<std::string> Finish(Child& c, RunResult& result) {
+  int status = 0;
+  waitpid(c.pid, &status, 0);
+  close(c.fd);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    return WIFSIGNALED(status) ? "worker crashed: signal " + std::to_string(WTERMSIG(status)) +
+                                     " (" + strsignal(WTERMSIG(status)) + ")"
+                               : "worker exited with code " + std::to_string(WEXITSTATUS(status));
+  }
+  if (c.data.empty()) return std::string("worker wrote nothing");
+  if (c.data[0] != 1) {
+    Reader in(c.data);
+    in.Pod<std::uint8_t>();
+    return in.String();
+  }
+  result = Decode(c.data.substr(1));
+  return std::nullopt;
+}
+
+}  // namespace
+
+RunResult RunScene(const Scene& scene) {
+  auto plant = BuildPlant(scene);
+  auto loop = BuildControlLoop(scene);
+  return RunBraking(*plant, *loop, BuildRoad(scene), scene.run);
+}
+
+std::vector<RunResult> RunScenes(const std::vector<Scene>& scenes, int jobs) {
+  std::vector<RunResult> results(scenes.size());
+  if (jobs <= 0) jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (jobs == 1 || scenes.size() <= 1) {
+    for (size_t i = 0; i < scenes.size(); ++i) {
+      try {
+        results[i] = RunScene(scenes[i]);
+      } catch (const std::exception& e) {
+        throw RunFailure(i, e.what());
+      }
+    }
+    return results;
+  }
+  std::vector<Child> running;
+  std::vector<std::optional<std::string>> failures(scenes.size());
+  size_t next = 0;
+  try {
+    while (next < scenes.size() || !running.empty()) {
+      while (next < scenes.size() && static_cast<int>(running.size()) < jobs) {
+        running.push_back(Start(scenes[next], next));
+        ++next;
+      }
+      std::vector<pollfd> fds;
+      for (const Child& c : running) fds.push_back({c.fd, POLLIN, 0});
+      if (poll(fds.data(), fds.size(), -1) < 0) {
+        if (errno == EINTR) continue;
+        throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+      }
+      for (size_t k = running.size(); k-- > 0;) {
+        if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        Child& c = running[k];
+        char buf[1 << 16];
+        const ssize_t n = read(c.fd, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n > 0) {
+          c.data.append(buf, static_cast<size_t>(n));
+          continue;
+        }
+        failures[c.index] = Finish(c, results[c.index]);
+        running.erase(running.begin() + static_cast<long>(k));
+      }
+    }
+  } catch (...) {
+    for (Child& c : running) {
+      kill(c.pid, SIGKILL);
+      waitpid(c.pid, nullptr, 0);
+      close(c.fd);
+    }
+    throw;
+  }
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    if (failures[i]) throw RunFailure(i, *failures[i]);
+  }
+  return results;
+}
+
+}  // namespace brakelab

@@ -1,0 +1,36 @@
+// Runs several scenes at once, one forked worker process per scene (up to `jobs` at a time), for
+// `compare` and multi-lane `render`. Processes, not threads, because Bullet keeps global counters
+// that are not thread-safe, and a crash in one run must not take the others with it (as in the
+// sweep). The result is the same bit for bit as running the scenes one after another (tested).
+#ifndef BRAKELAB_APP_PARALLEL_RUNS_H_
+#define BRAKELAB_APP_PARALLEL_RUNS_H_
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "plugin/core/run.h"
+#include "scenes/scene.h"
+
+namespace brakelab {
+
+// A run that failed: its index in the scenes and why (the run's exception, or how it died).
+class RunFailure : public std::runtime_error {
+ public:
+  RunFailure(size_t index, const std::string& why) : std::runtime_error(why), index_(index) {}
+  size_t index() const { return index_; }
+
+ private:
+  size_t index_;
+};
+
+// Builds the scene's plant, control loop and road, and runs it (throws what RunBraking throws).
+RunResult RunScene(const Scene& scene);
+
+// Builds and runs every scene; `jobs` ≤ 0 means one per core, 1 runs them in this process.
+// Throws RunFailure for the first (lowest-index) run that failed.
+std::vector<RunResult> RunScenes(const std::vector<Scene>& scenes, int jobs = 0);
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_APP_PARALLEL_RUNS_H_
