@@ -12,6 +12,8 @@
 #include <thread>
 #include <type_traits>
 
+#include "app/fd_io.h"
+
 namespace brakelab {
 namespace {
 
@@ -115,17 +117,6 @@ RunResult Decode(const std::string& data) {
   r.trace.resize(in.Pod<std::uint64_t>());
   in.Bytes(r.trace.data(), r.trace.size() * sizeof(TraceRow));
   return r;
-}
-
-bool WriteAll(int fd, const char* p, size_t n) {
-  while (n > 0) {
-    const ssize_t w = write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) return false;
-    p += w;
-    n -= static_cast<size_t>(w);
-  }
-  return true;
 }
 
 struct Child {

@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/fd_io.h"
 #include "app/output.h"
 #include "app/progress.h"
 #include "plugin/core/run.h"
@@ -99,30 +100,6 @@ std::string RunOne(const Sweep& sw, const SweepRun& r) {
   } catch (const std::exception& e) {
     return FailedRow(r, e.what());
   }
-}
-
-bool WriteAll(int fd, const void* data, size_t n) {
-  const char* p = static_cast<const char*>(data);
-  while (n > 0) {
-    const ssize_t w = write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) return false;
-    p += w;
-    n -= static_cast<size_t>(w);
-  }
-  return true;
-}
-
-bool ReadAll(int fd, void* data, size_t n) {
-  char* p = static_cast<char*>(data);
-  while (n > 0) {
-    const ssize_t r = read(fd, p, n);
-    if (r < 0 && errno == EINTR) continue;
-    if (r <= 0) return false;
-    p += r;
-    n -= static_cast<size_t>(r);
-  }
-  return true;
 }
 
 struct Worker {
