@@ -1,25 +1,49 @@
 #!/usr/bin/env bash
-# Sweep throughput (issue #5): the 1000-run sweep of the paper scene (scenes/sweeps/paper_1000.toml)
-# on each plant at --jobs 1 and --jobs 2, by whole-process timing. Prints runs/s and the parallel
-# efficiency (runs/s at 2 jobs) / (2 × runs/s at 1 job). Usage: bench/sweep_bench.sh [runs]
+# Sweep throughput (issue #5): runs/s of the paper-scene sweep (scenes/sweeps/paper_1000.toml) on
+# each plant at --jobs 1 and --jobs 2, and the parallel efficiency rate(2) / (2 rate(1)), by
+# whole-process timing.
+#
+# This VM's speed drifts by ±15 % from minute to minute, more than the parallel loss, so one long
+# phase per job count measures the drift. The sweep is therefore cut into 16 shards, and shards
+# 1..R run at --jobs 1 and then at --jobs 2, alternating: each pair sees the same machine. Prints
+# every pair, the median of the pairs' efficiencies, and the pooled efficiency (all runs).
+# Usage: bench/sweep_bench.sh [R = 8 pairs, i.e. half the sweep at each job count]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${BRAKELAB_BUILD_DIR:-$root/build}/brakelab"
+pairs="${1:-8}"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-printf '%-9s %-5s %-6s %-9s %-8s\n' plant jobs runs wall_s runs_per_s
+
+timed_shard() {  # plant jobs shard → prints "runs seconds"
+  local out="$tmp/$1-$2-$3" start end
+  start=$(date +%s.%N)
+  "$bin" sweep "$root/scenes/sweeps/paper_1000.toml" --set sim.plant="$1" --jobs "$2" \
+    --shard "$3/16" --out "$out" >/dev/null
+  end=$(date +%s.%N)
+  echo "$(($(wc -l < "$out/results.csv") - 1)) $(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')"
+}
+
 for plant in analytic bullet; do
-  declare -A rate
-  for jobs in 1 2; do
-    out="$tmp/$plant-$jobs"
-    start=$(date +%s.%N)
-    "$bin" sweep "$root/scenes/sweeps/paper_1000.toml" --set sim.plant="$plant" --jobs "$jobs" \
-      --out "$out" >/dev/null
-    end=$(date +%s.%N)
-    runs=$(($(wc -l < "$out/results.csv") - 1))
-    wall=$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')
-    rate[$jobs]=$(awk -v r="$runs" -v w="$wall" 'BEGIN { print r / w }')
-    printf '%-9s %-5s %-6s %-9.2f %-8.2f\n' "$plant" "$jobs" "$runs" "$wall" "${rate[$jobs]}"
+  printf '%-9s %-5s %-5s %-12s %-12s %s\n' plant shard runs 'runs/s j=1' 'runs/s j=2' efficiency
+  effs=()
+  n1=0 s1=0 s2=0
+  for k in $(seq 1 "$pairs"); do
+    read -r runs t1 <<<"$(timed_shard "$plant" 1 "$k")"
+    read -r _ t2 <<<"$(timed_shard "$plant" 2 "$k")"
+    eff=$(awk -v a="$t1" -v b="$t2" 'BEGIN { print 100 * a / (2 * b) }')
+    effs+=("$eff")
+    n1=$((n1 + runs))
+    s1=$(awk -v a="$s1" -v b="$t1" 'BEGIN { print a + b }')
+    s2=$(awk -v a="$s2" -v b="$t2" 'BEGIN { print a + b }')
+    printf '%-9s %-5s %-5s %-12.3f %-12.3f %.1f %%\n' "$plant" "$k/16" "$runs" \
+      "$(awk -v n="$runs" -v t="$t1" 'BEGIN { print n / t }')" \
+      "$(awk -v n="$runs" -v t="$t2" 'BEGIN { print n / t }')" "$eff"
   done
-  printf '%-9s efficiency at 2 jobs: %.1f %%\n' "$plant" "$(awk -v a="${rate[1]}" -v b="${rate[2]}" 'BEGIN { print 100 * b / (2 * a) }')"
+  median=$(printf '%s\n' "${effs[@]}" | sort -g | awk '{ a[NR] = $1 } END {
+    print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2 }')
+  printf '%-9s %d runs per job count: %.3f runs/s at 1 job, %.3f at 2; efficiency pooled %.1f %%, median of pairs %.1f %%\n\n' \
+    "$plant" "$n1" "$(awk -v n="$n1" -v t="$s1" 'BEGIN { print n / t }')" \
+    "$(awk -v n="$n1" -v t="$s2" 'BEGIN { print n / t }')" \
+    "$(awk -v a="$s1" -v b="$s2" 'BEGIN { print 100 * a / (2 * b) }')" "$median"
 done
