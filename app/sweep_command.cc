@@ -145,22 +145,21 @@ Worker Spawn(const Sweep& sw, const std::vector<SweepRun>& runs, std::vector<Wor
 // The status field of a results row: after run_id and the `axes` axis values, which CsvField
 // quotes when they hold a comma or a quote.
 std::string StatusOf(const std::string& row, size_t axes) {
-  size_t field = 0, i = 0;
-  while (i < row.size() && field < axes + 1) {
-    if (row[i] == '"') {  // a quoted field: "" is an escaped quote
-      for (++i; i < row.size() && !(row[i] == '"' && (i + 1 >= row.size() || row[i + 1] != '"'));
-           i += row[i] == '"' ? 2 : 1) {
-      }
+  size_t i = 0;  // start of the current field
+  for (size_t field = 0; field < axes + 1 && i < row.size(); ++field) {
+    if (row[i] == '"') {  // quoted: runs to the quote not followed by another ("" escapes one)
       ++i;
+      while (i < row.size() && !(row[i] == '"' && (i + 1 == row.size() || row[i + 1] != '"'))) {
+        i += row[i] == '"' ? 2 : 1;
+      }
+      ++i;  // the closing quote
     } else {
       while (i < row.size() && row[i] != ',') ++i;
     }
     ++i;  // the comma
-    ++field;
   }
-  const size_t end = row.find(',', i);
-  return i < row.size() ? row.substr(i, end == std::string::npos ? std::string::npos : end - i)
-                        : std::string();
+  if (i >= row.size()) return {};
+  return row.substr(i, row.find(',', i) - i);
 }
 
 struct Existing {

@@ -76,6 +76,20 @@ TEST(SweepCommand, RecordsAFailedRunWithItsErrorAndFinishesTheOthers) {
   EXPECT_NE(lines[3].find(",ok,"), std::string::npos);
 }
 
+TEST(SweepCommand, CountsAFailedRunWhoseAxisValueHoldsACommaAndQuotes) {
+  // The value is CSV-quoted in results.csv; the status after it must still be found.
+  const fs::path d = Fresh("quoted");
+  const auto sweep = WriteSweep(d, "\"road.surface\" = [\"ice\", \"dry, \\\"fast\\\" road\"]\n");
+  std::ostringstream so, se;
+  ASSERT_EQ(SweepCommand(Options(sweep, d / "out"), so, se), kExitOk) << se.str();
+  EXPECT_NE(so.str().find("(1 failed this time)"), std::string::npos) << so.str();
+  SweepOptions retry = Options(sweep, d / "out");
+  retry.retry_failed = true;
+  std::ostringstream so2, se2;
+  ASSERT_EQ(SweepCommand(retry, so2, se2), kExitOk) << se2.str();
+  EXPECT_NE(so2.str().find("1 already done"), std::string::npos) << so2.str();
+}
+
 TEST(SweepCommand, SurvivesAWorkerCrashAndRecordsItAsAFailedRun) {
   const fs::path d = Fresh("crash");
   const auto sweep = WriteSweep(d, "\"tire.theta\" = [0.6, 0.7, 0.8, 0.9]\n");
