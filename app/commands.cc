@@ -53,6 +53,25 @@ constexpr const char* kComparisonColumns =
 
 }  // namespace
 
+std::optional<std::vector<Scene>> ControllerVariants(const Scene& base,
+                                                     const std::vector<std::string>& names,
+                                                     std::ostream& err) {
+  std::vector<Scene> scenes;
+  for (const std::string& name : names) {
+    try {
+      scenes.push_back(WithController(base, name));
+      ValidateScene(scenes.back());
+    } catch (const ConfigError& e) {
+      // A bad name says what is expected; a bad controller parameter names its own key.
+      err << "error: --controllers: '" << name << "': "
+          << (e.key() == "--controllers" ? "expected " + e.expected() : std::string(e.what()))
+          << "\n";
+      return std::nullopt;
+    }
+  }
+  return scenes;
+}
+
 int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& err) {
   if (!PlantOk(opts.plant, err)) return kExitBadInput;
   if (opts.controllers.empty()) {
@@ -62,20 +81,9 @@ int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& 
   std::optional<Scene> base =
       LoadOrReport(opts.scene_path, WithPlant(opts.overrides, opts.plant), err);
   if (!base) return kExitBadInput;
-  // Every name is checked, and every variant built once, before anything runs.
-  std::vector<Scene> scenes;
-  for (const std::string& name : opts.controllers) {
-    try {
-      scenes.push_back(WithController(*base, name));
-      ValidateScene(scenes.back());
-    } catch (const ConfigError& e) {
-      // A bad name says what is expected; a bad controller parameter names its own key.
-      err << "error: --controllers: '" << name << "': "
-          << (e.key() == "--controllers" ? "expected " + e.expected() : std::string(e.what()))
-          << "\n";
-      return kExitBadInput;
-    }
-  }
+  const auto variants = ControllerVariants(*base, opts.controllers, err);
+  if (!variants) return kExitBadInput;
+  const std::vector<Scene>& scenes = *variants;
 
   std::vector<RunResult> results;
   try {

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "scenes/scene.h"
+
 namespace brakelab {
 
 // Exit codes shared by every sub-command.
@@ -40,6 +42,12 @@ struct CompareOptions {
 // summary.json} per controller, the paper's Figures 2–6 (DIR/figN_*.{dat,gp,png}), and prints the
 // comparison table on `out`.
 int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& err);
+
+// The base scene once per `--controllers` name (WithController), each validated, before anything
+// runs. On a bad name or parameter: prints the error (naming the controller) and returns nothing.
+std::optional<std::vector<Scene>> ControllerVariants(const Scene& base,
+                                                     const std::vector<std::string>& names,
+                                                     std::ostream& err);
 
 // Checks a scene without running it; prints "ok: PATH" or the error.
 int ValidateCommand(const std::string& path, const std::vector<std::string>& overrides,

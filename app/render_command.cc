@@ -9,7 +9,6 @@
 #include "app/output.h"
 #include "app/parallel_runs.h"
 #include "app/progress.h"
-#include "controller/validate.h"
 #include "plugin/core/run.h"
 #include "render/renderer.h"
 #include "render/video_writer.h"
@@ -43,22 +42,11 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
     err << "error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  std::vector<std::string> names = opts.controllers;
-  std::vector<Scene> scenes;
-  try {
-    if (names.empty()) {
-      scenes.push_back(base);
-    } else {
-      for (const auto& n : names) {
-        scenes.push_back(WithController(base, n));
-        ValidateScene(scenes.back());
-      }
-    }
-  } catch (const ConfigError& e) {
-    err << "error: --controllers: "
-        << (e.key() == "--controllers" ? "expected " + e.expected() : std::string(e.what()))
-        << "\n";
-    return kExitBadInput;
+  std::vector<Scene> scenes = {base};
+  if (!opts.controllers.empty()) {
+    auto variants = ControllerVariants(base, opts.controllers, err);
+    if (!variants) return kExitBadInput;
+    scenes = std::move(*variants);
   }
 
   // Physics first, exactly as `run` does it: the renderer only reads the finished traces.
@@ -75,12 +63,13 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
     fs::create_directories(dir);
     std::vector<RenderLane> lanes;
     for (size_t i = 0; i < scenes.size(); ++i) {
-      const fs::path run_dir = names.empty() ? dir : dir / names[i];
+      const fs::path run_dir = opts.controllers.empty() ? dir : dir / opts.controllers[i];
       fs::create_directories(run_dir);
       WriteFileAtomic(run_dir / "trace.csv", TraceCsv(results[i].trace));
       WriteFileAtomic(run_dir / "summary.json", SummaryJson(results[i], scenes[i]));
-      lanes.push_back({names.empty() ? results[i].summary.controller : names[i], &results[i].trace,
-                       scenes[i].vehicle.wheel_radius_m});
+      lanes.push_back(
+          {opts.controllers.empty() ? results[i].summary.controller : opts.controllers[i],
+           &results[i].trace, scenes[i].vehicle.wheel_radius_m});
     }
     RenderDef def;
     def.width = opts.width;
