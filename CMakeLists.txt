@@ -62,6 +62,14 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 include(brakelab_install)
+# Every #include in the tree is "brakelab/<folder>/<file>.h", as it is for a consumer of the
+# installed package. In the build tree, <build>/include/brakelab is a link to the source root, so
+# one spelling works in both places (README, "Use from your project").
+set(BRAKELAB_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${BRAKELAB_INCLUDE_DIR})
+if(NOT IS_SYMLINK ${BRAKELAB_INCLUDE_DIR}/brakelab)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${BRAKELAB_INCLUDE_DIR}/brakelab SYMBOLIC)
+endif()
 
 add_subdirectory(controller)
 add_subdirectory(plugin/tire)

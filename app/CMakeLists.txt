@@ -8,7 +8,7 @@ add_custom_target(brakelab_version
 add_library(brakelab_app commands.cc fd_io.cc figures.cc output.cc parallel_runs.cc progress.cc
   out_dir.cc publish.cc sweep_command.cc version.cc)
 add_dependencies(brakelab_app brakelab_version)
-target_include_directories(brakelab_app PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+target_include_directories(brakelab_app PUBLIC $<BUILD_INTERFACE:${BRAKELAB_INCLUDE_DIR}>
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(brakelab_app PUBLIC brakelab_scenes)
 

@@ -1,19 +1,19 @@
-#include "app/commands.h"
+#include "brakelab/app/commands.h"
 
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
 #include <sstream>
 
-#include "app/figures.h"
-#include "app/out_dir.h"
-#include "app/output.h"
-#include "app/parallel_runs.h"
-#include "app/publish.h"
-#include "controller/validate.h"
-#include "plugin/core/run.h"
-#include "scenes/scene_loader.h"
-#include "scenes/sweep.h"
+#include "brakelab/app/figures.h"
+#include "brakelab/app/out_dir.h"
+#include "brakelab/app/output.h"
+#include "brakelab/app/parallel_runs.h"
+#include "brakelab/app/publish.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/scenes/sweep.h"
 
 namespace brakelab {
 namespace {

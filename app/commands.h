@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "scenes/scene.h"
+#include "brakelab/scenes/scene.h"
 
 namespace brakelab {
 

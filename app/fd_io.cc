@@ -1,4 +1,4 @@
-#include "app/fd_io.h"
+#include "brakelab/app/fd_io.h"
 
 #include <unistd.h>
 

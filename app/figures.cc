@@ -1,4 +1,4 @@
-#include "app/figures.h"
+#include "brakelab/app/figures.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <functional>
 #include <sstream>
 
-#include "app/output.h"
+#include "brakelab/app/output.h"
 
 namespace brakelab {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "plugin/core/run.h"
+#include "brakelab/plugin/core/run.h"
 
 namespace brakelab {
 

@@ -10,11 +10,11 @@
 #include <iostream>
 #include <sstream>
 
-#include "app/commands.h"
-#include "app/render_command.h"  // options only in `brakelab`; RenderCommand in brakelab-render
-#include "app/sweep_command.h"
-#include "app/version.h"
-#include "scenes/scene_loader.h"  // EditDistance
+#include "brakelab/app/commands.h"
+#include "brakelab/app/render_command.h"  // options only in `brakelab`; RenderCommand in brakelab-render
+#include "brakelab/app/sweep_command.h"
+#include "brakelab/app/version.h"
+#include "brakelab/scenes/scene_loader.h"  // EditDistance
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "app/out_dir.h"
+#include "brakelab/app/out_dir.h"
 
 #include <fcntl.h>
 #include <pthread.h>

@@ -1,4 +1,4 @@
-#include "app/output.h"
+#include "brakelab/app/output.h"
 
 #include <unistd.h>
 
@@ -12,9 +12,9 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "app/publish.h"
-#include "app/version.h"
-#include "scenes/registry.h"
+#include "brakelab/app/publish.h"
+#include "brakelab/app/version.h"
+#include "brakelab/scenes/registry.h"
 
 namespace brakelab {
 

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "plugin/core/metrics.h"
-#include "plugin/core/run.h"
-#include "plugin/core/text_format.h"
-#include "scenes/scene.h"
+#include "brakelab/plugin/core/metrics.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/plugin/core/text_format.h"
+#include "brakelab/scenes/scene.h"
 
 namespace brakelab {
 

@@ -1,4 +1,4 @@
-#include "app/parallel_runs.h"
+#include "brakelab/app/parallel_runs.h"
 
 #include <poll.h>
 #include <signal.h>
@@ -13,9 +13,9 @@
 #include <type_traits>
 #include <variant>
 
-#include "app/fd_io.h"
-#include "plugin/core/car_run.h"
-#include "plugin/core/metrics.h"
+#include "brakelab/app/fd_io.h"
+#include "brakelab/plugin/core/car_run.h"
+#include "brakelab/plugin/core/metrics.h"
 
 namespace brakelab {
 namespace {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "plugin/core/run.h"
-#include "scenes/scene.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/scenes/scene.h"
 
 namespace brakelab {
 

@@ -1,4 +1,4 @@
-#include "app/progress.h"
+#include "brakelab/app/progress.h"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-#include "app/publish.h"
+#include "brakelab/app/publish.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "app/fd_io.h"
+#include "brakelab/app/fd_io.h"
 
 namespace brakelab {
 namespace {

@@ -1,20 +1,20 @@
-#include "app/render_command.h"
+#include "brakelab/app/render_command.h"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
 
-#include "app/commands.h"
-#include "app/out_dir.h"
-#include "app/output.h"
-#include "app/parallel_runs.h"
-#include "app/progress.h"
-#include "app/publish.h"
-#include "plugin/core/run.h"
-#include "render/renderer.h"
-#include "render/video_writer.h"
-#include "scenes/scene_loader.h"
+#include "brakelab/app/commands.h"
+#include "brakelab/app/out_dir.h"
+#include "brakelab/app/output.h"
+#include "brakelab/app/parallel_runs.h"
+#include "brakelab/app/progress.h"
+#include "brakelab/app/publish.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/render/renderer.h"
+#include "brakelab/render/video_writer.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 

@@ -1,4 +1,4 @@
-#include "app/sweep_command.h"
+#include "brakelab/app/sweep_command.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -22,16 +22,16 @@
 #include <sstream>
 #include <thread>
 
-#include "app/commands.h"
-#include "app/fd_io.h"
-#include "app/out_dir.h"
-#include "app/output.h"
-#include "app/parallel_runs.h"
-#include "app/progress.h"
-#include "app/publish.h"
-#include "plugin/core/run.h"
-#include "scenes/scene_loader.h"
-#include "scenes/sweep.h"
+#include "brakelab/app/commands.h"
+#include "brakelab/app/fd_io.h"
+#include "brakelab/app/out_dir.h"
+#include "brakelab/app/output.h"
+#include "brakelab/app/parallel_runs.h"
+#include "brakelab/app/progress.h"
+#include "brakelab/app/publish.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/scenes/sweep.h"
 
 namespace brakelab {
 namespace {

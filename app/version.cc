@@ -1,4 +1,4 @@
-#include "app/version.h"
+#include "brakelab/app/version.h"
 
 #include "brakelab_version_info.h"
 

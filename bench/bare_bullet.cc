@@ -1,4 +1,4 @@
-#include "bench/bare_bullet.h"
+#include "brakelab/bench/bare_bullet.h"
 
 #include <btBulletDynamicsCommon.h>
 

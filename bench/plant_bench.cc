@@ -10,14 +10,14 @@
 #include <functional>
 #include <memory>
 
-#include "bench/bare_bullet.h"
-#include "controller/absmc.h"
-#include "plugin/bullet_car.h"
-#include "plugin/bullet_plant.h"
-#include "plugin/core/analytic_plant.h"
-#include "plugin/core/run.h"
-#include "plugin/tire/burckhardt_tire.h"
-#include "scenes/scene_loader.h"
+#include "brakelab/bench/bare_bullet.h"
+#include "brakelab/controller/absmc.h"
+#include "brakelab/plugin/bullet_car.h"
+#include "brakelab/plugin/bullet_plant.h"
+#include "brakelab/plugin/core/analytic_plant.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 namespace {

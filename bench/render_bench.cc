@@ -6,10 +6,10 @@
 
 #include <filesystem>
 
-#include "plugin/core/run.h"
-#include "render/renderer.h"
-#include "render/video_writer.h"
-#include "scenes/scene_loader.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/render/renderer.h"
+#include "brakelab/render/video_writer.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 namespace {

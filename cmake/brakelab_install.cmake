@@ -3,9 +3,8 @@
 # headers as a FILE_SET and the install rules.
 #
 # Headers install to <prefix>/include/brakelab/<folder>/, so a consumer writes
-# #include "brakelab/plugin/bullet_quarter_car.h". The headers themselves still include each other
-# as "plugin/core/..." (the tree-wide brakelab/ prefix rename is still to do), so the installed
-# targets put both <prefix>/include and <prefix>/include/brakelab on the include path.
+# #include "brakelab/plugin/bullet_quarter_car.h", the same spelling the headers use for each
+# other and the tree uses everywhere (the build tree links <build>/include/brakelab to the source).
 include_guard(GLOBAL)
 include(GNUInstallDirs)
 
@@ -27,13 +26,16 @@ function(brakelab_package_library target name)
   foreach(x IN LISTS P_EXCLUDE)
     list(REMOVE_ITEM headers ${CMAKE_CURRENT_SOURCE_DIR}/${x})
   endforeach()
-  target_sources(${target} PUBLIC FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES ${headers})
+  # Named through the build tree's brakelab/ link, so the file set's base (which CMake also puts
+  # on the include path) is <build>/include and the old unprefixed spelling does not compile.
+  list(TRANSFORM headers REPLACE "^${PROJECT_SOURCE_DIR}/" "${BRAKELAB_INCLUDE_DIR}/brakelab/")
+  target_sources(${target} PUBLIC FILE_SET HEADERS BASE_DIRS ${BRAKELAB_INCLUDE_DIR} FILES ${headers})
   install(TARGETS ${target} EXPORT ${P_EXPORT}
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime
-          FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/brakelab COMPONENT dev
-          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${CMAKE_INSTALL_INCLUDEDIR}/brakelab)
+          FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
 # brakelab_package_export(<set> <file>): installs one export set as <file>.cmake.

@@ -3,6 +3,6 @@ add_library(brakelab_controller basic_controllers.cc actuator.cc control_loop.cc
   nominal_model.cc slip_rate_estimator.cc disturbance_observer.cc absmc.cc baselines.cc
   axle_strategy.cc)
 target_include_directories(brakelab_controller PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  $<BUILD_INTERFACE:${BRAKELAB_INCLUDE_DIR}>)
 target_link_libraries(brakelab_controller PUBLIC Eigen3::Eigen)
 brakelab_package_library(brakelab_controller controller)

@@ -1,11 +1,11 @@
-#include "controller/absmc.h"
+#include "brakelab/controller/absmc.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "controller/slip.h"
-#include "controller/slip_rate_estimator.h"
-#include "controller/validate.h"
+#include "brakelab/controller/slip.h"
+#include "brakelab/controller/slip_rate_estimator.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

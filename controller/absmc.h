@@ -1,6 +1,6 @@
 // Adaptive backstepping sliding-mode slip controller (Adıgüzel & Mumcu 2021), with the sign
-// corrections of docs/design.md §3, a pluggable lumped-uncertainty observer (NDO, RBF, none), adaptive θ̂
-// (paper eq. 34) and a bounded δ̂. Derivation and parameter table: controller/README.md.
+// corrections of docs/design.md §3, a pluggable lumped-uncertainty observer (NDO, RBF, none),
+// adaptive θ̂ (paper eq. 34) and a bounded δ̂. Derivation and parameter table: controller/README.md.
 //
 //   e1 = λ − λd,  φ = −k1 e1,  e2 = x2 − φ − λd',  s = k2 e1 + e2,  e1' = e2 − k1 e1
 //   u  = (1/G) [ −(k1 + k2) e1' − F θ̂ − D̂ + λd'' − ρ1 s − (ρ2 + δ̂) g(s) ],  g(s) = s/(|s| + η)
@@ -12,9 +12,9 @@
 #include <memory>
 #include <string>
 
-#include "controller/brake_controller.h"
-#include "controller/disturbance_observer.h"
-#include "controller/nominal_model.h"
+#include "brakelab/controller/brake_controller.h"
+#include "brakelab/controller/disturbance_observer.h"
+#include "brakelab/controller/nominal_model.h"
 
 namespace brakelab {
 

@@ -1,9 +1,9 @@
-#include "controller/actuator.h"
+#include "brakelab/controller/actuator.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 

@@ -1,8 +1,8 @@
-#include "controller/axle_strategy.h"
+#include "brakelab/controller/axle_strategy.h"
 
 #include <algorithm>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 

@@ -1,10 +1,10 @@
-#include "controller/baselines.h"
+#include "brakelab/controller/baselines.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "controller/slip_rate_estimator.h"
-#include "controller/validate.h"
+#include "brakelab/controller/slip_rate_estimator.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <memory>
 
-#include "controller/brake_controller.h"
-#include "controller/slip.h"
+#include "brakelab/controller/brake_controller.h"
+#include "brakelab/controller/slip.h"
 
 namespace brakelab {
 

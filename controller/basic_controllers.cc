@@ -1,8 +1,8 @@
-#include "controller/basic_controllers.h"
+#include "brakelab/controller/basic_controllers.h"
 
 #include <algorithm>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "controller/brake_controller.h"
+#include "brakelab/controller/brake_controller.h"
 
 namespace brakelab {
 

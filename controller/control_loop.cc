@@ -1,9 +1,9 @@
-#include "controller/control_loop.h"
+#include "brakelab/controller/control_loop.h"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 

@@ -6,8 +6,8 @@
 
 #include <memory>
 
-#include "controller/actuator.h"
-#include "controller/brake_controller.h"
+#include "brakelab/controller/actuator.h"
+#include "brakelab/controller/brake_controller.h"
 
 namespace brakelab {
 

@@ -1,8 +1,8 @@
-#include "controller/disturbance_observer.h"
+#include "brakelab/controller/disturbance_observer.h"
 
 #include <cmath>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -1,9 +1,9 @@
-#include "controller/nominal_model.h"
+#include "brakelab/controller/nominal_model.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 

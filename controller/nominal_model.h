@@ -1,5 +1,6 @@
-// The controller's nominal quarter-car model of the slip dynamics (docs/design.md §3, corrected paper
-// eqs. 9–13). It may differ from the plant: that difference is part of the lumped uncertainty D.
+// The controller's nominal quarter-car model of the slip dynamics (docs/design.md §3, corrected
+// paper eqs. 9–13). It may differ from the plant: that difference is part of the lumped uncertainty
+// D.
 //
 //   λ'' = F(x) θ + G(x) u + D,   x = (x1, x2) = (λ, λ'),  u = Tb'
 //   F = 2 Fz μ(x1) x2 / (m v) − ((1 − x1)/m + R²/J) Fz μ'(x1) x2 / v      (paper eq. 12 prints
@@ -12,7 +13,7 @@
 
 #include <functional>
 
-#include "controller/slip.h"
+#include "brakelab/controller/slip.h"
 
 namespace brakelab {
 

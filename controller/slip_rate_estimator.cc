@@ -1,4 +1,4 @@
-#include "controller/slip_rate_estimator.h"
+#include "brakelab/controller/slip_rate_estimator.h"
 
 #include <cmath>
 

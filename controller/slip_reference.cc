@@ -1,8 +1,8 @@
-#include "controller/slip_reference.h"
+#include "brakelab/controller/slip_reference.h"
 
 #include <algorithm>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 

@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <memory>
 
-#include "controller/basic_controllers.h"
-#include "controller/control_loop.h"
-#include "plugin/bullet_quarter_car.h"
-#include "plugin/tire/burckhardt_tire.h"
+#include "brakelab/controller/basic_controllers.h"
+#include "brakelab/controller/control_loop.h"
+#include "brakelab/plugin/bullet_quarter_car.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
 
 int main() {
   // Your world: any btDiscreteDynamicsWorld with gravity along −z and a ground to drive on.

@@ -1,4 +1,4 @@
-#include "plugin/bullet_car.h"
+#include "brakelab/plugin/bullet_car.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "controller/slip.h"
-#include "controller/validate.h"
+#include "brakelab/controller/slip.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

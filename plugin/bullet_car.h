@@ -22,12 +22,12 @@
 #include <memory>
 #include <string>
 
-#include "controller/control_loop.h"
-#include "controller/slip_reference.h"
-#include "plugin/bullet_wheel.h"
-#include "plugin/core/car_def.h"
-#include "plugin/core/car_state.h"
-#include "plugin/tire/road.h"
+#include "brakelab/controller/control_loop.h"
+#include "brakelab/controller/slip_reference.h"
+#include "brakelab/plugin/bullet_wheel.h"
+#include "brakelab/plugin/core/car_def.h"
+#include "brakelab/plugin/core/car_state.h"
+#include "brakelab/plugin/tire/road.h"
 
 namespace brakelab {
 

@@ -6,9 +6,9 @@
 
 #include <memory>
 
-#include "plugin/core/car_def.h"
-#include "plugin/core/car_plant.h"
-#include "plugin/tire/road.h"
+#include "brakelab/plugin/core/car_def.h"
+#include "brakelab/plugin/core/car_plant.h"
+#include "brakelab/plugin/tire/road.h"
 
 namespace brakelab {
 

@@ -1,13 +1,13 @@
-#include "plugin/bullet_plant.h"
+#include "brakelab/plugin/bullet_plant.h"
 
 #include <btBulletDynamicsCommon.h>
 
 #include <stdexcept>
 #include <string>
 
-#include "controller/validate.h"
-#include "plugin/bullet_quarter_car.h"
-#include "plugin/bullet_world.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/plugin/bullet_quarter_car.h"
+#include "brakelab/plugin/bullet_world.h"
 
 namespace brakelab {
 

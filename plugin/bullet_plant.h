@@ -6,9 +6,9 @@
 
 #include <memory>
 
-#include "plugin/core/plant.h"
-#include "plugin/core/quarter_car_def.h"
-#include "plugin/tire/road.h"
+#include "brakelab/plugin/core/plant.h"
+#include "brakelab/plugin/core/quarter_car_def.h"
+#include "brakelab/plugin/tire/road.h"
 
 namespace brakelab {
 

@@ -1,6 +1,6 @@
-#include "plugin/bullet_quarter_car.h"
+#include "brakelab/plugin/bullet_quarter_car.h"
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -1,10 +1,10 @@
-#include "plugin/bullet_wheel.h"
+#include "brakelab/plugin/bullet_wheel.h"
 
 #include <cmath>
 #include <sstream>
 
-#include "controller/slip.h"
-#include "controller/validate.h"
+#include "brakelab/controller/slip.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

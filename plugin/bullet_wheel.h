@@ -16,10 +16,10 @@
 #include <memory>
 #include <string>
 
-#include "controller/control_loop.h"
-#include "controller/slip_reference.h"
-#include "plugin/core/quarter_car_def.h"
-#include "plugin/tire/road.h"
+#include "brakelab/controller/control_loop.h"
+#include "brakelab/controller/slip_reference.h"
+#include "brakelab/plugin/core/quarter_car_def.h"
+#include "brakelab/plugin/tire/road.h"
 
 namespace brakelab {
 

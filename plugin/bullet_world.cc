@@ -1,4 +1,4 @@
-#include "plugin/bullet_world.h"
+#include "brakelab/plugin/bullet_world.h"
 
 #include <stdexcept>
 #include <string>

@@ -22,15 +22,15 @@
 #include <variant>
 #include <vector>
 
-#include "app/commands.h"
-#include "app/parallel_runs.h"
-#include "app/sweep_command.h"
-#include "app/version.h"
-#include "plugin/core/metrics.h"
-#include "plugin/core/run.h"
-#include "scenes/scene.h"
-#include "scenes/scene_loader.h"
-#include "scenes/sweep.h"
+#include "brakelab/app/commands.h"
+#include "brakelab/app/parallel_runs.h"
+#include "brakelab/app/sweep_command.h"
+#include "brakelab/app/version.h"
+#include "brakelab/plugin/core/metrics.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/scenes/scene.h"
+#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/scenes/sweep.h"
 
 namespace py = pybind11;
 

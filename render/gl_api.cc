@@ -1,4 +1,4 @@
-#include "render/gl_api.h"
+#include "brakelab/render/gl_api.h"
 
 #include <string>
 

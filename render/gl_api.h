@@ -5,7 +5,7 @@
 
 #include <GL/glcorearb.h>
 
-#include "render/gl_context.h"
+#include "brakelab/render/gl_context.h"
 
 namespace brakelab {
 

@@ -1,4 +1,4 @@
-#include "render/gl_context.h"
+#include "brakelab/render/gl_context.h"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>

@@ -1,4 +1,4 @@
-#include "render/renderer.h"
+#include "brakelab/render/renderer.h"
 
 #include <ft2build.h>
 #include FT_FREETYPE_H
@@ -10,7 +10,7 @@
 #include <map>
 #include <numbers>
 
-#include "render/gl_api.h"
+#include "brakelab/render/gl_api.h"
 
 namespace brakelab {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "plugin/core/run.h"
-#include "render/gl_context.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/render/gl_context.h"
 
 namespace brakelab {
 

@@ -1,4 +1,4 @@
-#include "render/video_writer.h"
+#include "brakelab/render/video_writer.h"
 
 extern "C" {
 #include <libavcodec/avcodec.h>

@@ -1,10 +1,10 @@
 // Registry entry of ABSMC, the paper's adaptive backstepping sliding-mode controller with its
 // observers (controller/README.md; docs/design.md §3). Its keys sit flat in [controller], named
 // as the paper names the gains; the compare names ndo, rbf and none pick the observer.
-#include "controller/absmc.h"
-#include "scenes/key_reader.h"
-#include "scenes/registry.h"
-#include "scenes/scene.h"
+#include "brakelab/controller/absmc.h"
+#include "brakelab/scenes/key_reader.h"
+#include "brakelab/scenes/registry.h"
+#include "brakelab/scenes/scene.h"
 
 namespace brakelab {
 namespace {

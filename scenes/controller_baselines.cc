@@ -1,8 +1,8 @@
 // Registry entries of the ABS baselines: PID on slip and bang-bang (controller/README.md).
-#include "controller/baselines.h"
-#include "scenes/key_reader.h"
-#include "scenes/registry.h"
-#include "scenes/scene.h"
+#include "brakelab/controller/baselines.h"
+#include "brakelab/scenes/key_reader.h"
+#include "brakelab/scenes/registry.h"
+#include "brakelab/scenes/scene.h"
 
 namespace brakelab {
 

@@ -1,9 +1,9 @@
 // Registry entries of the open-loop brake inputs: constant, ramp and lock (controller/README.md).
-#include "controller/basic_controllers.h"
-#include "controller/validate.h"
-#include "scenes/key_reader.h"
-#include "scenes/registry.h"
-#include "scenes/scene.h"
+#include "brakelab/controller/basic_controllers.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/scenes/key_reader.h"
+#include "brakelab/scenes/registry.h"
+#include "brakelab/scenes/scene.h"
 
 namespace brakelab {
 

@@ -2,7 +2,7 @@
 // library through the C ABI of controller/controller_plugin.h (controller/README.md, "C plug-ins";
 // scenes/README.md, "[controller] plugin"). The loader lives here, not in controller/, because
 // opening files is I/O (docs/design.md §1: controller/ has none).
-#include "controller/controller_plugin.h"
+#include "brakelab/controller/controller_plugin.h"
 
 #include <dlfcn.h>
 
@@ -14,10 +14,10 @@
 #include <utility>
 #include <vector>
 
-#include "controller/validate.h"
-#include "scenes/key_reader.h"
-#include "scenes/registry.h"
-#include "scenes/scene.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/scenes/key_reader.h"
+#include "brakelab/scenes/registry.h"
+#include "brakelab/scenes/scene.h"
 
 namespace brakelab {
 namespace {

@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-#include "scenes/scene_loader.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 

@@ -1,5 +1,5 @@
 // The registrations: one line per controller type and per tire model.
-#include "scenes/registry.h"
+#include "brakelab/scenes/registry.h"
 
 namespace brakelab {
 

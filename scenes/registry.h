@@ -15,9 +15,9 @@
 #include <string_view>
 #include <vector>
 
-#include "controller/brake_controller.h"
-#include "plugin/core/text_format.h"
-#include "plugin/tire/tire_model.h"
+#include "brakelab/controller/brake_controller.h"
+#include "brakelab/plugin/core/text_format.h"
+#include "brakelab/plugin/tire/tire_model.h"
 
 namespace brakelab {
 

@@ -1,15 +1,15 @@
-#include "scenes/scene.h"
+#include "brakelab/scenes/scene.h"
 
 #include <cmath>
 #include <cstdio>
 
-#include "controller/basic_controllers.h"
-#include "controller/validate.h"
-#include "plugin/bullet_car_plant.h"
-#include "plugin/bullet_plant.h"
-#include "plugin/core/analytic_plant.h"
-#include "plugin/core/double_track_plant.h"
-#include "scenes/registry.h"
+#include "brakelab/controller/basic_controllers.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/plugin/bullet_car_plant.h"
+#include "brakelab/plugin/bullet_plant.h"
+#include "brakelab/plugin/core/analytic_plant.h"
+#include "brakelab/plugin/core/double_track_plant.h"
+#include "brakelab/scenes/registry.h"
 
 namespace brakelab {
 

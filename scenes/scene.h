@@ -13,20 +13,20 @@
 #include <string_view>
 #include <vector>
 
-#include "controller/actuator.h"
-#include "controller/axle_strategy.h"
-#include "controller/brake_controller.h"
-#include "controller/control_loop.h"
-#include "controller/nominal_model.h"
-#include "plugin/core/car_def.h"
-#include "plugin/core/car_plant.h"
-#include "plugin/core/driver.h"
-#include "plugin/core/plant.h"
-#include "plugin/core/quarter_car_def.h"
-#include "plugin/core/run.h"
-#include "plugin/core/steering.h"
-#include "plugin/tire/burckhardt_tire.h"
-#include "plugin/tire/road.h"
+#include "brakelab/controller/actuator.h"
+#include "brakelab/controller/axle_strategy.h"
+#include "brakelab/controller/brake_controller.h"
+#include "brakelab/controller/control_loop.h"
+#include "brakelab/controller/nominal_model.h"
+#include "brakelab/plugin/core/car_def.h"
+#include "brakelab/plugin/core/car_plant.h"
+#include "brakelab/plugin/core/driver.h"
+#include "brakelab/plugin/core/plant.h"
+#include "brakelab/plugin/core/quarter_car_def.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/plugin/core/steering.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/plugin/tire/road.h"
 
 namespace brakelab {
 

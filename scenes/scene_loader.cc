@@ -1,4 +1,4 @@
-#include "scenes/scene_loader.h"
+#include "brakelab/scenes/scene_loader.h"
 
 #include <toml++/toml.h>
 
@@ -16,9 +16,9 @@
 #include <set>
 #include <sstream>
 
-#include "controller/validate.h"
-#include "scenes/key_reader.h"
-#include "scenes/registry.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/scenes/key_reader.h"
+#include "brakelab/scenes/registry.h"
 
 namespace brakelab {
 namespace {

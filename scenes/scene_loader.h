@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "scenes/scene.h"
+#include "brakelab/scenes/scene.h"
 
 namespace brakelab {
 

@@ -1,4 +1,4 @@
-#include "scenes/sweep.h"
+#include "brakelab/scenes/sweep.h"
 
 #include <toml++/toml.h>
 

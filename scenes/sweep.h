@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "scenes/scene_loader.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 

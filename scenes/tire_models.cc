@@ -1,11 +1,11 @@
 // Registry entries of the tire models that read the road's surfaces: Burckhardt (a preset or
 // c1/c2/c3 per surface) and tabulated μ(λ) (a slip/mu table per surface or tire.slip/tire.mu)
 // (plugin/tire/README.md).
-#include "controller/validate.h"
-#include "plugin/tire/burckhardt_tire.h"
-#include "plugin/tire/tabulated_tire.h"
-#include "scenes/registry.h"
-#include "scenes/scene.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/plugin/tire/tabulated_tire.h"
+#include "brakelab/scenes/registry.h"
+#include "brakelab/scenes/scene.h"
 
 namespace brakelab {
 namespace {

@@ -1,11 +1,11 @@
 // Registry entry of the Pacejka Magic Formula 2002 tyre (plugin/tire/README.md): the published
 // 205/60R15 passenger tyre, put on each road surface by scaling its friction (λμ) by that
 // surface's μmax relative to dry asphalt.
-#include "controller/validate.h"
-#include "plugin/tire/burckhardt_tire.h"
-#include "plugin/tire/pacejka_tire.h"
-#include "scenes/registry.h"
-#include "scenes/scene.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/plugin/tire/pacejka_tire.h"
+#include "brakelab/scenes/registry.h"
+#include "brakelab/scenes/scene.h"
 
 namespace brakelab {
 

@@ -6,6 +6,7 @@ function(brakelab_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     BRAKELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BRAKELAB_INCLUDE_DIR="${BRAKELAB_INCLUDE_DIR}"
     BRAKELAB_BINARY="$<TARGET_FILE:brakelab>")
   set(filter "")
   if(T_TEST_FILTER)

@@ -6,5 +6,5 @@ add_library(pid_plugin MODULE pid_plugin.c)
 # plug-in's arithmetic rounds as the built-in pid's does (the bit-for-bit test relies on it).
 set_target_properties(pid_plugin PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
   C_EXTENSIONS OFF PREFIX "lib")
-target_include_directories(pid_plugin PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(pid_plugin PRIVATE ${BRAKELAB_INCLUDE_DIR})
 target_link_libraries(pid_plugin PRIVATE m)

@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "controller/controller_plugin.h"
+#include "brakelab/controller/controller_plugin.h"
 
 typedef struct pid {
   double kp, ki, kd, tau_s;

@@ -1,10 +1,10 @@
-#include "plugin/core/analytic_plant.h"
+#include "brakelab/plugin/core/analytic_plant.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "controller/slip.h"
-#include "controller/validate.h"
+#include "brakelab/controller/slip.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 

@@ -11,9 +11,9 @@
 
 #include <array>
 
-#include "plugin/core/plant.h"
-#include "plugin/core/quarter_car_def.h"
-#include "plugin/tire/road.h"
+#include "brakelab/plugin/core/plant.h"
+#include "brakelab/plugin/core/quarter_car_def.h"
+#include "brakelab/plugin/tire/road.h"
 
 namespace brakelab {
 

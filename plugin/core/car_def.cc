@@ -1,6 +1,6 @@
-#include "plugin/core/car_def.h"
+#include "brakelab/plugin/core/car_def.h"
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 

@@ -15,7 +15,7 @@
 #include <array>
 #include <string_view>
 
-#include "controller/slip.h"
+#include "brakelab/controller/slip.h"
 
 namespace brakelab {
 

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "plugin/core/car_state.h"
+#include "brakelab/plugin/core/car_state.h"
 
 namespace brakelab {
 

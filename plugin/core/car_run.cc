@@ -1,4 +1,4 @@
-#include "plugin/core/car_run.h"
+#include "brakelab/plugin/core/car_run.h"
 
 #include <chrono>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "plugin/core/slip_metrics.h"
+#include "brakelab/plugin/core/slip_metrics.h"
 
 namespace brakelab {
 namespace {

@@ -6,14 +6,14 @@
 
 #include <array>
 
-#include "controller/axle_strategy.h"
-#include "controller/control_loop.h"
-#include "plugin/core/car_def.h"
-#include "plugin/core/car_plant.h"
-#include "plugin/core/driver.h"
-#include "plugin/core/run.h"
-#include "plugin/core/steering.h"
-#include "plugin/tire/road.h"
+#include "brakelab/controller/axle_strategy.h"
+#include "brakelab/controller/control_loop.h"
+#include "brakelab/plugin/core/car_def.h"
+#include "brakelab/plugin/core/car_plant.h"
+#include "brakelab/plugin/core/driver.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/plugin/core/steering.h"
+#include "brakelab/plugin/tire/road.h"
 
 namespace brakelab {
 

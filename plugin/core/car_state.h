@@ -6,7 +6,7 @@
 
 #include <array>
 
-#include "plugin/core/car_def.h"
+#include "brakelab/plugin/core/car_def.h"
 
 namespace brakelab {
 

@@ -1,12 +1,12 @@
-#include "plugin/core/double_track_plant.h"
+#include "brakelab/plugin/core/double_track_plant.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "controller/slip.h"
-#include "controller/validate.h"
+#include "brakelab/controller/slip.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -40,10 +40,10 @@
 
 #include <array>
 
-#include "plugin/core/car_def.h"
-#include "plugin/core/car_plant.h"
-#include "plugin/core/car_state.h"
-#include "plugin/tire/road.h"
+#include "brakelab/plugin/core/car_def.h"
+#include "brakelab/plugin/core/car_plant.h"
+#include "brakelab/plugin/core/car_state.h"
+#include "brakelab/plugin/tire/road.h"
 
 namespace brakelab {
 

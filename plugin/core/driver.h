@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "plugin/core/car_state.h"
-#include "plugin/core/steering.h"
+#include "brakelab/plugin/core/car_state.h"
+#include "brakelab/plugin/core/steering.h"
 
 namespace brakelab {
 

@@ -1,10 +1,10 @@
-#include "plugin/core/metrics.h"
+#include "brakelab/plugin/core/metrics.h"
 
 #include <cmath>
 #include <cstdio>
 
-#include "plugin/core/run.h"
-#include "plugin/core/text_format.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/plugin/core/text_format.h"
 
 namespace brakelab {
 namespace {

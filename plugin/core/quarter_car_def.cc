@@ -1,10 +1,10 @@
-#include "plugin/core/quarter_car_def.h"
+#include "brakelab/plugin/core/quarter_car_def.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 

@@ -2,7 +2,7 @@
 #ifndef BRAKELAB_PLUGIN_CORE_QUARTER_CAR_DEF_H_
 #define BRAKELAB_PLUGIN_CORE_QUARTER_CAR_DEF_H_
 
-#include "controller/slip.h"
+#include "brakelab/controller/slip.h"
 
 namespace brakelab {
 

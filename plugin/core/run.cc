@@ -1,4 +1,4 @@
-#include "plugin/core/run.h"
+#include "brakelab/plugin/core/run.h"
 
 #include <chrono>
 #include <cmath>
@@ -7,8 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "controller/validate.h"
-#include "plugin/core/slip_metrics.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/plugin/core/slip_metrics.h"
 
 namespace brakelab {
 namespace {

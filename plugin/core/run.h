@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "controller/control_loop.h"
-#include "controller/slip_reference.h"
-#include "plugin/core/plant.h"
-#include "plugin/tire/road.h"
+#include "brakelab/controller/control_loop.h"
+#include "brakelab/controller/slip_reference.h"
+#include "brakelab/plugin/core/plant.h"
+#include "brakelab/plugin/tire/road.h"
 
 namespace brakelab {
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "plugin/core/run.h"
+#include "brakelab/plugin/core/run.h"
 
 namespace brakelab {
 

@@ -1,10 +1,10 @@
-#include "plugin/core/steering.h"
+#include "brakelab/plugin/core/steering.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 

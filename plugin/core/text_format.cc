@@ -1,4 +1,4 @@
-#include "plugin/core/text_format.h"
+#include "brakelab/plugin/core/text_format.h"
 
 #include <charconv>
 #include <cmath>

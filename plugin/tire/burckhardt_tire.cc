@@ -1,10 +1,10 @@
-#include "plugin/tire/burckhardt_tire.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

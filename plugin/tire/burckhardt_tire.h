@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "plugin/tire/tire_model.h"
+#include "brakelab/plugin/tire/tire_model.h"
 
 namespace brakelab {
 

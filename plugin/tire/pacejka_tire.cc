@@ -1,12 +1,12 @@
-#include "plugin/tire/pacejka_tire.h"
+#include "brakelab/plugin/tire/pacejka_tire.h"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
 
-#include "controller/validate.h"
-#include "plugin/tire/burckhardt_tire.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
 
 namespace brakelab {
 namespace {

@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "plugin/tire/tire_model.h"
+#include "brakelab/plugin/tire/tire_model.h"
 
 namespace brakelab {
 

@@ -1,10 +1,10 @@
-#include "plugin/tire/relaxation.h"
+#include "brakelab/plugin/tire/relaxation.h"
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -8,7 +8,7 @@
 #ifndef BRAKELAB_PLUGIN_TIRE_RELAXATION_H_
 #define BRAKELAB_PLUGIN_TIRE_RELAXATION_H_
 
-#include "plugin/tire/tire_model.h"
+#include "brakelab/plugin/tire/tire_model.h"
 
 namespace brakelab {
 

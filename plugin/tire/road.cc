@@ -1,9 +1,9 @@
-#include "plugin/tire/road.h"
+#include "brakelab/plugin/tire/road.h"
 
 #include <cmath>
 #include <limits>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "plugin/tire/tire_model.h"
+#include "brakelab/plugin/tire/tire_model.h"
 
 namespace brakelab {
 

@@ -1,4 +1,4 @@
-#include "plugin/tire/tire_model.h"
+#include "brakelab/plugin/tire/tire_model.h"
 
 #include <cmath>
 

@@ -9,11 +9,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/commands.h"
-#include "app/parallel_runs.h"
-#include "app/sweep_command.h"
-#include "plugin/core/metrics.h"
-#include "scenes/scene_loader.h"
+#include "brakelab/app/commands.h"
+#include "brakelab/app/parallel_runs.h"
+#include "brakelab/app/sweep_command.h"
+#include "brakelab/plugin/core/metrics.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 namespace {

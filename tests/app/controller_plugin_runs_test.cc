@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "app/commands.h"
-#include "app/parallel_runs.h"
-#include "app/sweep_command.h"
-#include "scenes/scene_loader.h"
+#include "brakelab/app/commands.h"
+#include "brakelab/app/parallel_runs.h"
+#include "brakelab/app/sweep_command.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 namespace {

@@ -1,6 +1,6 @@
 // The --out folder lock and crash-safe publication (app/out_dir.h, app/publish.h; README
 // "Hardening").
-#include "app/out_dir.h"
+#include "brakelab/app/out_dir.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -13,7 +13,7 @@
 #include <iterator>
 #include <string>
 
-#include "app/publish.h"
+#include "brakelab/app/publish.h"
 
 namespace brakelab {
 namespace {

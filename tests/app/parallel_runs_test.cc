@@ -1,11 +1,11 @@
-#include "app/parallel_runs.h"
+#include "brakelab/app/parallel_runs.h"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
 
-#include "plugin/core/metrics.h"
-#include "scenes/scene_loader.h"
+#include "brakelab/plugin/core/metrics.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 namespace {

@@ -12,12 +12,12 @@
 #include <string>
 #include <vector>
 
-#include "app/commands.h"
-#include "app/out_dir.h"
-#include "app/publish.h"
-#include "app/version.h"
-#include "plugin/core/metrics.h"
-#include "plugin/tire/burckhardt_tire.h"
+#include "brakelab/app/commands.h"
+#include "brakelab/app/out_dir.h"
+#include "brakelab/app/publish.h"
+#include "brakelab/app/version.h"
+#include "brakelab/plugin/core/metrics.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
 
 namespace brakelab {
 namespace {

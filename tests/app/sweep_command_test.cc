@@ -1,4 +1,4 @@
-#include "app/sweep_command.h"
+#include "brakelab/app/sweep_command.h"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -12,9 +12,9 @@
 #include <map>
 #include <sstream>
 
-#include "app/commands.h"
-#include "app/out_dir.h"
-#include "tests/app/brakelab_process.h"
+#include "brakelab/app/commands.h"
+#include "brakelab/app/out_dir.h"
+#include "brakelab/tests/app/brakelab_process.h"
 
 namespace brakelab {
 namespace {

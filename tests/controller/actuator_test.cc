@@ -1,11 +1,11 @@
-#include "controller/actuator.h"
+#include "brakelab/controller/actuator.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

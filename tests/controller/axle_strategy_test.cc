@@ -1,4 +1,4 @@
-#include "controller/axle_strategy.h"
+#include "brakelab/controller/axle_strategy.h"
 
 #include <gtest/gtest.h>
 

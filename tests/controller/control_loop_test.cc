@@ -1,12 +1,12 @@
-#include "controller/control_loop.h"
+#include "brakelab/controller/control_loop.h"
 
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <vector>
 
-#include "controller/basic_controllers.h"
-#include "controller/validate.h"
+#include "brakelab/controller/basic_controllers.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

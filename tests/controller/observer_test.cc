@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "controller/disturbance_observer.h"
+#include "brakelab/controller/disturbance_observer.h"
 
 namespace brakelab {
 namespace {

@@ -1,4 +1,4 @@
-#include "controller/slip.h"
+#include "brakelab/controller/slip.h"
 
 #include <gtest/gtest.h>
 

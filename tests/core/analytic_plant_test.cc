@@ -1,8 +1,8 @@
-#include "plugin/core/analytic_plant.h"
+#include "brakelab/plugin/core/analytic_plant.h"
 
 #include <gtest/gtest.h>
 
-#include "tests/support/braking_fixture.h"
+#include "brakelab/tests/support/braking_fixture.h"
 
 namespace brakelab {
 namespace {

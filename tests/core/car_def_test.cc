@@ -1,13 +1,13 @@
-#include "plugin/core/car_def.h"
+#include "brakelab/plugin/core/car_def.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "controller/validate.h"
-#include "plugin/core/driver.h"
-#include "plugin/core/steering.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/plugin/core/driver.h"
+#include "brakelab/plugin/core/steering.h"
 
 namespace brakelab {
 namespace {

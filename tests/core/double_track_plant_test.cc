@@ -1,7 +1,7 @@
 // The double-track reference against closed forms (docs/design.md §9; plugin/core/README.md,
 // "Double-track plant"). The default CarDef (CommonRoad BMW 320i) on Burckhardt surfaces, RK4 at
 // the project's default step 1e-4 s. Measured figures are in each test's comment.
-#include "plugin/core/double_track_plant.h"
+#include "brakelab/plugin/core/double_track_plant.h"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <numbers>
 #include <string>
 
-#include "controller/validate.h"
-#include "plugin/tire/burckhardt_tire.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
 
 namespace brakelab {
 namespace {

@@ -1,10 +1,10 @@
-#include "plugin/core/run.h"
+#include "brakelab/plugin/core/run.h"
 
 #include <gtest/gtest.h>
 
-#include "controller/validate.h"
-#include "plugin/core/analytic_plant.h"
-#include "tests/support/braking_fixture.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/plugin/core/analytic_plant.h"
+#include "brakelab/tests/support/braking_fixture.h"
 
 namespace brakelab {
 namespace {

@@ -1,11 +1,11 @@
-// Proves the corrected slip dynamics (docs/design.md §3) against the analytic plant: λ'' measured on the
-// plant equals F θ + G u with the corrected F, and not with the paper's printed sign.
+// Proves the corrected slip dynamics (docs/design.md §3) against the analytic plant: λ'' measured
+// on the plant equals F θ + G u with the corrected F, and not with the paper's printed sign.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "controller/nominal_model.h"
-#include "tests/support/braking_fixture.h"
+#include "brakelab/controller/nominal_model.h"
+#include "brakelab/tests/support/braking_fixture.h"
 
 namespace brakelab {
 namespace {

@@ -10,8 +10,8 @@
 #include <string>
 #include <string_view>
 
-#include "scenes/scene_loader.h"
-#include "scenes/sweep.h"
+#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/scenes/sweep.h"
 
 namespace {
 

@@ -1,11 +1,11 @@
-// ABSMC closed loop on the analytic plant: the Lyapunov function of docs/design.md §3 along a run with a
-// known lumped uncertainty D(t).
+// ABSMC closed loop on the analytic plant: the Lyapunov function of docs/design.md §3 along a run
+// with a known lumped uncertainty D(t).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "controller/absmc.h"
-#include "tests/support/braking_fixture.h"
+#include "brakelab/controller/absmc.h"
+#include "brakelab/tests/support/braking_fixture.h"
 
 namespace brakelab {
 namespace {

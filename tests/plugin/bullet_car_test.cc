@@ -1,7 +1,7 @@
 // The 4-wheel Bullet car against closed forms (docs/design.md §9, "Load transfer") and the
 // invariants of rigid-body mechanics. Every physics test runs in both step schemes: Bullet and
 // the wheels at 1e-4 s, and Bullet at 1e-3 s with 10 wheel substeps (plugin/README.md, "The car").
-#include "plugin/bullet_car.h"
+#include "brakelab/plugin/bullet_car.h"
 
 #include <gtest/gtest.h>
 
@@ -11,11 +11,11 @@
 #include <memory>
 #include <string>
 
-#include "controller/absmc.h"
-#include "controller/basic_controllers.h"
-#include "controller/validate.h"
-#include "tests/support/braking_fixture.h"
-#include "tests/support/user_world.h"
+#include "brakelab/controller/absmc.h"
+#include "brakelab/controller/basic_controllers.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/tests/support/braking_fixture.h"
+#include "brakelab/tests/support/user_world.h"
 
 namespace brakelab {
 namespace {

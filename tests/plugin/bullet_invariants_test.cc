@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "tests/support/braking_fixture.h"
+#include "brakelab/tests/support/braking_fixture.h"
 
 namespace brakelab {
 namespace {

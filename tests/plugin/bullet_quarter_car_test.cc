@@ -1,12 +1,12 @@
 // The plug-in API: attaching to a user's world, substepping, and guarding the tire callback.
-#include "plugin/bullet_quarter_car.h"
+#include "brakelab/plugin/bullet_quarter_car.h"
 
 #include <gtest/gtest.h>
 
 #include <limits>
 
-#include "tests/support/braking_fixture.h"
-#include "tests/support/user_world.h"
+#include "brakelab/tests/support/braking_fixture.h"
+#include "brakelab/tests/support/user_world.h"
 
 namespace brakelab {
 namespace {

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tests/support/braking_fixture.h"
+#include "brakelab/tests/support/braking_fixture.h"
 
 namespace brakelab {
 namespace {

@@ -1,6 +1,6 @@
 // BulletWheel is not tied to one wheel per vehicle: two wheels hinged to one chassis (a half car
 // without pitch) must keep the quarter car's invariants for the vehicle as a whole.
-#include "plugin/bullet_wheel.h"
+#include "brakelab/plugin/bullet_wheel.h"
 
 #include <gtest/gtest.h>
 
@@ -8,9 +8,9 @@
 #include <memory>
 #include <vector>
 
-#include "plugin/tire/burckhardt_tire.h"
-#include "tests/support/braking_fixture.h"
-#include "tests/support/user_world.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/tests/support/braking_fixture.h"
+#include "brakelab/tests/support/user_world.h"
 
 namespace brakelab {
 namespace {

@@ -5,11 +5,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/commands.h"
-#include "app/render_command.h"
-#include "render/renderer.h"
-#include "render/video_writer.h"
-#include "tests/support/braking_fixture.h"
+#include "brakelab/app/commands.h"
+#include "brakelab/app/render_command.h"
+#include "brakelab/render/renderer.h"
+#include "brakelab/render/video_writer.h"
+#include "brakelab/tests/support/braking_fixture.h"
 
 namespace brakelab {
 namespace {

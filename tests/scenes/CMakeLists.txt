@@ -7,7 +7,7 @@ enable_language(C)
 foreach(p wrong_abi_plugin no_symbol_plugin crash_plugin)
   add_library(test_${p} MODULE plugins/${p}.c)
   set_target_properties(test_${p} PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
-  target_include_directories(test_${p} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(test_${p} PRIVATE ${BRAKELAB_INCLUDE_DIR})
 endforeach()
 add_dependencies(scenes_test pid_plugin test_wrong_abi_plugin test_no_symbol_plugin
   test_crash_plugin)

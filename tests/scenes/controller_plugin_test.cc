@@ -9,9 +9,9 @@
 #include <sstream>
 #include <string>
 
-#include "plugin/core/run.h"
-#include "scenes/registry.h"
-#include "scenes/scene_loader.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/scenes/registry.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 namespace {
@@ -210,8 +210,9 @@ TEST(ControllerPlugin, TheReadmeExampleBuildsWithItsCommandAndRunsAsPasted) {
   ASSERT_FALSE(command.empty());
   ASSERT_FALSE(scene.empty());
   std::replace(command.begin(), command.end(), '\n', ' ');
-  const std::string src = "<brakelab source>";
-  command.replace(command.find(src), src.size(), BRAKELAB_SOURCE_DIR);
+  // The build tree's include folder holds brakelab/ as an installed prefix's include/ does.
+  const std::string include = "<prefix>/include";
+  command.replace(command.find(include), include.size(), BRAKELAB_INCLUDE_DIR);
   const fs::path d = Fresh("readme");
   fs::copy_file(BRAKELAB_SOURCE_DIR "/examples/controller_plugin/pid_plugin.c", d / "pid_plugin.c");
   const std::string shell = "cd '" + d.string() + "' && " BRAKELAB_C_COMPILER " " + command;

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "plugin/core/run.h"
-#include "scenes/scene_loader.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 namespace {

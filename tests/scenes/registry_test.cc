@@ -1,11 +1,11 @@
-#include "scenes/registry.h"
+#include "brakelab/scenes/registry.h"
 
 #include <gtest/gtest.h>
 
 #include <set>
 #include <string>
 
-#include "scenes/scene_loader.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 namespace {

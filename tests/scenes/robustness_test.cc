@@ -7,11 +7,11 @@
 #include <cmath>
 #include <random>
 
-#include "controller/absmc.h"
-#include "controller/basic_controllers.h"
-#include "plugin/core/run.h"
-#include "scenes/registry.h"
-#include "scenes/scene_loader.h"
+#include "brakelab/controller/absmc.h"
+#include "brakelab/controller/basic_controllers.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/scenes/registry.h"
+#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 namespace {

@@ -1,4 +1,4 @@
-#include "scenes/scene_loader.h"
+#include "brakelab/scenes/scene_loader.h"
 
 #include <gtest/gtest.h>
 

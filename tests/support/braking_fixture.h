@@ -6,12 +6,12 @@
 #include <memory>
 #include <string>
 
-#include "controller/basic_controllers.h"
-#include "controller/control_loop.h"
-#include "plugin/bullet_plant.h"
-#include "plugin/core/analytic_plant.h"
-#include "plugin/core/run.h"
-#include "plugin/tire/burckhardt_tire.h"
+#include "brakelab/controller/basic_controllers.h"
+#include "brakelab/controller/control_loop.h"
+#include "brakelab/plugin/bullet_plant.h"
+#include "brakelab/plugin/core/analytic_plant.h"
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
 
 namespace brakelab::testing {
 

@@ -1,11 +1,11 @@
-#include "plugin/tire/burckhardt_tire.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "plugin/tire/burckhardt_tire.h"
-#include "plugin/tire/tabulated_tire.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/plugin/tire/tabulated_tire.h"
 
 namespace brakelab {
 namespace {

@@ -1,4 +1,4 @@
-#include "plugin/tire/pacejka_tire.h"
+#include "brakelab/plugin/tire/pacejka_tire.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -1,12 +1,12 @@
-#include "plugin/tire/relaxation.h"
+#include "brakelab/plugin/tire/relaxation.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "controller/slip.h"
-#include "controller/validate.h"
+#include "brakelab/controller/slip.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -1,11 +1,11 @@
-#include "plugin/tire/road.h"
+#include "brakelab/plugin/tire/road.h"
 
 #include <gtest/gtest.h>
 
 #include <memory>
 
-#include "controller/validate.h"
-#include "plugin/tire/burckhardt_tire.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/plugin/tire/burckhardt_tire.h"
 
 namespace brakelab {
 namespace {

@@ -1,10 +1,10 @@
-#include "plugin/tire/tabulated_tire.h"
+#include "brakelab/plugin/tire/tabulated_tire.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "controller/validate.h"
+#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "controller/controller_plugin.h"
+#include "brakelab/controller/controller_plugin.h"
 
 typedef struct crash {
   int crash;

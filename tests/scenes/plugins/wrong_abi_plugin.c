@@ -1,7 +1,7 @@
 /* A plug-in built with another ABI version: the host must refuse it before calling anything. */
 #include <stddef.h>
 
-#include "controller/controller_plugin.h"
+#include "brakelab/controller/controller_plugin.h"
 
 static const brakelab_controller_plugin_t kPlugin = {
     BRAKELAB_CONTROLLER_ABI_VERSION + 1, "wrong_abi", NULL, NULL, NULL, NULL, NULL};
