@@ -8,12 +8,16 @@ add_test(NAME package.consumer
 add_test(NAME package.deb
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.sh ${CMAKE_CPACK_COMMAND} ${PROJECT_BINARY_DIR}
           ${PROJECT_VERSION} ${BRAKELAB_RENDER})
-set(package_tests package.consumer package.deb)
+# The tree without render (BRAKELAB_RENDER=OFF) on a machine that lacks its libraries.
+add_test(NAME package.render_off_build
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_off_build_test.sh ${CMAKE_COMMAND}
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:brakelab> ${CMAKE_CXX_COMPILER})
+set(package_tests package.consumer package.deb package.render_off_build)
 find_program(BRAKELAB_DPKG_DEB dpkg-deb)
 if(NOT BRAKELAB_DPKG_DEB)
   set_tests_properties(package.deb PROPERTIES DISABLED TRUE)  # not a Debian system
 endif()
-set_tests_properties(${package_tests} PROPERTIES TIMEOUT 300)
+set_tests_properties(${package_tests} PROPERTIES TIMEOUT 900)
 if(NOT BRAKELAB_PACKAGE_TESTS)
   set_tests_properties(${package_tests} PROPERTIES DISABLED TRUE)
 endif()
