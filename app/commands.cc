@@ -47,16 +47,6 @@ bool PlantOk(const std::optional<std::string>& plant, std::ostream& err) {
   return true;
 }
 
-// trace.csv and summary.json as one unit (app/publish.h): summary.json is renamed last.
-void WriteRunOutputs(const std::filesystem::path& dir, const RunResult& result,
-                     const Scene& scene) {
-  std::filesystem::create_directories(dir);
-  Publication pub(dir, "summary.json");
-  pub.Write("trace.csv", TraceCsv(result));
-  pub.Write("summary.json", SummaryJson(result, scene));
-  pub.Commit();
-}
-
 // The compare table's cell for metric `m`: right-aligned to its heading's width.
 std::string TableCell(const std::string& text, size_t width) {
   return std::string(width > text.size() ? width - text.size() : 0, ' ') + text;
@@ -72,6 +62,15 @@ std::string RunLabel(const std::string& name) {
 }
 
 }  // namespace
+
+void WriteRunOutputs(const std::filesystem::path& dir, const RunResult& result,
+                     const Scene& scene) {
+  std::filesystem::create_directories(dir);
+  Publication pub(dir, "summary.json");
+  pub.Write("trace.csv", TraceCsv(result));
+  pub.Write("summary.json", SummaryJson(result, scene));
+  pub.Commit();
+}
 
 std::optional<std::vector<Scene>> ControllerVariants(const Scene& base,
                                                      const std::vector<std::string>& names,
@@ -153,15 +152,15 @@ int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& 
       }
       csv << "\n";
       table += row + "\n";
-      if (!car) {
-        named.push_back({RunLabel(name), &results[i], scenes[i].vehicle.wheel_radius_m});
-      }
+      named.push_back({RunLabel(name), &results[i], scenes[i].vehicle.wheel_radius_m});
     }
     WriteFileAtomic(dir / "comparison.csv", csv.str());
     const std::string title = std::filesystem::path(base->source).filename().string() + ", " +
                               PlantName(base->plant) + " plant";
-    // The paper's Figures 2–6 are the quarter car's; a car run's traces carry every wheel.
-    const auto figures = car ? std::vector<std::string>{} : WriteFigureSources(dir, named, title);
+    // The paper's Figures 2–6 are the quarter car's; the car's figures read its trace table.
+    std::vector<std::string> figures =
+        car ? WriteCarFigureSources(dir, named, title) : WriteFigureSources(dir, named, title);
+    for (std::string& f : WriteEstimateFigureSources(dir, named, title)) figures.push_back(f);
     out << "scene " << base->source << " (" << PlantName(base->plant) << " plant)\n" << table;
     if (opts.figures) {
       const std::string problem = RenderFigures(dir, figures);

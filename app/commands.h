@@ -3,11 +3,13 @@
 #ifndef BRAKELAB_APP_COMMANDS_H_
 #define BRAKELAB_APP_COMMANDS_H_
 
+#include <filesystem>
 #include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "brakelab/plugin/core/run.h"
 #include "brakelab/scenes/scene.h"
 
 namespace brakelab {
@@ -39,8 +41,9 @@ struct CompareOptions {
 };
 
 // Runs each controller on the same scene. Writes DIR/comparison.csv, DIR/NAME/{trace.csv,
-// summary.json} per controller, the paper's Figures 2–6 (DIR/figN_*.{dat,gp,png}), and prints the
-// comparison table on `out`.
+// summary.json} per controller, the figures (app/figures.h: the paper's Figures 2–6 for the
+// quarter car, DIR/figN_*.{dat,gp,png}; speed, slip per wheel, yaw rate and path for the car,
+// DIR/car_*; the estimates where the trace has them), and prints the comparison table on `out`.
 int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& err);
 
 // The base scene once per `--controllers` name (WithController), each validated, before anything
@@ -48,6 +51,10 @@ int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& 
 std::optional<std::vector<Scene>> ControllerVariants(const Scene& base,
                                                      const std::vector<std::string>& names,
                                                      std::ostream& err);
+
+// Writes DIR/trace.csv and DIR/summary.json of one run as one unit (app/publish.h): summary.json
+// is renamed last.
+void WriteRunOutputs(const std::filesystem::path& dir, const RunResult& result, const Scene& scene);
 
 // Checks a scene without running it; prints "ok: PATH" or the error.
 int ValidateCommand(const std::string& path, const std::vector<std::string>& overrides,

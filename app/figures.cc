@@ -6,9 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "brakelab/app/output.h"
+#include "brakelab/plugin/core/car_def.h"
 
 namespace brakelab {
 namespace {
@@ -72,7 +75,223 @@ std::string GnuplotQuote(const std::string& s) {
   return out + "\"";
 }
 
+// A figure of one or more panels, each a set of (x, y) series, for the figures that are not the
+// paper's (the car's and the estimates'): any column of any run against any other.
+struct PlotSeries {
+  std::string label;
+  std::vector<double> x, y;
+  int color = 1;  // gnuplot line colour index; 0: black
+  int dash = 1;
+};
+struct PlotPanel {
+  std::string title, xlabel = "time [s]", ylabel;
+  std::vector<PlotSeries> series;
+  std::string yrange;  // gnuplot "[lo:hi]", or "" for autoscale
+};
+struct PlotFigure {
+  std::string name, title;
+  std::vector<PlotPanel> panels;
+  int columns = 1;  // multiplot layout: panels in rows of this many
+};
+
+// FIG.dat (one block per series, in panel order) and FIG.gp.
+void WritePlotFigure(const std::filesystem::path& dir, const PlotFigure& fig) {
+  std::vector<const PlotPanel*> shown;  // a panel without series has no plot to draw
+  for (const PlotPanel& p : fig.panels) {
+    if (!p.series.empty()) shown.push_back(&p);
+  }
+  std::ostringstream dat;
+  dat << "# " << fig.title << "\n";
+  int block = 0;
+  for (const PlotPanel* panel : shown) {
+    const PlotPanel& p = *panel;
+    for (const PlotSeries& s : p.series) {
+      dat << "# block " << block++ << ": " << p.title << ": " << s.label << "\n";
+      for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        dat << FormatDouble(s.x[i]) << "\t" << FormatDouble(s.y[i]) << "\n";
+      }
+      dat << "\n\n";
+    }
+  }
+  WriteFileAtomic(dir / (fig.name + ".dat"), dat.str());
+
+  const int cols = std::max(fig.columns, 1);
+  const int rows = static_cast<int>((shown.size() + cols - 1) / cols);
+  std::ostringstream gp;
+  gp << "# " << fig.title << ". Re-run inside this folder: gnuplot " << fig.name << ".gp\n"
+     << "set terminal pngcairo size " << (cols > 1 ? 1400 : 1100) << "," << 160 + 460 * rows
+     << " noenhanced font 'DejaVu Sans,11'\n"
+     << "set output '" << fig.name << ".png'\n"
+     << "set grid\nset key outside right top\nset datafile missing 'nan'\n";
+  const bool multi = shown.size() > 1;
+  if (multi) {
+    gp << "set multiplot layout " << rows << "," << cols << " title " << GnuplotQuote(fig.title)
+       << "\n";
+  }
+  block = 0;
+  for (const PlotPanel* panel : shown) {
+    const PlotPanel& p = *panel;
+    gp << "set title " << GnuplotQuote(multi ? p.title : fig.title + " - " + p.title) << "\n"
+       << "set xlabel " << GnuplotQuote(p.xlabel) << "\nset ylabel " << GnuplotQuote(p.ylabel)
+       << "\n"
+       << (p.yrange.empty() ? "set autoscale y" : "set yrange " + p.yrange) << "\n";
+    gp << "plot \\\n";
+    for (size_t k = 0; k < p.series.size(); ++k) {
+      const PlotSeries& s = p.series[k];
+      gp << "  '" << fig.name << ".dat' index " << block++ << " using 1:2 with lines lw 1.5 lc "
+         << (s.color == 0 ? std::string("rgb 'black'") : std::to_string(s.color)) << " dt "
+         << s.dash << " title " << GnuplotQuote(s.label) << (k + 1 < p.series.size() ? ", \\" : "")
+         << "\n";
+    }
+  }
+  if (multi) gp << "unset multiplot\n";
+  WriteFileAtomic(dir / (fig.name + ".gp"), gp.str());
+}
+
+std::optional<size_t> FindColumn(const TraceTable& table, const std::string& name) {
+  const auto it = std::find(table.columns.begin(), table.columns.end(), name);
+  if (it == table.columns.end()) return std::nullopt;
+  return static_cast<size_t>(it - table.columns.begin());
+}
+
+// The series "label" of column `y` against column `x` (default t_s) of a run, if it has both.
+std::optional<PlotSeries> RunSeries(const NamedRun& run, const std::string& y,
+                                    const std::string& label, int color, int dash,
+                                    const std::string& x = "t_s") {
+  auto xs = TraceColumnValues(*run.result, x);
+  auto ys = TraceColumnValues(*run.result, y);
+  if (!xs || !ys) return std::nullopt;
+  return PlotSeries{label, std::move(*xs), std::move(*ys), color, dash};
+}
+
+// Each run's column `y` as one series (colour by run); skips runs without it.
+PlotPanel PerRunPanel(const std::vector<NamedRun>& runs, const std::string& title,
+                      const std::string& ylabel, const std::string& y, const std::string& x = "t_s",
+                      const std::string& xlabel = "time [s]") {
+  PlotPanel p{title, xlabel, ylabel, {}, ""};
+  for (size_t b = 0; b < runs.size(); ++b) {
+    if (auto s = RunSeries(runs[b], y, runs[b].name, static_cast<int>(b + 1), 1, x)) {
+      p.series.push_back(std::move(*s));
+    }
+  }
+  return p;
+}
+
 }  // namespace
+
+std::optional<std::vector<double>> TraceColumnValues(const RunResult& run,
+                                                     const std::string& name) {
+  if (!run.table.columns.empty()) {
+    const auto c = FindColumn(run.table, name);
+    if (!c) return std::nullopt;
+    std::vector<double> out(run.table.rows());
+    for (size_t i = 0; i < out.size(); ++i) out[i] = run.table.at(i, *c);
+    return out;
+  }
+  for (const TraceColumn& c : kTraceColumns) {
+    if (name != c.name) continue;
+    std::vector<double> out;
+    out.reserve(run.trace.size());
+    for (const TraceRow& r : run.trace) out.push_back(r.*c.member);
+    return out;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> WriteCarFigureSources(const std::filesystem::path& dir,
+                                               const std::vector<NamedRun>& runs,
+                                               const std::string& title) {
+  std::vector<PlotFigure> figs;
+  figs.push_back({"car_speed",
+                  "Vehicle speed - " + title,
+                  {PerRunPanel(runs, "vehicle speed", "v [m/s]", "v_mps")}});
+  PlotFigure slip{"car_slip", "Wheel slip and its reference - " + title, {}, 2};
+  for (const std::string_view w : kCarWheelNames) {
+    const std::string wheel(w);
+    PlotPanel p = PerRunPanel(runs, wheel, "slip κ [-]", wheel + "_slip");
+    // λd per run, dashed in the run's colour: a strategy or an identified reference differs by run.
+    for (size_t b = 0; b < runs.size(); ++b) {
+      if (auto s = RunSeries(runs[b], wheel + "_slip_ref", runs[b].name + ": λd",
+                             static_cast<int>(b + 1), 2)) {
+        p.series.push_back(std::move(*s));
+      }
+    }
+    p.yrange = "[-0.05:1.05]";
+    slip.panels.push_back(std::move(p));
+  }
+  figs.push_back(std::move(slip));
+  figs.push_back({"car_yaw_rate",
+                  "Yaw rate - " + title,
+                  {PerRunPanel(runs, "yaw rate r", "r [deg/s]", "yaw_rate_degps")}});
+  figs.push_back(
+      {"car_path",
+       "Path of the CG - " + title,
+       {PerRunPanel(runs, "road y over x (> 0: left)", "y [m]", "y_m", "x_m", "x [m]")}});
+  std::vector<std::string> names;
+  for (const PlotFigure& f : figs) {
+    WritePlotFigure(dir, f);
+    names.push_back(f.name);
+  }
+  return names;
+}
+
+std::vector<std::string> WriteEstimateFigureSources(const std::filesystem::path& dir,
+                                                    const std::vector<NamedRun>& runs,
+                                                    const std::string& title) {
+  std::vector<std::string> names;
+  // Estimated against true vehicle speed: solid true, dashed estimate, one colour per run.
+  PlotPanel speed{"true (solid) and estimated (dashed)", "time [s]", "v [m/s]", {}, ""};
+  for (size_t b = 0; b < runs.size(); ++b) {
+    auto est =
+        RunSeries(runs[b], "v_est_mps", runs[b].name + ": estimate", static_cast<int>(b + 1), 2);
+    if (!est) continue;
+    if (auto v =
+            RunSeries(runs[b], "v_mps", runs[b].name + ": true v", static_cast<int>(b + 1), 1)) {
+      speed.series.push_back(std::move(*v));
+    }
+    speed.series.push_back(std::move(*est));
+  }
+  if (!speed.series.empty()) {
+    WritePlotFigure(
+        dir,
+        {"speed_estimate", "Vehicle speed, estimated and true - " + title, {std::move(speed)}});
+    names.push_back("speed_estimate");
+  }
+  // The reference the ECU tracks (identified λ*) against the true λ* under the wheel.
+  const bool car = !runs.empty() && !runs.front().result->table.columns.empty();
+  std::vector<std::string> prefixes;
+  if (car) {
+    for (const std::string_view w : kCarWheelNames) prefixes.push_back(std::string(w) + "_");
+  } else {
+    prefixes.push_back("");
+  }
+  PlotFigure opt{"slip_optimum", "Identified and true optimal slip λ* - " + title, {}, car ? 2 : 1};
+  bool any = false;
+  for (const std::string& w : prefixes) {
+    PlotPanel p{w.empty() ? "wheel" : w.substr(0, 2),
+                "time [s]",
+                "λ [-]: reference (solid), true λ* (dashed)",
+                {},
+                ""};
+    for (size_t b = 0; b < runs.size(); ++b) {
+      auto truth = RunSeries(runs[b], w + "slip_opt_true", runs[b].name + ": true λ*",
+                             static_cast<int>(b + 1), 2);
+      if (!truth) continue;
+      if (auto ref = RunSeries(runs[b], w + "slip_ref", runs[b].name + ": λd",
+                               static_cast<int>(b + 1), 1)) {
+        p.series.push_back(std::move(*ref));
+      }
+      p.series.push_back(std::move(*truth));
+      any = true;
+    }
+    opt.panels.push_back(std::move(p));
+  }
+  if (any) {
+    WritePlotFigure(dir, opt);
+    names.push_back("slip_optimum");
+  }
+  return names;
+}
 
 std::vector<std::string> WriteFigureSources(const std::filesystem::path& dir,
                                             const std::vector<NamedRun>& runs,

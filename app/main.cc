@@ -1,4 +1,5 @@
-// brakelab: the command-line tool. Sub-commands: run, compare, sweep, merge, render, validate.
+// brakelab: the command-line tool. Sub-commands: run, compare, sweep, merge, render, validate,
+// regtest.
 // See README.md. Built twice from this file: `brakelab` without the renderer, which hands
 // `render` to `brakelab-render` (BRAKELAB_WITH_RENDER) in its own folder; see app/CMakeLists.txt.
 #include <unistd.h>
@@ -11,6 +12,7 @@
 #include <sstream>
 
 #include "brakelab/app/commands.h"
+#include "brakelab/app/regtest_command.h"
 #include "brakelab/app/render_command.h"  // options only in `brakelab`; RenderCommand in brakelab-render
 #include "brakelab/app/sweep_command.h"
 #include "brakelab/app/version.h"
@@ -119,6 +121,24 @@ int main(int argc, char** argv) {
                    "(default: one per core)")
       ->check(CLI::Range(1, 1024));
 
+  RegtestOptions reg;
+  std::string reg_plant, reg_list;
+  bool reg_no_figures = false;
+  CLI::App* regtest_cmd = app.add_subcommand(
+      "regtest",
+      "Run a suite of regulation braking tests; pass/fail table, report.md, results.csv");
+  regtest_cmd->add_option("suite", reg.suite,
+                          "Suite name in scenes/regtests/ (car, quarter_car) or a suite file "
+                          "(default: car)");
+  regtest_cmd->add_option("--plant", reg_plant, "Plant: bullet (default) or analytic");
+  regtest_cmd->add_option("--controllers", reg_list,
+                          "Comma-separated controllers under test (default: ndo), e.g. ndo,lock");
+  regtest_cmd->add_option("--out", reg.out_dir, "Output folder (default: out/regtest)");
+  regtest_cmd->add_flag("--no-figures", reg_no_figures,
+                        "Write figure data and scripts, skip gnuplot");
+  regtest_cmd->add_option("--jobs", reg.jobs, "Runs at once, each in a worker process")
+      ->check(CLI::Range(1, 1024));
+
   std::string validate_path;
   std::vector<std::string> validate_sets;
   CLI::App* validate_cmd =
@@ -189,6 +209,15 @@ int main(int argc, char** argv) {
       return kExitBadInput;
     }
     return SweepCommand(sweep, std::cout, std::cerr);
+  }
+  if (*regtest_cmd) {
+    if (!reg_plant.empty()) reg.plant = reg_plant;
+    reg.figures = !reg_no_figures;
+    std::stringstream list(reg_list);
+    for (std::string name; std::getline(list, name, ',');) {
+      if (!name.empty()) reg.controllers.push_back(name);
+    }
+    return RegtestCommand(reg, std::cout, std::cerr);
   }
   if (*merge_cmd) return MergeCommand(merge_out, merge_dirs, std::cout, std::cerr);
   if (*validate_cmd) return ValidateCommand(validate_path, validate_sets, std::cout, std::cerr);

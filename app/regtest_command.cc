@@ -1,0 +1,749 @@
+#include "brakelab/app/regtest_command.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <ostream>
+#include <sstream>
+
+#include "brakelab/app/commands.h"
+#include "brakelab/app/figures.h"
+#include "brakelab/app/out_dir.h"
+#include "brakelab/app/output.h"
+#include "brakelab/app/parallel_runs.h"
+#include "brakelab/app/publish.h"
+#include "brakelab/controller/validate.h"
+#include "brakelab/scenes/key_reader.h"
+#include "brakelab/scenes/registry.h"
+#include "brakelab/scenes/scene_loader.h"
+
+namespace brakelab {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kKmh = 1.0 / 3.6;  // m/s per km/h
+
+std::string Fixed(double x, int decimals) {
+  if (!std::isfinite(x)) return "nan";
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(decimals);
+  os << x;
+  return os.str();
+}
+
+// An array of strings (`set`, `no_lock_wheels`); each element's position is kept for messages.
+std::vector<std::pair<std::string, Pos>> StringArray(KeyReader& r, std::string_view key) {
+  std::vector<std::pair<std::string, Pos>> out;
+  const toml::node* n = r.Get(key);
+  if (!n) return out;
+  const auto* a = n->as_array();
+  if (!a) r.Fail(*n, r.Full(key), "expected an array of strings, got " + TypeName(*n));
+  for (const toml::node& e : *a) {
+    const auto* s = e.as_string();
+    if (!s) r.Fail(e, r.Full(key), "expected an array of strings, found " + TypeName(e));
+    out.emplace_back(s->get(), PosOf(e, r.file()));
+  }
+  return out;
+}
+
+std::vector<std::string> WheelNames(const Scene& scene) {
+  if (!scene.is_car()) return {"wheel"};
+  return {kCarWheelNames.begin(), kCarWheelNames.end()};
+}
+
+// Loads a test's scene; a refused `set` entry is reported at its place in the suite file, any
+// other refusal (the scene file's own) behind the test's `scene` key.
+Scene LoadTestScene(const std::string& path, const std::vector<std::pair<std::string, Pos>>& sets,
+                    const Pos& scene_pos, const std::string& key) {
+  std::vector<std::string> overrides;
+  for (const auto& s : sets) overrides.push_back(s.first);
+  try {
+    return LoadScene(path, overrides);
+  } catch (const SceneError& e) {
+    for (size_t j = 0; j < sets.size(); ++j) {
+      if (e.file() == "--set " + sets[j].first) {
+        const Pos& p = sets[j].second;
+        throw SceneError(p.file, p.line, p.column, e.key(), e.message() + " (set in " + key + ")");
+      }
+    }
+    throw SceneError(scene_pos.file, scene_pos.line, scene_pos.column, key + ".scene",
+                     std::string(e.what()));
+  }
+}
+
+// ---- running ---------------------------------------------------------------------------------
+
+// The ABS (or controller-under-test) stop of a test: the adhesion procedure starts it at
+// 55 km/h and ends it just below 15 km/h (lock is judged above the stop speed, docs/design.md §6).
+Scene AbsStopScene(Scene scene, const RegtestCase& t) {
+  if (t.procedure != RegtestProcedure::kAdhesionUtilisation) return scene;
+  const AdhesionProcedure& a = t.adhesion;
+  (scene.is_car() ? scene.car.initial_speed_mps : scene.vehicle.initial_speed_mps) =
+      a.abs_start_kmh * kKmh;
+  scene.run.stop_speed_mps = std::min(scene.run.stop_speed_mps, 0.9 * a.abs_to_kmh * kKmh);
+  scene.run.max_time_s = std::max(scene.run.max_time_s, 120.0);
+  return scene;
+}
+
+// A single-axle stop without ABS (Annex 6: one axle braked, 50 km/h, ended below 20 km/h): the
+// constant brake at `torque_nm` per wheel on `axle` (0 front, 1 rear; the quarter car: its wheel).
+Scene AxleStopScene(Scene scene, const RegtestCase& t, int axle, double torque_nm) {
+  const AdhesionProcedure& a = t.adhesion;
+  (scene.is_car() ? scene.car.initial_speed_mps : scene.vehicle.initial_speed_mps) =
+      a.axle_start_kmh * kKmh;
+  scene.run.stop_speed_mps = std::min(scene.run.stop_speed_mps, 0.9 * a.axle_to_kmh * kKmh);
+  scene.run.max_time_s = std::max(scene.run.max_time_s, 120.0);
+  scene.controller.type = "constant";
+  if (torque_nm > 0) scene.brake.rate_limit_nmps = torque_nm / a.axle_apply_time_s;
+  ConstantParams& p = scene.controller.MutableParams<ConstantParams>("constant");
+  if (scene.is_car()) {
+    p.torque_nm = axle == 0 ? torque_nm : 0.0;
+    p.rear_torque_nm = axle == 0 ? 0.0 : torque_nm;
+  } else {
+    p.torque_nm = torque_nm;
+    p.rear_torque_nm.reset();
+  }
+  return scene;
+}
+
+bool AxleLocked(const RunSummary& s, int axle) {
+  if (!s.is_car()) return s.wheel_locked;
+  return s.wheels[axle == 0 ? kFrontLeft : kRearLeft].locked ||
+         s.wheels[axle == 0 ? kFrontRight : kRearRight].locked;
+}
+
+double RunBrakingRate(const RunResult& r, double from_kmh, double to_kmh, double constant_s) {
+  const auto t = TraceColumnValues(r, "t_s");
+  const auto v = TraceColumnValues(r, "v_mps");
+  if (!t || !v) return kNaN;
+  return BrakingRate(*t, *v, from_kmh, to_kmh, constant_s);
+}
+
+// The best unlocked single-axle stop, by bisection on the brake torque: the highest torque whose
+// axle does not lock, and among the unlocked stops the highest z_m (Annex 6 takes the best runs).
+struct AxleSearch {
+  size_t test = 0;
+  int axle = 0;
+  double max_torque_nm = 0, lo = 0, hi = 0;
+  bool found_unlocked = false, done = false;
+  int rounds = 0;
+  double best_z = kNaN, best_torque_nm = kNaN;
+  RunResult best;
+  Scene best_scene;
+  double Candidate() const { return found_unlocked ? 0.5 * (lo + hi) : 0.5 * hi; }
+};
+
+struct AdhesionResult {
+  double z_front = kNaN, z_rear = kNaN, torque_front = kNaN, torque_rear = kNaN;
+  double k_front = kNaN, k_rear = kNaN, mu_max = kNaN;
+  double k_front_free = kNaN, k_rear_free = kNaN;  // without the annex's rolling resistance
+  std::map<std::string, double> z_al, k_m, epsilon, epsilon_free;  // per controller
+};
+
+AxleLoads LoadsOf(const Scene& scene) {
+  const CarDef& c = scene.car;
+  AxleLoads l;
+  l.mass_kg = c.mass_kg;
+  l.gravity_mps2 = c.gravity_mps2;
+  l.cg_height_m = c.cg_height_m;
+  l.wheelbase_m = c.wheelbase_m;
+  const double b = c.wheelbase_m - c.cg_to_front_axle_m;
+  l.front_n = c.mass_kg * c.gravity_mps2 * b / c.wheelbase_m;
+  l.rear_n = c.mass_kg * c.gravity_mps2 * c.cg_to_front_axle_m / c.wheelbase_m;
+  return l;
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string Pad(std::string s, size_t width) {
+  // Width in code points, so "≤" and "ε" count once.
+  size_t n = 0;
+  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+  if (n < width) s.append(width - n, ' ');
+  return s;
+}
+
+}  // namespace
+
+// ---- pure parts ------------------------------------------------------------------------------
+
+double CrossingTime(const std::vector<double>& t, const std::vector<double>& v, double speed_mps) {
+  for (size_t i = 1; i < t.size() && i < v.size(); ++i) {
+    if (v[i - 1] > speed_mps && v[i] <= speed_mps) {
+      const double f = (v[i - 1] - speed_mps) / (v[i - 1] - v[i]);
+      return t[i - 1] + f * (t[i] - t[i - 1]);
+    }
+  }
+  return kNaN;
+}
+
+double BrakingRate(const std::vector<double>& t, const std::vector<double>& v, double from_kmh,
+                   double to_kmh, double constant_s) {
+  const double t0 = CrossingTime(t, v, from_kmh * kKmh);
+  const double t1 = CrossingTime(t, v, to_kmh * kKmh);
+  if (!std::isfinite(t0) || !std::isfinite(t1) || !(t1 > t0)) return kNaN;
+  return constant_s / (t1 - t0);
+}
+
+double FrontAxleAdhesion(double z_m, const AxleLoads& l, double rear_resistance) {
+  const double force = z_m * l.mass_kg * l.gravity_mps2;
+  return (force - rear_resistance * l.rear_n) / (l.front_n + l.cg_height_m / l.wheelbase_m * force);
+}
+
+double RearAxleAdhesion(double z_m, const AxleLoads& l, double front_resistance) {
+  const double force = z_m * l.mass_kg * l.gravity_mps2;
+  return (force - front_resistance * l.front_n) /
+         (l.rear_n - l.cg_height_m / l.wheelbase_m * force);
+}
+
+double WeightedAdhesion(double k_f, double k_r, double z_al, const AxleLoads& l) {
+  const double transfer = l.cg_height_m / l.wheelbase_m * z_al * l.mass_kg * l.gravity_mps2;
+  return (k_f * (l.front_n + transfer) + k_r * (l.rear_n - transfer)) /
+         (l.mass_kg * l.gravity_mps2);
+}
+
+double MaxAbsLateralOffset(const TraceTable& table) {
+  const auto it = std::find(table.columns.begin(), table.columns.end(), "y_m");
+  if (it == table.columns.end()) return 0.0;
+  const size_t c = static_cast<size_t>(it - table.columns.begin());
+  double m = 0.0;
+  for (size_t i = 0; i < table.rows(); ++i) m = std::max(m, std::abs(table.at(i, c)));
+  return m;
+}
+
+std::vector<RegtestCheck> EvaluateCriteria(const RegtestCriteria& c, const RegtestMeasurement& m) {
+  std::vector<RegtestCheck> out;
+  if (!c.no_lock_wheels.empty()) {
+    RegtestCheck k{"no_lock", "", "", true};
+    std::string locked, missing, names;
+    for (const std::string& w : c.no_lock_wheels) {
+      names += (names.empty() ? "" : ", ") + w;
+      const auto it = std::find_if(m.wheel_locked.begin(), m.wheel_locked.end(),
+                                   [&](const auto& p) { return p.first == w; });
+      if (it == m.wheel_locked.end()) {
+        missing += (missing.empty() ? "" : ", ") + w;
+      } else if (it->second) {
+        locked += (locked.empty() ? "" : ", ") + w;
+      }
+    }
+    k.pass = locked.empty() && missing.empty();
+    k.measured = !missing.empty() ? "no wheel " + missing
+                 : locked.empty() ? "none locked"
+                                  : locked + " locked";
+    k.limit = names + " unlocked";
+    out.push_back(k);
+  }
+  if (c.max_stopping_distance_m) {
+    RegtestCheck k{"max_stopping_distance_m", "",
+                   "≤ " + Fixed(*c.max_stopping_distance_m, 2) + " m", false};
+    k.pass = m.stopped && m.stopping_distance_m <= *c.max_stopping_distance_m;
+    k.measured = m.stopped ? Fixed(m.stopping_distance_m, 2) + " m" : "did not stop";
+    out.push_back(k);
+  }
+  if (c.max_abs_lateral_offset_m) {
+    RegtestCheck k{"max_abs_lateral_offset_m", Fixed(m.max_abs_lateral_offset_m, 2) + " m",
+                   "≤ " + Fixed(*c.max_abs_lateral_offset_m, 2) + " m", false};
+    k.pass = m.max_abs_lateral_offset_m <= *c.max_abs_lateral_offset_m;
+    out.push_back(k);
+  }
+  if (c.min_adhesion_utilisation) {
+    RegtestCheck k{"min_adhesion_utilisation", "", "ε ≥ " + Fixed(*c.min_adhesion_utilisation, 2),
+                   false};
+    k.pass = m.adhesion_utilisation >= *c.min_adhesion_utilisation;  // NaN fails
+    k.measured = std::isfinite(m.adhesion_utilisation) ? "ε = " + Fixed(m.adhesion_utilisation, 3)
+                                                       : "ε not measured";
+    out.push_back(k);
+  }
+  return out;
+}
+
+// ---- the suite file --------------------------------------------------------------------------
+
+std::string ResolveSuitePath(const std::string& suite) {
+  std::error_code ec;
+  if (fs::is_regular_file(suite, ec)) return suite;
+  const std::string file = "regtests/" + suite + ".toml";
+  std::vector<fs::path> candidates = {fs::path("scenes") / file};
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    // The build folder inside the source tree (build/brakelab), and <prefix>/share/brakelab.
+    for (fs::path dir = self.parent_path(); !dir.empty() && dir != dir.root_path();
+         dir = dir.parent_path()) {
+      candidates.push_back(dir / "scenes" / file);
+      candidates.push_back(dir / "share" / "brakelab" / "scenes" / file);
+    }
+  }
+  for (const fs::path& p : candidates) {
+    if (fs::is_regular_file(p, ec)) return p.string();
+  }
+  return suite;  // LoadRegtestSuite refuses it, naming it
+}
+
+RegtestSuite LoadRegtestSuite(const std::string& path) {
+  const std::string text = ReadSceneFile(path);
+  toml::table root;
+  try {
+    root = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw SceneError(path, static_cast<int>(b.line), static_cast<int>(b.column), "(syntax)",
+                     std::string(e.description()));
+  }
+  std::map<std::string, Pos> positions;
+  KeyReader top(root, "", path, positions);
+  RegtestSuite suite;
+  suite.source = path;
+  top.String("description", suite.description, {});
+  const auto common = StringArray(top, "set");
+  const toml::node* tests = top.Get("tests");
+  top.Finish();
+  if (!tests || !tests->as_array() || tests->as_array()->empty()) {
+    throw SceneError(path, tests ? PosOf(*tests, path).line : 1,
+                     tests ? PosOf(*tests, path).column : 1, "tests",
+                     "expected an array of tables [[tests]] with at least one test");
+  }
+  const fs::path folder = fs::path(path).parent_path();
+  int index = 0;
+  for (const toml::node& node : *tests->as_array()) {
+    const std::string key = "tests[" + std::to_string(index++) + "]";
+    const auto* table = node.as_table();
+    if (!table) {
+      const Pos p = PosOf(node, path);
+      throw SceneError(p.file, p.line, p.column, key, "expected a table, got " + TypeName(node));
+    }
+    KeyReader r(*table, key + ".", path, positions);
+    RegtestCase t;
+    r.String("name", t.name, {});
+    const toml::node* name_node = r.Get("name");
+    if (t.name.empty() ||
+        t.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos) {
+      const Pos p = name_node ? PosOf(*name_node, path) : PosOf(*table, path);
+      throw SceneError(p.file, p.line, p.column, key + ".name",
+                       "expected a name of a-z, 0-9, _ and - (a folder name)");
+    }
+    for (const RegtestCase& other : suite.tests) {
+      if (other.name == t.name) {
+        const Pos p = PosOf(*name_node, path);
+        throw SceneError(p.file, p.line, p.column, key + ".name",
+                         "expected a name no other test has, got '" + t.name + "' again");
+      }
+    }
+    r.String("regulation", t.regulation, {});
+    std::string scene;
+    r.String("scene", scene, {});
+    const toml::node* scene_node = r.Get("scene");
+    if (!scene_node) {
+      const Pos p = PosOf(*table, path);
+      throw SceneError(p.file, p.line, p.column, key + ".scene",
+                       "expected the scene file (relative to the suite's folder)");
+    }
+    t.scene_path = (fs::path(scene).is_absolute() ? fs::path(scene) : folder / scene).string();
+    std::string procedure = "stop";
+    r.String("procedure", procedure, {"stop", "adhesion_utilisation"});
+    t.procedure =
+        procedure == "stop" ? RegtestProcedure::kStop : RegtestProcedure::kAdhesionUtilisation;
+    std::vector<std::pair<std::string, Pos>> sets = common;
+    for (auto& s : StringArray(r, "set")) sets.push_back(std::move(s));
+    for (const auto& s : sets) t.overrides.push_back(s.first);
+    const auto wheels = StringArray(r, "no_lock_wheels");
+    auto positive = [&](std::string_view k, std::optional<double>& out) {
+      r.OptionalNumber(k, out);
+      if (out && !(std::isfinite(*out) && *out > 0)) {
+        const Pos p = PosOf(*r.Get(k), path);
+        throw SceneError(p.file, p.line, p.column, r.Full(k), "expected a finite number > 0");
+      }
+    };
+    positive("max_stopping_distance_m", t.criteria.max_stopping_distance_m);
+    positive("max_abs_lateral_offset_m", t.criteria.max_abs_lateral_offset_m);
+    positive("min_adhesion_utilisation", t.criteria.min_adhesion_utilisation);
+    r.Finish();
+
+    const Pos scene_pos = PosOf(*scene_node, path);
+    const Scene loaded = LoadTestScene(t.scene_path, sets, scene_pos, key);
+    const std::vector<std::string> names = WheelNames(loaded);
+    for (const auto& [w, p] : wheels) {
+      if (w == "all") {
+        t.criteria.no_lock_wheels = names;
+        continue;
+      }
+      if (std::find(names.begin(), names.end(), w) == names.end()) {
+        std::string list = "all";
+        for (const std::string& n : names) list += ", " + n;
+        throw SceneError(p.file, p.line, p.column, key + ".no_lock_wheels",
+                         "expected one of " + list + " (the scene's " +
+                             VehicleTypeName(loaded.vehicle_type) + "), got '" + w + "'");
+      }
+      if (std::find(t.criteria.no_lock_wheels.begin(), t.criteria.no_lock_wheels.end(), w) ==
+          t.criteria.no_lock_wheels.end()) {
+        t.criteria.no_lock_wheels.push_back(w);
+      }
+    }
+    const bool adhesion = t.procedure == RegtestProcedure::kAdhesionUtilisation;
+    if (t.criteria.min_adhesion_utilisation && !adhesion) {
+      const Pos p = PosOf(*r.Get("min_adhesion_utilisation"), path);
+      throw SceneError(p.file, p.line, p.column, key + ".min_adhesion_utilisation",
+                       "expected procedure = \"adhesion_utilisation\" for this criterion");
+    }
+    if (t.criteria.no_lock_wheels.empty() && !t.criteria.max_stopping_distance_m &&
+        !t.criteria.max_abs_lateral_offset_m && !t.criteria.min_adhesion_utilisation) {
+      const Pos p = PosOf(*table, path);
+      throw SceneError(p.file, p.line, p.column, key,
+                       "expected at least one criterion: no_lock_wheels, max_stopping_distance_m, "
+                       "max_abs_lateral_offset_m, min_adhesion_utilisation");
+    }
+    if (adhesion) {
+      // The annex's speeds must lie inside the run: checked once here so no search starts
+      // from a scene the procedure cannot time.
+      try {
+        ValidateScene(AbsStopScene(loaded, t));
+        ValidateScene(AxleStopScene(loaded, t, 0, loaded.brake.max_torque_nm));
+      } catch (const ConfigError& e) {
+        throw SceneError(scene_pos.file, scene_pos.line, scene_pos.column, key + ".scene",
+                         std::string("the adhesion procedure's runs: ") + e.what());
+      }
+    }
+    suite.tests.push_back(std::move(t));
+  }
+  return suite;
+}
+
+// ---- the command -----------------------------------------------------------------------------
+
+int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& err) {
+  if (opts.plant && *opts.plant != "bullet" && *opts.plant != "analytic") {
+    err << "error: --plant: expected bullet or analytic, got '" << *opts.plant << "'\n";
+    return kExitBadInput;
+  }
+  const std::vector<std::string> controllers =
+      opts.controllers.empty() ? std::vector<std::string>{"ndo"} : opts.controllers;
+  for (const std::string& c : controllers) {
+    if (c.find('/') != std::string::npos) {
+      err << "error: --controllers: '" << c << "': expected a controller name without '/'\n";
+      return kExitBadInput;
+    }
+  }
+  RegtestSuite suite;
+  const std::string suite_path = ResolveSuitePath(opts.suite);
+  try {
+    suite = LoadRegtestSuite(suite_path);
+  } catch (const SceneError& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+
+  // Every scene of every test and controller, built and validated before anything runs.
+  std::vector<Scene> bases;  // per test, the plant chosen
+  std::vector<Scene> runs;   // test-major, controller-minor
+  for (const RegtestCase& t : suite.tests) {
+    Scene base;
+    try {
+      base = LoadScene(t.scene_path, t.overrides);
+    } catch (const SceneError& e) {
+      err << "error: " << t.name << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    if (opts.plant)
+      base.plant = *opts.plant == "analytic" ? PlantKind::kAnalytic : PlantKind::kBullet;
+    const auto variants = ControllerVariants(AbsStopScene(base, t), controllers, err);
+    if (!variants) return kExitBadInput;
+    bases.push_back(base);
+    runs.insert(runs.end(), variants->begin(), variants->end());
+  }
+  const auto lock = ClaimOutDir(opts.out_dir, err);
+  if (!lock) return kExitBadInput;
+  const fs::path dir(opts.out_dir);
+  const size_t nc = controllers.size();
+
+  std::vector<RunResult> results;
+  std::map<size_t, AdhesionResult> adhesion;
+  std::vector<AxleSearch> searches;
+  try {
+    results = RunScenes(runs, opts.jobs);
+    // The single-axle searches of every adhesion test advance together, one round at a time.
+    for (size_t i = 0; i < suite.tests.size(); ++i) {
+      if (suite.tests[i].procedure != RegtestProcedure::kAdhesionUtilisation) continue;
+      adhesion[i] = {};
+      for (int axle = 0; axle < (bases[i].is_car() ? 2 : 1); ++axle) {
+        AxleSearch s;
+        s.test = i;
+        s.axle = axle;
+        s.max_torque_nm = bases[i].brake.max_torque_nm;
+        s.hi = 2.0 * s.max_torque_nm;
+        searches.push_back(std::move(s));
+      }
+    }
+    for (;;) {
+      std::vector<size_t> active;
+      std::vector<Scene> round;
+      for (size_t k = 0; k < searches.size(); ++k) {
+        if (searches[k].done) continue;
+        active.push_back(k);
+        const AxleSearch& s = searches[k];
+        round.push_back(AxleStopScene(bases[s.test], suite.tests[s.test], s.axle, s.Candidate()));
+      }
+      if (active.empty()) break;
+      std::vector<RunResult> got = RunScenes(round, opts.jobs);
+      for (size_t j = 0; j < active.size(); ++j) {
+        AxleSearch& s = searches[active[j]];
+        const AdhesionProcedure& a = suite.tests[s.test].adhesion;
+        const double torque = s.Candidate();
+        ++s.rounds;
+        if (AxleLocked(got[j].summary, s.axle)) {
+          s.hi = torque;
+        } else {
+          s.lo = torque;
+          s.found_unlocked = true;
+          const double z =
+              RunBrakingRate(got[j], a.axle_from_kmh, a.axle_to_kmh, a.axle_constant_s);
+          if (std::isfinite(z) && !(z <= s.best_z)) {
+            s.best_z = z;
+            s.best_torque_nm = torque;
+            s.best = std::move(got[j]);
+            s.best_scene = round[j];
+          }
+        }
+        s.done = s.rounds >= 30 || s.lo >= s.max_torque_nm ||
+                 (s.found_unlocked && s.hi - s.lo <= a.torque_resolution * s.lo);
+      }
+    }
+  } catch (const RunFailure& e) {
+    err << "error: run failed: " << e.what() << "\n";
+    return kExitRunFailed;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+
+  for (const AxleSearch& s : searches) {
+    AdhesionResult& a = adhesion[s.test];
+    (s.axle == 0 ? a.z_front : a.z_rear) = s.best_z;
+    (s.axle == 0 ? a.torque_front : a.torque_rear) = s.best_torque_nm;
+  }
+
+  // Verdicts.
+  struct Row {
+    size_t test, controller;
+    std::vector<RegtestCheck> checks;
+  };
+  std::vector<Row> rows;
+  bool all_pass = true;
+  for (size_t i = 0; i < suite.tests.size(); ++i) {
+    const RegtestCase& t = suite.tests[i];
+    const bool car = bases[i].is_car();
+    if (auto it = adhesion.find(i); it != adhesion.end()) {
+      AdhesionResult& a = it->second;
+      try {
+        a.mu_max = BuildRoad(bases[i]).TireAt(0.0, 0.0).MuMax();
+      } catch (const std::exception&) {
+        a.mu_max = kNaN;
+      }
+      if (car) {
+        const AxleLoads l = LoadsOf(bases[i]);
+        a.k_front = FrontAxleAdhesion(a.z_front, l, t.adhesion.front_braked_resistance);
+        a.k_rear = RearAxleAdhesion(a.z_rear, l, t.adhesion.rear_braked_resistance);
+        a.k_front_free = FrontAxleAdhesion(a.z_front, l, 0.0);
+        a.k_rear_free = RearAxleAdhesion(a.z_rear, l, 0.0);
+      } else {
+        a.k_front = a.k_front_free = a.z_front;  // one wheel, no other axle: k = z_m
+      }
+    }
+    for (size_t c = 0; c < nc; ++c) {
+      const RunResult& r = results[i * nc + c];
+      RegtestMeasurement m;
+      m.stopped = r.summary.stopped;
+      m.stopping_distance_m = r.summary.stopping_distance_m;
+      m.max_abs_lateral_offset_m = MaxAbsLateralOffset(r.table);
+      if (car) {
+        for (const WheelSummary& w : r.summary.wheels)
+          m.wheel_locked.emplace_back(w.name, w.locked);
+      } else {
+        m.wheel_locked.emplace_back("wheel", r.summary.wheel_locked);
+      }
+      m.adhesion_utilisation = kNaN;
+      if (auto it = adhesion.find(i); it != adhesion.end()) {
+        AdhesionResult& a = it->second;
+        const AdhesionProcedure& p = t.adhesion;
+        const double z_al = RunBrakingRate(r, p.abs_from_kmh, p.abs_to_kmh, p.abs_constant_s);
+        const double k_m =
+            car ? WeightedAdhesion(a.k_front, a.k_rear, z_al, LoadsOf(bases[i])) : a.k_front;
+        a.z_al[controllers[c]] = z_al;
+        a.k_m[controllers[c]] = k_m;
+        a.epsilon[controllers[c]] = m.adhesion_utilisation = z_al / k_m;
+        a.epsilon_free[controllers[c]] =
+            z_al / (car ? WeightedAdhesion(a.k_front_free, a.k_rear_free, z_al, LoadsOf(bases[i]))
+                        : a.k_front_free);
+      }
+      Row row{i, c, EvaluateCriteria(t.criteria, m)};
+      for (const RegtestCheck& k : row.checks) all_pass = all_pass && k.pass;
+      rows.push_back(std::move(row));
+    }
+  }
+
+  // Outputs: every run, the figures per test, results.csv and report.md (published last).
+  std::string figure_problem;
+  std::map<size_t, std::vector<std::string>> figures;
+  try {
+    for (size_t i = 0; i < suite.tests.size(); ++i) {
+      const fs::path tdir = dir / suite.tests[i].name;
+      std::vector<NamedRun> named;
+      for (size_t c = 0; c < nc; ++c) {
+        WriteRunOutputs(tdir / controllers[c], results[i * nc + c], runs[i * nc + c]);
+        named.push_back({controllers[c], &results[i * nc + c], bases[i].vehicle.wheel_radius_m});
+      }
+      for (const AxleSearch& s : searches) {
+        if (s.test != i || !std::isfinite(s.best_z)) continue;
+        WriteRunOutputs(tdir / (bases[i].is_car() ? (s.axle == 0 ? "axle_front" : "axle_rear")
+                                                  : "wheel_unlocked"),
+                        s.best, s.best_scene);
+      }
+      const std::string title = suite.tests[i].name + ", " + PlantName(bases[i].plant) + " plant";
+      std::vector<std::string> names = bases[i].is_car() ? WriteCarFigureSources(tdir, named, title)
+                                                         : WriteFigureSources(tdir, named, title);
+      for (const std::string& n : WriteEstimateFigureSources(tdir, named, title)) {
+        names.push_back(n);
+      }
+      if (opts.figures && figure_problem.empty()) figure_problem = RenderFigures(tdir, names);
+      figures[i] = names;
+    }
+
+    std::ostringstream csv;
+    csv << "test,procedure,controller,criterion,measured,limit,pass\n";
+    for (const Row& row : rows) {
+      const RegtestCase& t = suite.tests[row.test];
+      for (const RegtestCheck& k : row.checks) {
+        csv << CsvField(t.name) << ","
+            << (t.procedure == RegtestProcedure::kStop ? "stop" : "adhesion_utilisation") << ","
+            << CsvField(controllers[row.controller]) << "," << k.criterion << ","
+            << CsvField(k.measured) << "," << CsvField(k.limit) << ","
+            << (k.pass ? "true" : "false") << "\n";
+      }
+    }
+
+    // The table: one line per test and criterion, a column per controller.
+    std::ostringstream table;
+    table << Pad("test", 26) << Pad("criterion", 26);
+    for (const std::string& c : controllers) table << Pad(c, 28);
+    table << "\n";
+    std::ostringstream md_table;
+    md_table << "| test | criterion |";
+    for (const std::string& c : controllers) md_table << " " << c << " |";
+    md_table << "\n|---|---|";
+    for (size_t c = 0; c < nc; ++c) md_table << "---|";
+    md_table << "\n";
+    for (size_t i = 0; i < suite.tests.size(); ++i) {
+      const size_t nk = rows[i * nc].checks.size();
+      for (size_t k = 0; k < nk; ++k) {
+        const RegtestCheck& first = rows[i * nc].checks[k];
+        table << Pad(k == 0 ? suite.tests[i].name : "", 26) << Pad(first.limit, 26);
+        md_table << "| " << (k == 0 ? suite.tests[i].name : "") << " | " << first.limit << " |";
+        for (size_t c = 0; c < nc; ++c) {
+          const RegtestCheck& check = rows[i * nc + c].checks[k];
+          const std::string cell = std::string(check.pass ? "PASS " : "FAIL ") + check.measured;
+          table << Pad(cell, 28);
+          md_table << " " << (check.pass ? "PASS" : "**FAIL**") << " " << check.measured << " |";
+        }
+        table << "\n";
+        md_table << "\n";
+      }
+    }
+
+    std::ostringstream md;
+    md << "# brakelab regtest: " << fs::path(suite.source).filename().string() << "\n\n";
+    if (!suite.description.empty()) md << suite.description << "\n\n";
+    md << "Suite `" << suite.source << "`, controllers ";
+    for (size_t c = 0; c < nc; ++c) md << (c ? ", " : "") << "`" << controllers[c] << "`";
+    md << ". Verdict: **" << (all_pass ? "every test passed" : "a test failed") << "**.\n\n"
+       << md_table.str() << "\n";
+    md << "## Tests\n\n";
+    for (size_t i = 0; i < suite.tests.size(); ++i) {
+      const RegtestCase& t = suite.tests[i];
+      md << "### " << t.name << "\n\n";
+      if (!t.regulation.empty()) md << t.regulation << "\n\n";
+      md << "Scene `" << t.scene_path << "`, " << PlantName(bases[i].plant) << " plant";
+      if (!t.overrides.empty()) {
+        md << ", with";
+        for (const std::string& o : t.overrides) md << " `--set " << o << "`";
+      }
+      md << ".\n\n";
+      if (auto it = adhesion.find(i); it != adhesion.end()) {
+        const AdhesionResult& a = it->second;
+        const AdhesionProcedure& p = t.adhesion;
+        md << "Adhesion utilisation (ECE R13-H Annex 6; the annex text is **paraphrased** here and "
+              "in docs/design.md §10, not quoted):\n\n"
+           << "- z_AL = " << p.abs_constant_s << "/t, t from " << p.abs_from_kmh << " to "
+           << p.abs_to_kmh << " km/h in the stop from " << p.abs_start_kmh
+           << " km/h with the controller under test.\n"
+           << "- z_m = " << p.axle_constant_s << "/t, t from " << p.axle_from_kmh << " to "
+           << p.axle_to_kmh << " km/h in a stop from " << p.axle_start_kmh
+           << " km/h with one axle braked at a constant torque, no ABS, applied at a constant "
+              "rate over "
+           << p.axle_apply_time_s
+           << " s. *Paraphrase:* the annex "
+              "takes the mean of the best runs within 5 % of t_min; the simulation is "
+              "deterministic, so the torque is bisected to the highest one that does not lock "
+              "the axle (to "
+           << Fixed(100 * p.torque_resolution, 1) << " %) and the best unlocked stop is used.\n";
+        if (bases[i].is_car()) {
+          md << "- k_f = (z_m P g − " << p.front_braked_resistance
+             << " F_r) / (F_f + (h/E) z_m P g), k_r = (z_m P g − " << p.rear_braked_resistance
+             << " F_f) / (F_r − (h/E) z_m P g), F_f, F_r static axle loads; the unbraked axle's "
+                "rolling resistance is the annex's, although the plants model none (this lowers "
+                "k, and so raises ε, most on low μ).\n"
+             << "- k_M = (k_f F_f,dyn + k_r F_r,dyn)/(P g), F_f,dyn = F_f + (h/E) z_AL P g, "
+                "F_r,dyn = F_r − (h/E) z_AL P g.\n\n"
+             << "| quantity | value |\n|---|---|\n"
+             << "| front axle: torque per wheel, z_m, k_f | " << Fixed(a.torque_front, 1)
+             << " N·m, " << Fixed(a.z_front, 4) << ", " << Fixed(a.k_front, 4) << " |\n"
+             << "| rear axle: torque per wheel, z_m, k_r | " << Fixed(a.torque_rear, 1) << " N·m, "
+             << Fixed(a.z_rear, 4) << ", " << Fixed(a.k_rear, 4) << " |\n";
+        } else {
+          md << "- The quarter car has one wheel and no other axle: k = z_m.\n\n"
+             << "| quantity | value |\n|---|---|\n"
+             << "| wheel: torque, z_m = k | " << Fixed(a.torque_front, 1) << " N·m, "
+             << Fixed(a.z_front, 4) << " |\n";
+        }
+        md << "| surface μmax at the start (the true k) | " << Fixed(a.mu_max, 4) << " |\n";
+        for (const std::string& c : controllers) {
+          md << "| " << c << ": z_AL, k_M, ε | " << Fixed(a.z_al.at(c), 4) << ", "
+             << Fixed(a.k_m.at(c), 4) << ", " << Fixed(a.epsilon.at(c), 4) << " |\n";
+          if (bases[i].is_car()) {
+            md << "| " << c << ": ε without the rolling-resistance terms (for information) | "
+               << Fixed(a.epsilon_free.at(c), 4) << " |\n";
+          }
+        }
+        md << "\n";
+      }
+      for (const std::string& f : figures[i]) {
+        md << "![" << t.name << ": " << f << "](" << t.name << "/" << f << ".png)\n";
+      }
+      md << "\n";
+    }
+    Publication pub(dir, "report.md");
+    pub.Write("results.csv", csv.str());
+    pub.Write("report.md", md.str());
+    pub.Commit();
+
+    out << "suite " << suite.source << "\n" << table.str();
+    out << (all_pass ? "every test passed" : "FAILED: a test did not pass") << "\n";
+    out << "wrote " << (dir / "report.md").string() << ", results.csv and a trace per run\n";
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+  if (!figure_problem.empty()) {
+    err << "error: figures: " << figure_problem << "\n";
+    return kExitRunFailed;
+  }
+  return all_pass ? kExitOk : kExitRunFailed;
+}
+
+}  // namespace brakelab
