@@ -1,0 +1,357 @@
+// `brakelab regtest` (app/regtest_command.h): the Annex 6 arithmetic against closed forms, the
+// pass/fail logic criterion by criterion, the suite file's refusals with their positions, and one
+// short suite end to end (ABS passes, lock fails); `compare` writes the car's figures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "brakelab/app/commands.h"
+#include "brakelab/app/regtest_command.h"
+#include "brakelab/scenes/scene_loader.h"
+
+namespace brakelab {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("brakelab_regtest_test_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// A suite file in a fresh folder whose scenes are the repository's.
+fs::path WriteSuite(const std::string& name, const std::string& body) {
+  const fs::path d = FreshDir(name);
+  fs::create_directories(d);
+  const fs::path p = d / "suite.toml";
+  std::ofstream(p) << body;
+  return p;
+}
+
+std::string RefusalOf(const fs::path& suite) {
+  try {
+    LoadRegtestSuite(suite.string());
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+#define SCENES BRAKELAB_SOURCE_DIR "/scenes/"
+
+// v = v0 − a t: the crossing of any speed is at (v0 − v)/a, interpolated between samples.
+TEST(RegtestArithmetic, CrossingTimeInterpolatesBetweenSamples) {
+  EXPECT_DOUBLE_EQ(CrossingTime({0.0, 1.0, 2.0}, {10.0, 8.0, 6.0}, 7.0), 1.5);
+  EXPECT_DOUBLE_EQ(CrossingTime({0.0, 1.0, 2.0}, {10.0, 8.0, 6.0}, 8.0), 1.0);
+}
+
+TEST(RegtestArithmetic, CrossingTimeIsNanForASpeedNeverReached) {
+  EXPECT_TRUE(std::isnan(CrossingTime({0.0, 1.0}, {10.0, 8.0}, 5.0)));
+}
+
+// A constant deceleration a: t(45 → 15 km/h) = (30/3.6)/a, so z_AL = 0.849 a / (30/3.6).
+TEST(RegtestArithmetic, BrakingRateOfAConstantDecelerationIsTheAnnexConstantOverTheTime) {
+  const double a = 6.0;
+  std::vector<double> t, v;
+  for (int i = 0; i <= 300; ++i) {
+    t.push_back(0.01 * i);
+    v.push_back(55.0 / 3.6 - a * t.back());
+  }
+  EXPECT_NEAR(BrakingRate(t, v, 45.0, 15.0, 0.849), 0.849 * a / (30.0 / 3.6), 1e-12);
+}
+
+AxleLoads Loads() {
+  AxleLoads l;
+  l.mass_kg = 1000.0;
+  l.gravity_mps2 = 9.81;
+  l.front_n = 5500.0;
+  l.rear_n = 1000.0 * 9.81 - 5500.0;
+  l.cg_height_m = 0.55;
+  l.wheelbase_m = 2.6;
+  return l;
+}
+
+// Front axle alone at adhesion k, load transfer h/E z P g onto it, no rolling resistance:
+// z P g = k (F_f + (h/E) z P g), so z = k F_f / (P g (1 − k h/E)); k_f gives k back.
+TEST(RegtestArithmetic, FrontAxleAdhesionInvertsTheLoadTransferOntoTheFrontAxle) {
+  const AxleLoads l = Loads();
+  const double k = 0.8, pg = l.mass_kg * l.gravity_mps2;
+  const double z = k * l.front_n / (pg * (1.0 - k * l.cg_height_m / l.wheelbase_m));
+  EXPECT_NEAR(FrontAxleAdhesion(z, l, 0.0), k, 1e-12);
+}
+
+// Rear axle alone: z P g = k (F_r − (h/E) z P g), z = k F_r / (P g (1 + k h/E)).
+TEST(RegtestArithmetic, RearAxleAdhesionInvertsTheLoadTransferOffTheRearAxle) {
+  const AxleLoads l = Loads();
+  const double k = 0.3, pg = l.mass_kg * l.gravity_mps2;
+  const double z = k * l.rear_n / (pg * (1.0 + k * l.cg_height_m / l.wheelbase_m));
+  EXPECT_NEAR(RearAxleAdhesion(z, l, 0.0), k, 1e-12);
+}
+
+// The annex subtracts the unbraked axle's rolling resistance from the braking force.
+TEST(RegtestArithmetic, AxleAdhesionSubtractsTheUnbrakedAxlesRollingResistance) {
+  const AxleLoads l = Loads();
+  const double z = 0.5, pg = l.mass_kg * l.gravity_mps2, he = l.cg_height_m / l.wheelbase_m;
+  EXPECT_NEAR(FrontAxleAdhesion(z, l, 0.015),
+              (z * pg - 0.015 * l.rear_n) / (l.front_n + he * z * pg), 1e-12);
+  EXPECT_NEAR(RearAxleAdhesion(z, l, 0.010),
+              (z * pg - 0.010 * l.front_n) / (l.rear_n - he * z * pg), 1e-12);
+}
+
+// The dynamic axle loads sum to P g, so equal axle adhesions weight to themselves.
+TEST(RegtestArithmetic, WeightedAdhesionOfEqualAxlesIsThatAdhesion) {
+  EXPECT_NEAR(WeightedAdhesion(0.9, 0.9, 0.7, Loads()), 0.9, 1e-12);
+}
+
+TEST(RegtestArithmetic, WeightedAdhesionWeightsByTheDynamicAxleLoads) {
+  const AxleLoads l = Loads();
+  const double pg = l.mass_kg * l.gravity_mps2, z = 0.7;
+  const double ff = l.front_n + l.cg_height_m / l.wheelbase_m * z * pg;
+  EXPECT_NEAR(WeightedAdhesion(1.0, 0.0, z, l), ff / pg, 1e-12);
+}
+
+TEST(RegtestCriteria, NoLockFailsNamingTheLockedWheel) {
+  RegtestCriteria c;
+  c.no_lock_wheels = {"fl", "rl"};
+  RegtestMeasurement m;
+  m.wheel_locked = {{"fl", false}, {"fr", true}, {"rl", true}, {"rr", false}};
+  const auto checks = EvaluateCriteria(c, m);
+  ASSERT_EQ(checks.size(), 1u);
+  EXPECT_FALSE(checks[0].pass);
+  EXPECT_EQ(checks[0].measured, "rl locked");
+  EXPECT_EQ(checks[0].limit, "fl, rl unlocked");
+}
+
+TEST(RegtestCriteria, NoLockPassesWhenOnlyAnUnlistedWheelLocks) {
+  RegtestCriteria c;
+  c.no_lock_wheels = {"fl", "rl"};
+  RegtestMeasurement m;
+  m.wheel_locked = {{"fl", false}, {"fr", true}, {"rl", false}, {"rr", true}};
+  const auto checks = EvaluateCriteria(c, m);
+  ASSERT_EQ(checks.size(), 1u);
+  EXPECT_TRUE(checks[0].pass);
+  EXPECT_EQ(checks[0].measured, "none locked");
+}
+
+TEST(RegtestCriteria, NoLockFailsForAWheelTheRunDoesNotHave) {
+  RegtestCriteria c;
+  c.no_lock_wheels = {"fl"};
+  RegtestMeasurement m;
+  m.wheel_locked = {{"wheel", false}};
+  const auto checks = EvaluateCriteria(c, m);
+  EXPECT_FALSE(checks.at(0).pass);
+  EXPECT_EQ(checks.at(0).measured, "no wheel fl");
+}
+
+TEST(RegtestCriteria, StoppingDistanceIsAnInclusiveUpperBound) {
+  RegtestCriteria c;
+  c.max_stopping_distance_m = 70.0;
+  RegtestMeasurement m;
+  m.stopped = true;
+  m.stopping_distance_m = 70.0;
+  EXPECT_TRUE(EvaluateCriteria(c, m).at(0).pass);
+  m.stopping_distance_m = 70.001;
+  EXPECT_FALSE(EvaluateCriteria(c, m).at(0).pass);
+}
+
+TEST(RegtestCriteria, ARunThatDidNotStopFailsTheDistance) {
+  RegtestCriteria c;
+  c.max_stopping_distance_m = 70.0;
+  RegtestMeasurement m;
+  m.stopped = false;
+  m.stopping_distance_m = 10.0;  // where max_time_s ended it
+  const auto checks = EvaluateCriteria(c, m);
+  EXPECT_FALSE(checks.at(0).pass);
+  EXPECT_EQ(checks.at(0).measured, "did not stop");
+}
+
+TEST(RegtestCriteria, LateralOffsetFailsPastTheLaneHalfWidth) {
+  RegtestCriteria c;
+  c.max_abs_lateral_offset_m = 1.75;
+  RegtestMeasurement m;
+  m.max_abs_lateral_offset_m = 1.76;
+  EXPECT_FALSE(EvaluateCriteria(c, m).at(0).pass);
+  m.max_abs_lateral_offset_m = 1.2;
+  EXPECT_TRUE(EvaluateCriteria(c, m).at(0).pass);
+}
+
+TEST(RegtestCriteria, AdhesionUtilisationPassesAtTheBoundAndFailsWhenNotMeasured) {
+  RegtestCriteria c;
+  c.min_adhesion_utilisation = 0.75;
+  RegtestMeasurement m;
+  m.adhesion_utilisation = 0.75;
+  EXPECT_TRUE(EvaluateCriteria(c, m).at(0).pass);
+  m.adhesion_utilisation = 0.7499;
+  EXPECT_FALSE(EvaluateCriteria(c, m).at(0).pass);
+  m.adhesion_utilisation = std::nan("");
+  EXPECT_FALSE(EvaluateCriteria(c, m).at(0).pass);
+  EXPECT_EQ(EvaluateCriteria(c, m).at(0).measured, "ε not measured");
+}
+
+TEST(RegtestCriteria, EveryCriterionSetIsCheckedInOrder) {
+  RegtestCriteria c;
+  c.no_lock_wheels = {"wheel"};
+  c.max_stopping_distance_m = 1.0;
+  c.max_abs_lateral_offset_m = 1.0;
+  c.min_adhesion_utilisation = 0.75;
+  const auto checks = EvaluateCriteria(c, RegtestMeasurement{});
+  ASSERT_EQ(checks.size(), 4u);
+  EXPECT_EQ(checks[0].criterion, "no_lock");
+  EXPECT_EQ(checks[1].criterion, "max_stopping_distance_m");
+  EXPECT_EQ(checks[2].criterion, "max_abs_lateral_offset_m");
+  EXPECT_EQ(checks[3].criterion, "min_adhesion_utilisation");
+}
+
+TEST(RegtestCriteria, MaxAbsLateralOffsetIsTheLargestExcursionEitherSide) {
+  TraceTable t;
+  t.columns = {"t_s", "y_m"};
+  t.values = {0.0, 0.2, 0.1, -1.3, 0.2, 0.5};
+  EXPECT_DOUBLE_EQ(MaxAbsLateralOffset(t), 1.3);
+}
+
+TEST(RegtestSuite, TheShippedSuitesLoad) {
+  const RegtestSuite car = LoadRegtestSuite(SCENES "regtests/car.toml");
+  EXPECT_EQ(car.tests.size(), 7u);
+  const RegtestSuite quarter = LoadRegtestSuite(SCENES "regtests/quarter_car.toml");
+  EXPECT_EQ(quarter.tests.size(), 4u);
+  for (const RegtestCase& t : car.tests) {
+    if (t.procedure == RegtestProcedure::kAdhesionUtilisation) {
+      EXPECT_EQ(t.criteria.min_adhesion_utilisation, 0.75) << t.name;
+    }
+  }
+}
+
+TEST(RegtestSuite, RefusesAnUnknownKeyAtItsPosition) {
+  const fs::path p = WriteSuite("unknown_key", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
+                                               "ecu_1khz.toml\"\nmax_stoping_distance_m = 70\n");
+  EXPECT_EQ(RefusalOf(p), p.string() +
+                              ":4:1: tests[0].max_stoping_distance_m: unknown key; did you mean "
+                              "'tests[0].max_stopping_distance_m'?");
+}
+
+TEST(RegtestSuite, RefusesAWheelTheVehicleDoesNotHave) {
+  const fs::path p = WriteSuite("bad_wheel", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
+                                             "ecu_1khz.toml\"\nno_lock_wheels = [\"fl\"]\n");
+  EXPECT_EQ(RefusalOf(p), p.string() +
+                              ":4:19: tests[0].no_lock_wheels: expected one of all, wheel (the "
+                              "scene's quarter_car), got 'fl'");
+}
+
+TEST(RegtestSuite, RefusesATestWithoutACriterion) {
+  const fs::path p =
+      WriteSuite("no_criterion", "[[tests]]\nname = \"a\"\nscene = \"" SCENES "ecu_1khz.toml\"\n");
+  EXPECT_NE(RefusalOf(p).find(":1:1: tests[0]: expected at least one criterion"), std::string::npos)
+      << RefusalOf(p);
+}
+
+TEST(RegtestSuite, RefusesAnAdhesionCriterionOnAPlainStop) {
+  const fs::path p = WriteSuite("adhesion_on_stop", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
+                                                    "ecu_1khz.toml\"\nmin_adhesion_utilisation "
+                                                    "= 0.75\n");
+  EXPECT_EQ(RefusalOf(p), p.string() +
+                              ":4:28: tests[0].min_adhesion_utilisation: expected procedure = "
+                              "\"adhesion_utilisation\" for this criterion");
+}
+
+// A `set` entry the scene refuses is blamed on the entry in the suite file.
+TEST(RegtestSuite, RefusesABadSetEntryAtItsPlaceInTheSuite) {
+  const fs::path p = WriteSuite(
+      "bad_set", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
+                 "ecu_1khz.toml\"\nset = [\"sim.plant=\\\"bullet\\\"\", \"road.surface=icee\"]\n"
+                 "no_lock_wheels = [\"all\"]\n");
+  const std::string why = RefusalOf(p);
+  EXPECT_EQ(why.rfind(p.string() + ":4:32: road.surface: expected one of", 0), 0u) << why;
+  EXPECT_NE(why.find("(set in tests[0])"), std::string::npos) << why;
+}
+
+TEST(RegtestSuite, RefusesTwoTestsOfTheSameName) {
+  const std::string test =
+      "[[tests]]\nname = \"a\"\nscene = \"" SCENES "ecu_1khz.toml\"\nno_lock_wheels = [\"all\"]\n";
+  const fs::path p = WriteSuite("same_name", test + test);
+  EXPECT_EQ(RefusalOf(p), p.string() +
+                              ":6:8: tests[1].name: expected a name no other test has, got 'a' "
+                              "again");
+}
+
+// One short test on the analytic car: ABS holds every wheel on ice, lock does not; the command
+// exits 0 for ABS alone and 1 with lock, and results.csv says which.
+TEST(RegtestCommand, AbsPassesTheIceStopAndLockFailsIt) {
+  const fs::path suite =
+      WriteSuite("ice_suite", "[[tests]]\nname = \"ice\"\nscene = \"" SCENES
+                              "car_dry_100kmh.toml\"\nset = ['road.surface=\"ice\"', "
+                              "'vehicle.initial_speed_mps=8.0', 'sim.plant=\"analytic\"']\n"
+                              "no_lock_wheels = [\"all\"]\n");
+  RegtestOptions o;
+  o.suite = suite.string();
+  o.figures = false;
+  o.jobs = 1;
+  o.out_dir = FreshDir("ice_out_abs").string();
+  o.controllers = {"ndo"};
+  std::ostringstream so, se;
+  EXPECT_EQ(RegtestCommand(o, so, se), kExitOk) << se.str() << so.str();
+  EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "report.md"));
+
+  o.out_dir = FreshDir("ice_out_lock").string();
+  o.controllers = {"ndo", "lock"};
+  std::ostringstream so2, se2;
+  EXPECT_EQ(RegtestCommand(o, so2, se2), kExitRunFailed) << se2.str();
+  const std::string csv = Read(fs::path(o.out_dir) / "results.csv");
+  EXPECT_NE(csv.find("ice,stop,ndo,no_lock,none locked,\"fl, fr, rl, rr unlocked\",true"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find("ice,stop,lock,no_lock,\"fl, fr, rl, rr locked\",\"fl, fr, rl, rr "
+                     "unlocked\",false"),
+            std::string::npos)
+      << csv;
+  EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "ice" / "lock" / "trace.csv"));
+}
+
+TEST(RegtestCommand, RefusesAMissingSuiteBeforeWritingAnything) {
+  RegtestOptions o;
+  o.suite = "no_such_suite";
+  o.out_dir = FreshDir("missing_suite").string();
+  std::ostringstream so, se;
+  EXPECT_EQ(RegtestCommand(o, so, se), kExitBadInput);
+  EXPECT_NE(se.str().find("no_such_suite"), std::string::npos) << se.str();
+  EXPECT_FALSE(fs::exists(o.out_dir));
+}
+
+// `compare` on a car scene writes the car's figures (issue 8): speed, slip per wheel, yaw rate
+// and path, each as data and script.
+TEST(CompareCommand, WritesTheCarFiguresForACarScene) {
+  CompareOptions o;
+  o.scene_path = SCENES "car_split_mu.toml";
+  o.controllers = {"ndo", "lock"};
+  o.plant = "analytic";
+  o.overrides = {"sim.max_time_s=0.3"};
+  o.out_dir = FreshDir("compare_car").string();
+  o.figures = false;
+  o.jobs = 1;
+  std::ostringstream so, se;
+  ASSERT_EQ(CompareCommand(o, so, se), kExitOk) << se.str();
+  for (const char* fig : {"car_speed", "car_slip", "car_yaw_rate", "car_path"}) {
+    for (const char* ext : {".dat", ".gp"}) {
+      EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / (std::string(fig) + ext))) << fig << ext;
+    }
+  }
+  // Slip: 4 wheels × 2 runs × (slip, λd) blocks.
+  const std::string dat = Read(fs::path(o.out_dir) / "car_slip.dat");
+  size_t blocks = 0;
+  for (size_t at = dat.find("# block "); at != std::string::npos; at = dat.find("# block ", at + 1))
+    ++blocks;
+  EXPECT_EQ(blocks, 16u);
+  EXPECT_NE(Read(fs::path(o.out_dir) / "car_yaw_rate.gp").find("title \"lock\""),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace brakelab
