@@ -432,11 +432,11 @@ TEST(BrakelabBinary, NamesAnUnknownCommandAndListsTheCommands) {
   EXPECT_EQ(e.code, kExitBadInput);
   EXPECT_EQ(e.err,
             "error: unknown command 'frobnicate' (commands: run, compare, sweep, merge, render, "
-            "validate)\n");
+            "regtest, validate)\n");
   const testing::Exited near = testing::Run({"swep"}, d / "log2");
   EXPECT_EQ(near.err,
             "error: unknown command 'swep'; did you mean 'sweep'? (commands: run, compare, sweep, "
-            "merge, render, validate)\n");
+            "merge, render, regtest, validate)\n");
 }
 
 TEST(SweepCommand, ParsesTimeoutsAsFinitePositiveSeconds) {
