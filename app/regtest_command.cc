@@ -355,6 +355,7 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
     for (auto& s : StringArray(r, "set")) sets.push_back(std::move(s));
     for (const auto& s : sets) t.overrides.push_back(s.first);
     const auto wheels = StringArray(r, "no_lock_wheels");
+    const auto strategies = StringArray(r, "strategies");
     auto positive = [&](std::string_view k, std::optional<double>& out) {
       r.OptionalNumber(k, out);
       if (out && !(std::isfinite(*out) && *out > 0)) {
@@ -386,6 +387,17 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
           t.criteria.no_lock_wheels.end()) {
         t.criteria.no_lock_wheels.push_back(w);
       }
+    }
+    for (const auto& [name, p] : strategies) {
+      if (!loaded.is_car()) {
+        throw SceneError(
+            p.file, p.line, p.column, key + ".strategies",
+            "expected a car scene (vehicle.type = \"car\"): abs.strategy is the car's");
+      }
+      auto with = sets;
+      with.emplace_back("abs.strategy=\"" + name + "\"", p);
+      LoadTestScene(t.scene_path, with, scene_pos, key);
+      t.strategies.push_back(name);
     }
     const bool adhesion = t.procedure == RegtestProcedure::kAdhesionUtilisation;
     if (t.criteria.min_adhesion_utilisation && !adhesion) {
@@ -457,6 +469,33 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
     if (!variants) return kExitBadInput;
     bases.push_back(base);
     runs.insert(runs.end(), variants->begin(), variants->end());
+  }
+  // The strategy runs beside the judged ones (after them in `runs`), for figures and a table.
+  struct StrategyRun {
+    size_t test, controller;
+    std::string strategy;
+  };
+  std::vector<StrategyRun> strategy_runs;
+  for (size_t i = 0; i < suite.tests.size(); ++i) {
+    const RegtestCase& t = suite.tests[i];
+    for (const std::string& strategy : t.strategies) {
+      std::vector<std::string> overrides = t.overrides;
+      overrides.push_back("abs.strategy=\"" + strategy + "\"");
+      Scene base;
+      try {
+        base = LoadScene(t.scene_path, overrides);
+      } catch (const SceneError& e) {
+        err << "error: " << t.name << ": " << e.what() << "\n";
+        return kExitBadInput;
+      }
+      base.plant = bases[i].plant;
+      const auto variants = ControllerVariants(AbsStopScene(base, t), controllers, err);
+      if (!variants) return kExitBadInput;
+      for (size_t c = 0; c < variants->size(); ++c) {
+        strategy_runs.push_back({i, c, strategy});
+        runs.push_back((*variants)[c]);
+      }
+    }
   }
   const auto lock = ClaimOutDir(opts.out_dir, err);
   if (!lock) return kExitBadInput;
@@ -599,6 +638,14 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
         WriteRunOutputs(tdir / controllers[c], results[i * nc + c], runs[i * nc + c]);
         named.push_back({controllers[c], &results[i * nc + c], bases[i].vehicle.wheel_radius_m});
       }
+      const size_t judged = suite.tests.size() * nc;
+      for (size_t k = 0; k < strategy_runs.size(); ++k) {
+        const StrategyRun& sr = strategy_runs[k];
+        if (sr.test != i) continue;
+        const std::string label = controllers[sr.controller] + "_" + sr.strategy;
+        WriteRunOutputs(tdir / label, results[judged + k], runs[judged + k]);
+        named.push_back({label, &results[judged + k], bases[i].vehicle.wheel_radius_m});
+      }
       for (const AxleSearch& s : searches) {
         if (s.test != i || !std::isfinite(s.best_z)) continue;
         WriteRunOutputs(tdir / (bases[i].is_car() ? (s.axle == 0 ? "axle_front" : "axle_rear")
@@ -719,6 +766,26 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
             md << "| " << c << ": ε without the rolling-resistance terms (for information) | "
                << Fixed(a.epsilon_free.at(c), 4) << " |\n";
           }
+        }
+        md << "\n";
+      }
+      if (!t.strategies.empty()) {
+        md << "Axle strategies beside the test (not judged; the test's own runs are above), "
+              "docs/design.md §10:\n\n"
+           << "| run | stopping distance [m] | heading change [°] | max yaw rate [°/s] | max "
+              "\\|y\\| "
+              "[m] | a wheel locked |\n|---|---|---|---|---|---|\n";
+        const size_t judged = suite.tests.size() * nc;
+        for (size_t k = 0; k < strategy_runs.size(); ++k) {
+          if (strategy_runs[k].test != i) continue;
+          const RunResult& r = results[judged + k];
+          md << "| " << controllers[strategy_runs[k].controller] << ", "
+             << strategy_runs[k].strategy << " | " << Fixed(r.summary.stopping_distance_m, 2)
+             << (r.summary.stopped ? "" : " (not stopped)") << " | "
+             << Fixed(r.summary.heading_change_deg, 1) << " | "
+             << Fixed(r.summary.max_yaw_rate_degps, 1) << " | "
+             << Fixed(MaxAbsLateralOffset(r.table), 2) << " | "
+             << (r.summary.wheel_locked ? "yes" : "no") << " |\n";
         }
         md << "\n";
       }

@@ -55,6 +55,9 @@ struct RegtestCase {
   RegtestProcedure procedure = RegtestProcedure::kStop;
   AdhesionProcedure adhesion;
   RegtestCriteria criteria;
+  // tests[i].strategies: abs.strategy values run beside the test (car only), not judged: their
+  // yaw rate, heading and offset go into the figures and a table of the report.
+  std::vector<std::string> strategies;
 };
 
 struct RegtestSuite {

@@ -273,6 +273,23 @@ TEST(RegtestSuite, RefusesABadSetEntryAtItsPlaceInTheSuite) {
   EXPECT_NE(why.find("(set in tests[0])"), std::string::npos) << why;
 }
 
+TEST(RegtestSuite, RefusesStrategiesOnTheQuarterCar) {
+  const fs::path p = WriteSuite("strategy_quarter", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
+                                                    "ecu_1khz.toml\"\nno_lock_wheels = [\"all\"]\n"
+                                                    "strategies = [\"individual\"]\n");
+  EXPECT_EQ(RefusalOf(p), p.string() +
+                              ":5:15: tests[0].strategies: expected a car scene (vehicle.type = "
+                              "\"car\"): abs.strategy is the car's");
+}
+
+TEST(RegtestSuite, RefusesAnUnknownStrategyAtItsPlace) {
+  const fs::path p = WriteSuite("strategy_unknown", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
+                                                    "car_split_mu.toml\"\nno_lock_wheels = "
+                                                    "[\"all\"]\nstrategies = [\"select_low\"]\n");
+  const std::string why = RefusalOf(p);
+  EXPECT_EQ(why.rfind(p.string() + ":5:15: abs.strategy: expected one of", 0), 0u) << why;
+}
+
 TEST(RegtestSuite, RefusesTwoTestsOfTheSameName) {
   const std::string test =
       "[[tests]]\nname = \"a\"\nscene = \"" SCENES "ecu_1khz.toml\"\nno_lock_wheels = [\"all\"]\n";
