@@ -770,17 +770,28 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
         md << "\n";
       }
       if (!t.strategies.empty()) {
-        md << "Axle strategies beside the test (not judged; the test's own runs are above), "
-              "docs/design.md §10:\n\n"
+        md << "Axle strategies: the test's own runs, and the other strategies beside them (not "
+              "judged; "
+              "docs/design.md §10):\n\n"
            << "| run | stopping distance [m] | heading change [°] | max yaw rate [°/s] | max "
               "\\|y\\| "
               "[m] | a wheel locked |\n|---|---|---|---|---|---|\n";
         const size_t judged = suite.tests.size() * nc;
+        std::vector<std::pair<std::string, const RunResult*>> shown;
+        for (size_t c = 0; c < nc; ++c) {
+          shown.emplace_back(
+              controllers[c] + ", " + AxleStrategyName(bases[i].strategy.type) + " (the test's)",
+              &results[i * nc + c]);
+        }
         for (size_t k = 0; k < strategy_runs.size(); ++k) {
           if (strategy_runs[k].test != i) continue;
-          const RunResult& r = results[judged + k];
-          md << "| " << controllers[strategy_runs[k].controller] << ", "
-             << strategy_runs[k].strategy << " | " << Fixed(r.summary.stopping_distance_m, 2)
+          shown.emplace_back(
+              controllers[strategy_runs[k].controller] + ", " + strategy_runs[k].strategy,
+              &results[judged + k]);
+        }
+        for (const auto& [label, run] : shown) {
+          const RunResult& r = *run;
+          md << "| " << label << " | " << Fixed(r.summary.stopping_distance_m, 2)
              << (r.summary.stopped ? "" : " (not stopped)") << " | "
              << Fixed(r.summary.heading_change_deg, 1) << " | "
              << Fixed(r.summary.max_yaw_rate_degps, 1) << " | "

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "brakelab/app/commands.h"
+#include "brakelab/app/figures.h"
 #include "brakelab/app/regtest_command.h"
 #include "brakelab/scenes/scene_loader.h"
 
@@ -368,6 +369,34 @@ TEST(CompareCommand, WritesTheCarFiguresForACarScene) {
   EXPECT_EQ(blocks, 16u);
   EXPECT_NE(Read(fs::path(o.out_dir) / "car_yaw_rate.gp").find("title \"lock\""),
             std::string::npos);
+}
+
+// A car table with the given columns, every value `row` + the column's index.
+RunResult CarTable(const std::vector<std::string>& columns) {
+  RunResult r;
+  r.table.columns = columns;
+  for (int row = 0; row < 3; ++row) {
+    for (size_t c = 0; c < columns.size(); ++c) r.table.values.push_back(row + 0.1 * c);
+  }
+  return r;
+}
+
+// The estimate figures appear with their columns (issue 10 item 5) and not without them.
+TEST(EstimateFigures, AreWrittenOnlyForTracesWithTheEstimateColumns) {
+  const fs::path with = FreshDir("estimates_with"), without = FreshDir("estimates_without");
+  fs::create_directories(with);
+  fs::create_directories(without);
+  const RunResult est = CarTable({"t_s", "v_mps", "v_est_mps", "fl_slip_ref", "fl_slip_opt_true"});
+  const RunResult plain = CarTable({"t_s", "v_mps", "fl_slip_ref"});
+  EXPECT_EQ(WriteEstimateFigureSources(with, {{"a", &est, 0.3}, {"b", &plain, 0.3}}, "t"),
+            (std::vector<std::string>{"speed_estimate", "slip_optimum"}));
+  EXPECT_TRUE(fs::exists(with / "speed_estimate.gp"));
+  // Run a has both series (true and estimated v); run b has no estimate and is left out.
+  const std::string dat = Read(with / "speed_estimate.dat");
+  EXPECT_NE(dat.find("a: estimate"), std::string::npos);
+  EXPECT_EQ(dat.find("b: "), std::string::npos);
+  EXPECT_TRUE(WriteEstimateFigureSources(without, {{"b", &plain, 0.3}}, "t").empty());
+  EXPECT_TRUE(fs::is_empty(without));
 }
 
 }  // namespace
