@@ -346,7 +346,9 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
       throw SceneError(p.file, p.line, p.column, key + ".scene",
                        "expected the scene file (relative to the suite's folder)");
     }
-    t.scene_path = (fs::path(scene).is_absolute() ? fs::path(scene) : folder / scene).string();
+    t.scene_path = (fs::path(scene).is_absolute() ? fs::path(scene) : folder / scene)
+                       .lexically_normal()
+                       .string();
     std::string procedure = "stop";
     r.String("procedure", procedure, {"stop", "adhesion_utilisation"});
     t.procedure =
