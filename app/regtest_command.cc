@@ -172,6 +172,71 @@ std::string Pad(std::string s, size_t width) {
   return s;
 }
 
+// report.md's adhesion section of one test: the procedure as run, and every quantity.
+void AdhesionMarkdown(std::ostream& md, const AdhesionResult& a, const AdhesionProcedure& p,
+                      bool car, const std::vector<std::string>& controllers) {
+  md << "Adhesion utilisation (ECE R13-H Annex 6; the annex text is **paraphrased** here and "
+        "in docs/design.md §10, not quoted):\n\n"
+     << "- z_AL = " << p.abs_constant_s << "/t, t from " << p.abs_from_kmh << " to " << p.abs_to_kmh
+     << " km/h in the stop from " << p.abs_start_kmh << " km/h with the controller under test.\n"
+     << "- z_m = " << p.axle_constant_s << "/t, t from " << p.axle_from_kmh << " to "
+     << p.axle_to_kmh << " km/h in a stop from " << p.axle_start_kmh
+     << " km/h with one axle braked at a constant torque, no ABS, applied at a constant "
+        "rate over "
+     << p.axle_apply_time_s
+     << " s. *Paraphrase:* the annex "
+        "takes the mean of the best runs within 5 % of t_min; the simulation is "
+        "deterministic, so the torque is bisected to the highest one that does not lock "
+        "the axle (to "
+     << Fixed(100 * p.torque_resolution, 1) << " %) and the best unlocked stop is used.\n";
+  if (car) {
+    md << "- k_f = (z_m P g − " << p.front_braked_resistance
+       << " F_r) / (F_f + (h/E) z_m P g), k_r = (z_m P g − " << p.rear_braked_resistance
+       << " F_f) / (F_r − (h/E) z_m P g), F_f, F_r static axle loads; the unbraked axle's "
+          "rolling resistance is the annex's, although the plants model none (this lowers "
+          "k, and so raises ε, most on low μ).\n"
+       << "- k_M = (k_f F_f,dyn + k_r F_r,dyn)/(P g), F_f,dyn = F_f + (h/E) z_AL P g, "
+          "F_r,dyn = F_r − (h/E) z_AL P g.\n\n"
+       << "| quantity | value |\n|---|---|\n"
+       << "| front axle: torque per wheel, z_m, k_f | " << Fixed(a.torque_front, 1) << " N·m, "
+       << Fixed(a.z_front, 4) << ", " << Fixed(a.k_front, 4) << " |\n"
+       << "| rear axle: torque per wheel, z_m, k_r | " << Fixed(a.torque_rear, 1) << " N·m, "
+       << Fixed(a.z_rear, 4) << ", " << Fixed(a.k_rear, 4) << " |\n";
+  } else {
+    md << "- The quarter car has one wheel and no other axle: k = z_m.\n\n"
+       << "| quantity | value |\n|---|---|\n"
+       << "| wheel: torque, z_m = k | " << Fixed(a.torque_front, 1) << " N·m, "
+       << Fixed(a.z_front, 4) << " |\n";
+  }
+  md << "| surface μmax at the start (the true k) | " << Fixed(a.mu_max, 4) << " |\n";
+  for (const std::string& c : controllers) {
+    md << "| " << c << ": z_AL, k_M, ε | " << Fixed(a.z_al.at(c), 4) << ", "
+       << Fixed(a.k_m.at(c), 4) << ", " << Fixed(a.epsilon.at(c), 4) << " |\n";
+    if (car) {
+      md << "| " << c << ": ε without the rolling-resistance terms (for information) | "
+         << Fixed(a.epsilon_free.at(c), 4) << " |\n";
+    }
+  }
+  md << "\n";
+}
+
+// report.md's strategy table: each run's stop, heading, yaw and offset.
+void StrategyMarkdown(std::ostream& md,
+                      const std::vector<std::pair<std::string, const RunResult*>>& runs) {
+  md << "Axle strategies: the test's own runs, and the other strategies beside them (not judged; "
+        "docs/design.md §10):\n\n"
+     << "| run | stopping distance [m] | heading change [°] | max yaw rate [°/s] | max \\|y\\| [m] "
+        "| a wheel locked |\n|---|---|---|---|---|---|\n";
+  for (const auto& [label, run] : runs) {
+    const RunSummary& r = run->summary;
+    md << "| " << label << " | " << Fixed(r.stopping_distance_m, 2)
+       << (r.stopped ? "" : " (not stopped)") << " | " << Fixed(r.heading_change_deg, 1) << " | "
+       << Fixed(r.max_yaw_rate_degps, 1) << " | " << Fixed(MaxAbsLateralOffset(run->table), 2)
+       << " | " << (r.wheel_locked ? "yes" : "no") << " |\n";
+  }
+  md << "\n";
+}
+
 }  // namespace
 
 // ---- pure parts ------------------------------------------------------------------------------
@@ -508,7 +573,17 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
   std::map<size_t, AdhesionResult> adhesion;
   std::vector<AxleSearch> searches;
   try {
-    results = RunScenes(runs, opts.jobs);
+    try {
+      results = RunScenes(runs, opts.jobs);
+    } catch (const RunFailure& e) {
+      const size_t k = e.index(), judged = suite.tests.size() * nc;
+      const std::string which = k < judged
+                                    ? suite.tests[k / nc].name + ", " + controllers[k % nc]
+                                    : suite.tests[strategy_runs[k - judged].test].name + ", " +
+                                          controllers[strategy_runs[k - judged].controller] + ", " +
+                                          strategy_runs[k - judged].strategy;
+      throw RunFailure(k, which + ": " + e.what());
+    }
     // The single-axle searches of every adhesion test advance together, one round at a time.
     for (size_t i = 0; i < suite.tests.size(); ++i) {
       if (suite.tests[i].procedure != RegtestProcedure::kAdhesionUtilisation) continue;
@@ -724,60 +799,9 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
       }
       md << ".\n\n";
       if (auto it = adhesion.find(i); it != adhesion.end()) {
-        const AdhesionResult& a = it->second;
-        const AdhesionProcedure& p = t.adhesion;
-        md << "Adhesion utilisation (ECE R13-H Annex 6; the annex text is **paraphrased** here and "
-              "in docs/design.md §10, not quoted):\n\n"
-           << "- z_AL = " << p.abs_constant_s << "/t, t from " << p.abs_from_kmh << " to "
-           << p.abs_to_kmh << " km/h in the stop from " << p.abs_start_kmh
-           << " km/h with the controller under test.\n"
-           << "- z_m = " << p.axle_constant_s << "/t, t from " << p.axle_from_kmh << " to "
-           << p.axle_to_kmh << " km/h in a stop from " << p.axle_start_kmh
-           << " km/h with one axle braked at a constant torque, no ABS, applied at a constant "
-              "rate over "
-           << p.axle_apply_time_s
-           << " s. *Paraphrase:* the annex "
-              "takes the mean of the best runs within 5 % of t_min; the simulation is "
-              "deterministic, so the torque is bisected to the highest one that does not lock "
-              "the axle (to "
-           << Fixed(100 * p.torque_resolution, 1) << " %) and the best unlocked stop is used.\n";
-        if (bases[i].is_car()) {
-          md << "- k_f = (z_m P g − " << p.front_braked_resistance
-             << " F_r) / (F_f + (h/E) z_m P g), k_r = (z_m P g − " << p.rear_braked_resistance
-             << " F_f) / (F_r − (h/E) z_m P g), F_f, F_r static axle loads; the unbraked axle's "
-                "rolling resistance is the annex's, although the plants model none (this lowers "
-                "k, and so raises ε, most on low μ).\n"
-             << "- k_M = (k_f F_f,dyn + k_r F_r,dyn)/(P g), F_f,dyn = F_f + (h/E) z_AL P g, "
-                "F_r,dyn = F_r − (h/E) z_AL P g.\n\n"
-             << "| quantity | value |\n|---|---|\n"
-             << "| front axle: torque per wheel, z_m, k_f | " << Fixed(a.torque_front, 1)
-             << " N·m, " << Fixed(a.z_front, 4) << ", " << Fixed(a.k_front, 4) << " |\n"
-             << "| rear axle: torque per wheel, z_m, k_r | " << Fixed(a.torque_rear, 1) << " N·m, "
-             << Fixed(a.z_rear, 4) << ", " << Fixed(a.k_rear, 4) << " |\n";
-        } else {
-          md << "- The quarter car has one wheel and no other axle: k = z_m.\n\n"
-             << "| quantity | value |\n|---|---|\n"
-             << "| wheel: torque, z_m = k | " << Fixed(a.torque_front, 1) << " N·m, "
-             << Fixed(a.z_front, 4) << " |\n";
-        }
-        md << "| surface μmax at the start (the true k) | " << Fixed(a.mu_max, 4) << " |\n";
-        for (const std::string& c : controllers) {
-          md << "| " << c << ": z_AL, k_M, ε | " << Fixed(a.z_al.at(c), 4) << ", "
-             << Fixed(a.k_m.at(c), 4) << ", " << Fixed(a.epsilon.at(c), 4) << " |\n";
-          if (bases[i].is_car()) {
-            md << "| " << c << ": ε without the rolling-resistance terms (for information) | "
-               << Fixed(a.epsilon_free.at(c), 4) << " |\n";
-          }
-        }
-        md << "\n";
+        AdhesionMarkdown(md, it->second, t.adhesion, bases[i].is_car(), controllers);
       }
       if (!t.strategies.empty()) {
-        md << "Axle strategies: the test's own runs, and the other strategies beside them (not "
-              "judged; "
-              "docs/design.md §10):\n\n"
-           << "| run | stopping distance [m] | heading change [°] | max yaw rate [°/s] | max "
-              "\\|y\\| "
-              "[m] | a wheel locked |\n|---|---|---|---|---|---|\n";
         const size_t judged = suite.tests.size() * nc;
         std::vector<std::pair<std::string, const RunResult*>> shown;
         for (size_t c = 0; c < nc; ++c) {
@@ -791,16 +815,7 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
               controllers[strategy_runs[k].controller] + ", " + strategy_runs[k].strategy,
               &results[judged + k]);
         }
-        for (const auto& [label, run] : shown) {
-          const RunResult& r = *run;
-          md << "| " << label << " | " << Fixed(r.summary.stopping_distance_m, 2)
-             << (r.summary.stopped ? "" : " (not stopped)") << " | "
-             << Fixed(r.summary.heading_change_deg, 1) << " | "
-             << Fixed(r.summary.max_yaw_rate_degps, 1) << " | "
-             << Fixed(MaxAbsLateralOffset(r.table), 2) << " | "
-             << (r.summary.wheel_locked ? "yes" : "no") << " |\n";
-        }
-        md << "\n";
+        StrategyMarkdown(md, shown);
       }
       for (const std::string& f : figures[i]) {
         md << "![" << t.name << ": " << f << "](" << t.name << "/" << f << ".png)\n";
