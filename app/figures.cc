@@ -160,7 +160,10 @@ std::optional<PlotSeries> RunSeries(const NamedRun& run, const std::string& y,
                                     const std::string& x = "t_s") {
   auto xs = TraceColumnValues(*run.result, x);
   auto ys = TraceColumnValues(*run.result, y);
-  if (!xs || !ys) return std::nullopt;
+  // A column of NaN only (a signal the run's controller does not have) is no series: gnuplot
+  // refuses a plot without a valid point.
+  if (!xs || !ys || std::none_of(ys->begin(), ys->end(), [](double v) { return std::isfinite(v); }))
+    return std::nullopt;
   return PlotSeries{label, std::move(*xs), std::move(*ys), color, dash};
 }
 

@@ -399,5 +399,14 @@ TEST(EstimateFigures, AreWrittenOnlyForTracesWithTheEstimateColumns) {
   EXPECT_TRUE(fs::is_empty(without));
 }
 
+// A column of NaN only (an oracle run without an estimate) counts as absent.
+TEST(EstimateFigures, TreatAColumnOfNanOnlyAsAbsent) {
+  const fs::path d = FreshDir("estimates_nan");
+  fs::create_directories(d);
+  RunResult nan = CarTable({"t_s", "v_mps", "v_est_mps"});
+  for (size_t row = 0; row < nan.table.rows(); ++row) nan.table.values[row * 3 + 2] = std::nan("");
+  EXPECT_TRUE(WriteEstimateFigureSources(d, {{"a", &nan, 0.3}}, "t").empty());
+}
+
 }  // namespace
 }  // namespace brakelab
