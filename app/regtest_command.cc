@@ -512,6 +512,11 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
   }
   RegtestSuite suite;
   const std::string suite_path = ResolveSuitePath(opts.suite);
+  if (std::error_code ec; !fs::is_regular_file(suite_path, ec)) {
+    err << "error: suite '" << opts.suite << "': no such file, and no scenes/regtests/"
+        << opts.suite << ".toml here or beside the executable\n";
+    return kExitBadInput;
+  }
   try {
     suite = LoadRegtestSuite(suite_path);
   } catch (const SceneError& e) {
