@@ -112,7 +112,11 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--fps", rnd.fps, "Frames per second");
   render_cmd->add_flag("--frames", rnd.frames, "Also write PNG frames to DIR/frames/");
   render_cmd->add_option("--gl", rnd.gl, "OpenGL backend: osmesa, egl or auto");
-  render_cmd->add_option("--camera", rnd.camera, "Camera: side (default), chase or fixed");
+  render_cmd->add_option("--camera", rnd.camera,
+                         "Camera: side (default), chase, top, orbit or fixed");
+  render_cmd->add_flag("!--no-hud", rnd.hud, "No text panel, strip charts or legend");
+  render_cmd->add_flag("!--no-forces", rnd.forces, "No tire force arrows (the car)");
+  render_cmd->add_flag("!--no-markers", rnd.markers, "No distance posts and labels");
   render_cmd
       ->add_option("--jobs", rnd.jobs,
                    "Lanes' runs at once, each in a worker process "

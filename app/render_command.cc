@@ -46,11 +46,6 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
     err << "error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (base.is_car()) {
-    err << "error: " << base.source
-        << ": vehicle.type: the renderer draws the quarter car only; the car is not drawn yet\n";
-    return kExitBadInput;
-  }
   // --plant after the scene's own sim.plant was checked (as in `run`).
   if (opts.plant)
     base.plant = *opts.plant == "analytic" ? PlantKind::kAnalytic : PlantKind::kBullet;
@@ -80,22 +75,38 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
       const fs::path run_dir = opts.controllers.empty() ? dir : dir / opts.controllers[i];
       fs::create_directories(run_dir);
       Publication pub(run_dir, "summary.json");  // one unit, summary last (app/publish.h)
-      pub.Write("trace.csv", TraceCsv(results[i].trace));
+      pub.Write("trace.csv", TraceCsv(results[i]));
       pub.Write("summary.json", SummaryJson(results[i], scenes[i]));
       pub.Commit();
-      lanes.push_back(
-          {opts.controllers.empty() ? results[i].summary.controller : opts.controllers[i],
-           &results[i].trace, scenes[i].vehicle.wheel_radius_m});
+      RenderLane lane;
+      lane.label = opts.controllers.empty() ? results[i].summary.controller : opts.controllers[i];
+      if (scenes[i].is_car()) {
+        lane.table = &results[i].table;
+        lane.car = scenes[i].car;
+        lane.wheel_radius_m = scenes[i].car.wheel_radius_m;
+      } else {
+        lane.trace = &results[i].trace;
+        lane.wheel_radius_m = scenes[i].vehicle.wheel_radius_m;
+      }
+      lanes.push_back(std::move(lane));
     }
     RenderDef def;
     def.width = opts.width;
     def.height = opts.height;
     def.camera = camera;
+    def.hud = opts.hud;
+    def.forces = opts.forces;
+    def.markers = opts.markers;
     def.title = fs::path(base.source).filename().string();
     for (const SurfaceSpec& s : base.road) {
       def.road.push_back({s.start_m, base.tire_model == "tabulated" ? "tabulated"
                                      : s.has_coefficients           ? "custom"
                                                                     : s.preset});
+    }
+    for (const PatchSpec& p : base.patches) {
+      def.patches.push_back(
+          {p.bounds.x_min_m, p.bounds.x_max_m, p.bounds.y_min_m, p.bounds.y_max_m,
+           base.tire_model == "tabulated" ? "tabulated" : SurfaceLabel(p.surface)});
     }
     auto context = CreateGlContext(backend, opts.width, opts.height);
     Renderer renderer(*context, def, lanes);

@@ -18,9 +18,12 @@ struct RenderOptions {
   int width = 1280, height = 720, fps = 60;
   bool frames = false;  // also write DIR/frames/frame_NNNNN.png
   std::string gl = "auto";
-  std::string camera = "side";
-  double hold_s = 1.0;  // seconds of the final state after the last stop
-  int jobs = 0;         // lanes' runs in parallel worker processes (0: one per core)
+  std::string camera = "side";  // chase | side | top | orbit | fixed
+  bool hud = true;              // text panel, strip charts, legend (--no-hud)
+  bool forces = true;           // the car's tire force arrows (--no-forces)
+  bool markers = true;          // distance posts and labels (--no-markers)
+  double hold_s = 1.0;          // seconds of the final state after the last stop
+  int jobs = 0;                 // lanes' runs in parallel worker processes (0: one per core)
 };
 
 int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& err);

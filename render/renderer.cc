@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <map>
 #include <numbers>
+#include <stdexcept>
 
 #include "brakelab/render/gl_api.h"
 
@@ -28,9 +29,17 @@ double NiceCeiling(double x) {
 
 using Mat4 = Eigen::Matrix4f;
 using Vec3 = Eigen::Vector3f;
+using Vec4 = Eigen::Vector4f;
+constexpr float kPi = std::numbers::pi_v<float>;
 
 constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 constexpr double kLaneSpacing_m = 3.5;
+// The car's road strip: three 3.5 m lanes (edge lines at ±5.25 m) and a 1.75 m shoulder of the
+// same surface each side. The physics road is unbounded in y (plugin/tire/road.h), so the
+// surface is drawn past the lines: a car that drifts off the lane is still on that surface.
+constexpr float kCarLaneHalf_m = 1.75f, kCarEdge_m = 5.25f, kCarStripHalf_m = 7.0f;
+// Tire force arrows: metres per newton (1 m per 2.5 kN; a 3 kN wheel load at μ 1.1 gives 1.3 m).
+constexpr float kForceScale_mpn = 1.0f / 2500.0f;
 
 // --- small matrix helpers (column-major, as GL expects) -----------------------------------
 Mat4 Perspective(float fovy_rad, float aspect, float n, float f) {
@@ -56,13 +65,15 @@ Mat4 LookAt(const Vec3& eye, const Vec3& at, const Vec3& up) {
   return m;
 }
 
-Mat4 Ortho(float l, float r, float b, float t) {
+// Orthographic projection; depth maps eye z ∈ [−n, −f] to [−1, 1].
+Mat4 Ortho(float l, float r, float b, float t, float n = -1.0f, float f = 1.0f) {
   Mat4 m = Mat4::Identity();
   m(0, 0) = 2 / (r - l);
   m(1, 1) = 2 / (t - b);
-  m(2, 2) = -1;
+  m(2, 2) = -2 / (f - n);
   m(0, 3) = -(r + l) / (r - l);
   m(1, 3) = -(t + b) / (t - b);
+  m(2, 3) = -(f + n) / (f - n);
   return m;
 }
 
@@ -72,24 +83,41 @@ Mat4 Box(const Vec3& centre, const Vec3& size, float rot_y = 0.0f) {
   return a.matrix();
 }
 
+// A flat rectangle on the road, [x0, x1] × [y0, y1] at height z (the unit cube, 1 mm thick).
+Mat4 Flat(float x0, float x1, float y0, float y1, float z) {
+  return Box(Vec3(0.5f * (x0 + x1), 0.5f * (y0 + y1), z), Vec3(x1 - x0, y1 - y0, 0.001f));
+}
+
 struct Color {
   float r, g, b, a = 1.0f;
 };
 
-Color SurfaceColor(const std::string& label) {
-  static const std::map<std::string, Color> kColors = {{"dry_asphalt", {0.22f, 0.22f, 0.24f}},
-                                                       {"wet_asphalt", {0.16f, 0.20f, 0.28f}},
-                                                       {"dry_concrete", {0.62f, 0.62f, 0.60f}},
-                                                       {"cobblestone_dry", {0.52f, 0.42f, 0.32f}},
-                                                       {"cobblestone_wet", {0.34f, 0.28f, 0.24f}},
-                                                       {"snow", {0.93f, 0.95f, 0.98f}},
-                                                       {"ice", {0.70f, 0.88f, 0.95f}}};
-  const auto it = kColors.find(label);
-  return it != kColors.end() ? it->second : Color{0.45f, 0.30f, 0.55f};
+// Surface materials: a base colour and a procedural pattern in the mesh shader (kMeshFs), so
+// each reads at a glance: grain (dry asphalt), sheen streaks (wet), slabs (concrete), stones
+// (cobblestone), speckle (snow), cracks and gloss (ice).
+struct Material {
+  Color color;
+  int pattern;
+};
+Material SurfaceMaterial(const std::string& label) {
+  static const std::map<std::string, Material> kMaterials = {
+      {"dry_asphalt", {{0.22f, 0.22f, 0.24f}, 1}},
+      {"wet_asphalt", {{0.13f, 0.16f, 0.22f}, 2}},
+      {"dry_concrete", {{0.62f, 0.62f, 0.60f}, 3}},
+      {"cobblestone_dry", {{0.52f, 0.42f, 0.32f}, 4}},
+      {"cobblestone_wet", {{0.34f, 0.28f, 0.24f}, 4}},
+      {"snow", {{0.93f, 0.95f, 0.98f}, 5}},
+      {"ice", {{0.66f, 0.86f, 0.95f}, 6}}};
+  const auto it = kMaterials.find(label);
+  return it != kMaterials.end() ? it->second : Material{{0.45f, 0.30f, 0.55f}, 0};
 }
 
 const Color kLaneColors[] = {{0.85f, 0.20f, 0.15f}, {0.15f, 0.45f, 0.85f}, {0.95f, 0.65f, 0.10f},
                              {0.20f, 0.70f, 0.30f}, {0.60f, 0.25f, 0.75f}, {0.10f, 0.70f, 0.70f}};
+// Per-wheel trace colours in the slip charts (fl, fr, rl, rr).
+const Color kWheelColors[] = {
+    {1.0f, 0.55f, 0.15f}, {0.25f, 0.85f, 1.0f}, {0.95f, 0.35f, 0.85f}, {0.55f, 0.95f, 0.30f}};
+const Color kFxColor{1.0f, 0.25f, 0.2f}, kFyColor{0.25f, 1.0f, 0.35f};
 
 // --- shaders -------------------------------------------------------------------------------
 constexpr const char* kMeshVs = R"(#version 330 core
@@ -98,26 +126,72 @@ layout(location = 1) in vec3 nrm;
 uniform mat4 mvp;
 uniform mat4 model;
 out vec3 n_world;
+out vec3 p_world;
 void main() {
   n_world = mat3(model) * nrm;
+  p_world = (model * vec4(pos, 1.0)).xyz;
   gl_Position = mvp * vec4(pos, 1.0);
 })";
 constexpr const char* kMeshFs = R"(#version 330 core
 in vec3 n_world;
+in vec3 p_world;
 uniform vec4 color;
 uniform int lit;
+uniform int pattern;
 out vec4 frag;
+float hash(vec2 p) { return fract(sin(dot(p, vec2(127.1, 311.7))) * 43758.5453); }
 void main() {
+  vec3 c = color.rgb;
+  vec2 p = p_world.xy;
+  if (pattern == 1) {         // dry asphalt: fine grain
+    c *= 0.88 + 0.24 * hash(floor(p * 14.0));
+  } else if (pattern == 2) {  // wet asphalt: glossy streaks along the road
+    float s = 0.5 + 0.5 * sin(p.y * 2.3 + 1.7 * sin(p.x * 0.45));
+    c = mix(c, vec3(0.50, 0.60, 0.75), 0.35 * s * s * s);
+  } else if (pattern == 3) {  // concrete: 4 m slabs
+    vec2 g = fract(p / vec2(4.0, 3.5));
+    c *= min(g.x, g.y) < 0.012 ? 0.7 : 0.96 + 0.06 * hash(floor(p * 6.0));
+  } else if (pattern == 4) {  // cobblestone: stones in a running bond, dark joints
+    vec2 q = p / vec2(0.24, 0.16);
+    q.x += 0.5 * mod(floor(q.y), 2.0);
+    vec2 f = fract(q);
+    float e = min(min(f.x, 1.0 - f.x) * 0.24, min(f.y, 1.0 - f.y) * 0.16);
+    c *= e < 0.018 ? 0.5 : 0.82 + 0.36 * hash(floor(q));
+  } else if (pattern == 5) {  // snow: bright, soft speckle and wheel-rut tone
+    c *= 0.92 + 0.08 * hash(floor(p * 9.0));
+  } else if (pattern == 6) {  // ice: gloss bands and white cracks
+    float k = abs(sin(p.x * 1.1 + 2.0 * sin(p.y * 0.8)) * sin(p.y * 1.7 + p.x * 0.3));
+    c = mix(c, vec3(1.0), smoothstep(0.96, 1.0, k) * 0.7);
+    c = mix(c, vec3(0.85, 0.95, 1.0), 0.25 * (0.5 + 0.5 * sin(p.x * 0.35 - p.y * 0.6)));
+  }
   vec3 l = normalize(vec3(-0.35, -0.55, 0.76));
   float d = lit == 1 ? 0.35 + 0.65 * max(dot(normalize(n_world), l), 0.0) : 1.0;
-  frag = vec4(color.rgb * d, color.a);
+  frag = vec4(c * d, color.a);
 })";
+// Per-vertex colour (skid marks, the path, force arrows).
+constexpr const char* kRibbonVs = R"(#version 330 core
+layout(location = 0) in vec3 pos;
+layout(location = 1) in vec4 col;
+uniform mat4 mvp;
+out vec4 v_col;
+void main() { v_col = col; gl_Position = mvp * vec4(pos, 1.0); })";
+constexpr const char* kRibbonFs = R"(#version 330 core
+in vec4 v_col;
+out vec4 frag;
+void main() { frag = v_col; })";
+// HUD in pixels. `depth` places world labels (distance markers) at their anchor's depth, so the
+// depth test hides a label behind the car (the issue's "20 m drawn over the body").
 constexpr const char* kHudVs = R"(#version 330 core
 layout(location = 0) in vec2 pos;
 layout(location = 1) in vec2 uv;
 uniform mat4 proj;
+uniform float depth;
 out vec2 tex_uv;
-void main() { tex_uv = uv; gl_Position = proj * vec4(pos, 0.0, 1.0); })";
+void main() {
+  tex_uv = uv;
+  vec4 p = proj * vec4(pos, 0.0, 1.0);
+  gl_Position = vec4(p.xy, depth, 1.0);
+})";
 constexpr const char* kHudFs = R"(#version 330 core
 in vec2 tex_uv;
 uniform sampler2D atlas;
@@ -129,25 +203,149 @@ void main() {
   frag = vec4(color.rgb, color.a * a);
 })";
 
+// The car trace's columns (plugin/core/car_run.cc), looked up once by name.
+constexpr const char* kWheelColumnNames[] = {"omega_radps",    "slip", "slip_ref",
+                                             "slip_angle_deg", "mu",   "fx_n",
+                                             "fy_n",           "fz_n", "brake_torque_nm"};
+enum WheelCol { kOmega, kSlip, kSlipRef, kSlipAngle, kMu, kFx, kFy, kFz, kTorque, kWheelCols };
+struct CarColumns {
+  size_t t, x, y, v, yaw, yaw_rate, pitch, roll, steer;
+  std::array<std::array<size_t, kWheelCols>, kCarWheels> w;
+  explicit CarColumns(const TraceTable& tb)
+      : t(tb.Column("t_s")),
+        x(tb.Column("x_m")),
+        y(tb.Column("y_m")),
+        v(tb.Column("v_mps")),
+        yaw(tb.Column("yaw_deg")),
+        yaw_rate(tb.Column("yaw_rate_degps")),
+        pitch(tb.Column("pitch_deg")),
+        roll(tb.Column("roll_deg")),
+        steer(tb.Column("steer_deg")) {
+    for (int i = 0; i < kCarWheels; ++i) {
+      for (int c = 0; c < kWheelCols; ++c) {
+        w[i][c] = tb.Column(std::string(kCarWheelNames[i]) + "_" + kWheelColumnNames[c]);
+      }
+    }
+  }
+};
+constexpr double kRad = std::numbers::pi / 180.0;
+
+// A convex x–z profile extruded across y (half-width hw_bottom at the lowest point, hw_top at
+// the highest: the tumblehome of a car's cabin). Triangles with outward normals, 6 floats each.
+void Prism(const std::vector<std::array<float, 2>>& profile, float hw_bottom, float hw_top,
+           std::vector<float>& v) {
+  float z_lo = 1e9f, z_hi = -1e9f;
+  Vec3 centroid = Vec3::Zero();
+  for (const auto& p : profile) {
+    z_lo = std::min(z_lo, p[1]);
+    z_hi = std::max(z_hi, p[1]);
+    centroid += Vec3(p[0], 0, p[1]);
+  }
+  centroid /= static_cast<float>(profile.size());
+  auto at = [&](size_t i, float side) {
+    const auto& p = profile[i % profile.size()];
+    const float s = (p[1] - z_lo) / std::max(z_hi - z_lo, 1e-6f);
+    return Vec3(p[0], side * (hw_bottom + s * (hw_top - hw_bottom)), p[1]);
+  };
+  auto tri = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+    Vec3 n = (b - a).cross(c - a).normalized();
+    if (n.dot((a + b + c) / 3 - centroid) < 0) n = -n;
+    for (const Vec3* q : {&a, &b, &c})
+      v.insert(v.end(), {q->x(), q->y(), q->z(), n.x(), n.y(), n.z()});
+  };
+  for (float side : {-1.0f, 1.0f}) {
+    for (size_t i = 1; i + 1 < profile.size(); ++i) tri(at(0, side), at(i, side), at(i + 1, side));
+  }
+  for (size_t i = 0; i < profile.size(); ++i) {
+    tri(at(i, -1), at(i + 1, -1), at(i + 1, 1));
+    tri(at(i, -1), at(i + 1, 1), at(i, 1));
+  }
+}
+
+// Quad strip helpers for the per-vertex-colour buffers (7 floats: x y z r g b a).
+void PushVertex(std::vector<float>& v, float x, float y, float z, const Color& c) {
+  v.insert(v.end(), {x, y, z, c.r, c.g, c.b, c.a});
+}
+// A ground segment from (x0, y0) to (x1, y1), `width` wide, as two triangles.
+void PushSegment(std::vector<float>& v, float x0, float y0, float x1, float y1, float width,
+                 float z, const Color& c0, const Color& c1) {
+  float dx = x1 - x0, dy = y1 - y0;
+  const float len = std::hypot(dx, dy);
+  if (len < 1e-6f) return;
+  const float nx = -dy / len * 0.5f * width, ny = dx / len * 0.5f * width;
+  PushVertex(v, x0 + nx, y0 + ny, z, c0);
+  PushVertex(v, x0 - nx, y0 - ny, z, c0);
+  PushVertex(v, x1 - nx, y1 - ny, z, c1);
+  PushVertex(v, x0 + nx, y0 + ny, z, c0);
+  PushVertex(v, x1 - nx, y1 - ny, z, c1);
+  PushVertex(v, x1 + nx, y1 + ny, z, c1);
+}
+// An arrow on the ground from (x, y) along (fx, fy) [m]: shaft and head.
+void PushArrow(std::vector<float>& v, float x, float y, float dx, float dy, float z,
+               const Color& c) {
+  const float len = std::hypot(dx, dy);
+  if (len < 0.03f) return;
+  const float ux = dx / len, uy = dy / len, head = std::min(0.25f, 0.5f * len);
+  const float sx = x + dx - ux * head, sy = y + dy - uy * head;
+  PushSegment(v, x, y, sx, sy, 0.07f, z, c, c);
+  const float hw = 0.13f;
+  PushVertex(v, sx - uy * hw, sy + ux * hw, z, c);
+  PushVertex(v, sx + uy * hw, sy - ux * hw, z, c);
+  PushVertex(v, x + dx, y + dy, z, c);
+}
+
+// A GL sub-rectangle of the image (GL's origin: bottom-left).
+struct View {
+  int x = 0, y = 0, w = 1, h = 1;
+};
+
+std::string Metres(double m) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g m", m);
+  return b;
+}
+
 }  // namespace
 
 CameraMode ParseCameraMode(const std::string& name) {
   if (name == "side") return CameraMode::kSide;
   if (name == "chase") return CameraMode::kChase;
+  if (name == "top") return CameraMode::kTop;
+  if (name == "orbit") return CameraMode::kOrbit;
   if (name == "fixed") return CameraMode::kFixed;
-  throw std::invalid_argument("--camera: expected side, chase or fixed, got '" + name + "'");
+  throw std::invalid_argument("--camera: expected chase, side, top, orbit or fixed, got '" + name +
+                              "'");
 }
 
 struct Renderer::Impl {
+  // What a car lane precomputes from its table: columns, geometry, wheel spin angles, and the
+  // skid marks and path as ground ribbons uploaded once (drawn up to the frame's row).
+  struct CarLane {
+    CarColumns cols;
+    CarMassProperties mp;
+    double radius_m, cg_height_m;
+    std::vector<std::array<double, kCarWheels>> spin;  // ∫ω dt per row
+    GLuint skid_vao = 0, skid_vbo = 0, path_vao = 0, path_vbo = 0;
+    std::vector<GLsizei> skid_upto, path_upto;  // vertices laid down by row i
+    GLuint paint_vao = 0, paint_vbo = 0, glass_vao = 0, glass_vbo = 0;
+    GLsizei paint_n = 0, glass_n = 0;
+    // Body, in the CG frame (x forward, z up from the CG): half width, front and rear ends,
+    // sill, belt line and roof heights, the cabin's roof extent.
+    float hw, front, rear, zs, zb, zr, roof_front, roof_rear, roof_hw;
+    explicit CarLane(const RenderLane& l) : cols(*l.table), mp(DeriveMassProperties(l.car)) {}
+  };
+
   GlApi gl;
   RenderDef def;
   std::vector<RenderLane> lanes;
-  std::vector<std::vector<double>> angles;                    // wheel angle per trace row
-  std::vector<std::vector<std::pair<double, double>>> skids;  // [x0, x1] per lane
+  std::vector<std::vector<double>> angles;                    // quarter car: wheel angle per row
+  std::vector<std::vector<std::pair<double, double>>> skids;  // quarter car: [x0, x1] per lane
+  std::vector<std::unique_ptr<CarLane>> cars;                 // null for a quarter-car lane
+  bool car_scene = false;
   GLuint fbo = 0, color_rb = 0, depth_rb = 0;
-  GLuint mesh_prog = 0, hud_prog = 0;
+  GLuint mesh_prog = 0, hud_prog = 0, ribbon_prog = 0;
   GLuint cube_vao = 0, cube_vbo = 0, cyl_vao = 0, cyl_vbo = 0, disc_vao = 0, disc_vbo = 0;
-  GLuint hud_vao = 0, hud_vbo = 0, atlas = 0;
+  GLuint hud_vao = 0, hud_vbo = 0, atlas = 0, dyn_vao = 0, dyn_vbo = 0;
   GLsizei cube_n = 0, cyl_n = 0, disc_n = 0;
   struct Glyph {
     float u0, v0, u1, v1, w, h, left, top, advance;
@@ -156,12 +354,30 @@ struct Renderer::Impl {
   float line_height = 16;
   double peak_torque_nm = 0.0;     // over every lane's trace
   double torque_axis_nm = 3000.0;  // top of the torque chart: NiceCeiling(peak)
+  double yaw_rate_axis_degps = 10.0, steer_axis_deg = 5.0;
   std::vector<std::uint8_t> pixels, flipped;
   Mat4 view_proj;
+  std::vector<Mat4> lane_view_proj;  // per lane, from the last Render (Project)
+  std::vector<View> lane_view;
+  struct Uniforms {
+    GLint mvp, model, color, lit, pattern, hud_proj, hud_color, hud_textured, hud_depth, hud_atlas,
+        ribbon_mvp;
+  } u{};
 
   Impl(GlContext& ctx, const RenderDef& d, std::vector<RenderLane> l)
       : gl(ctx), def(d), lanes(std::move(l)) {
+    if (lanes.empty()) throw std::invalid_argument("renderer: no lanes");
     for (const RenderLane& lane : lanes) {
+      if (lane.is_car()) {
+        if (lane.table->rows() == 0) throw std::invalid_argument("renderer: empty trace");
+        car_scene = true;
+        angles.emplace_back();
+        skids.emplace_back();
+        cars.push_back(std::make_unique<CarLane>(lane));
+        PrepareCar(lane, *cars.back());
+        continue;
+      }
+      cars.push_back(nullptr);
       if (!lane.trace || lane.trace->empty()) throw std::invalid_argument("renderer: empty trace");
       const auto& tr = *lane.trace;
       std::vector<double> a(tr.size(), 0.0);
@@ -182,29 +398,183 @@ struct Renderer::Impl {
       skids.push_back(std::move(sk));
       for (const TraceRow& r : tr) peak_torque_nm = std::max(peak_torque_nm, r.brake_torque_nm);
     }
+    for (const RenderLane& lane : lanes) {
+      if (lane.is_car() != car_scene)
+        throw std::invalid_argument("renderer: the lanes mix the quarter car and the car");
+    }
     torque_axis_nm = NiceCeiling(peak_torque_nm);
     CreateTargets();
     mesh_prog = Program(kMeshVs, kMeshFs);
     hud_prog = Program(kHudVs, kHudFs);
+    ribbon_prog = Program(kRibbonVs, kRibbonFs);
+    u.mvp = gl.GetUniformLocation(mesh_prog, "mvp");
+    u.model = gl.GetUniformLocation(mesh_prog, "model");
+    u.color = gl.GetUniformLocation(mesh_prog, "color");
+    u.lit = gl.GetUniformLocation(mesh_prog, "lit");
+    u.pattern = gl.GetUniformLocation(mesh_prog, "pattern");
+    u.hud_proj = gl.GetUniformLocation(hud_prog, "proj");
+    u.hud_color = gl.GetUniformLocation(hud_prog, "color");
+    u.hud_textured = gl.GetUniformLocation(hud_prog, "textured");
+    u.hud_depth = gl.GetUniformLocation(hud_prog, "depth");
+    u.hud_atlas = gl.GetUniformLocation(hud_prog, "atlas");
+    u.ribbon_mvp = gl.GetUniformLocation(ribbon_prog, "mvp");
     CreateMeshes();
+    for (size_t k = 0; k < lanes.size(); ++k) {
+      if (cars[k]) UploadCar(*cars[k]);
+    }
     CreateFont();
     pixels.resize(static_cast<size_t>(def.width) * def.height * 4);
     flipped.resize(pixels.size());
+    lane_view_proj.assign(lanes.size(), Mat4::Identity());
+    lane_view.assign(lanes.size(), View{0, 0, def.width, def.height});
   }
 
   ~Impl() {
     gl.DeleteProgram(mesh_prog);
     gl.DeleteProgram(hud_prog);
-    const GLuint vaos[] = {cube_vao, cyl_vao, disc_vao, hud_vao};
-    const GLuint vbos[] = {cube_vbo, cyl_vbo, disc_vbo, hud_vbo};
-    gl.DeleteVertexArrays(4, vaos);
-    gl.DeleteBuffers(4, vbos);
+    gl.DeleteProgram(ribbon_prog);
+    std::vector<GLuint> vaos = {cube_vao, cyl_vao, disc_vao, hud_vao, dyn_vao};
+    std::vector<GLuint> vbos = {cube_vbo, cyl_vbo, disc_vbo, hud_vbo, dyn_vbo};
+    for (const auto& c : cars) {
+      if (!c) continue;
+      vaos.insert(vaos.end(), {c->skid_vao, c->path_vao, c->paint_vao, c->glass_vao});
+      vbos.insert(vbos.end(), {c->skid_vbo, c->path_vbo, c->paint_vbo, c->glass_vbo});
+    }
+    gl.DeleteVertexArrays(static_cast<GLsizei>(vaos.size()), vaos.data());
+    gl.DeleteBuffers(static_cast<GLsizei>(vbos.size()), vbos.data());
     gl.DeleteTextures(1, &atlas);
     gl.DeleteRenderbuffers(1, &color_rb);
     gl.DeleteRenderbuffers(1, &depth_rb);
     gl.DeleteFramebuffers(1, &fbo);
   }
 
+  // The car's spin angles, body proportions, skid marks and path (CPU side; UploadCar sends
+  // the ribbons to GL once the context's objects exist).
+  std::vector<std::vector<float>> car_skid_v, car_path_v;
+  void PrepareCar(const RenderLane& lane, CarLane& c) {
+    const TraceTable& tb = *lane.table;
+    const CarColumns& k = c.cols;
+    const CarDef& car = lane.car;
+    c.radius_m = car.wheel_radius_m;
+    c.cg_height_m = car.cg_height_m;
+    const size_t n = tb.rows();
+    c.spin.assign(n, {});
+    for (size_t i = 1; i < n; ++i) {
+      const double dt = tb.at(i, k.t) - tb.at(i - 1, k.t);
+      for (int w = 0; w < kCarWheels; ++w) {
+        c.spin[i][w] =
+            c.spin[i - 1][w] + 0.5 * (tb.at(i, k.w[w][kOmega]) + tb.at(i - 1, k.w[w][kOmega])) * dt;
+      }
+    }
+    for (size_t i = 0; i < n; ++i) {
+      peak_torque_nm = std::max(peak_torque_nm, tb.at(i, k.w[0][kTorque]));
+      yaw_rate_axis_degps = std::max(yaw_rate_axis_degps, std::abs(tb.at(i, k.yaw_rate)));
+      steer_axis_deg = std::max(steer_axis_deg, std::abs(tb.at(i, k.steer)));
+    }
+    yaw_rate_axis_degps = NiceCeiling(yaw_rate_axis_degps);
+    steer_axis_deg = NiceCeiling(steer_axis_deg);
+    // Body proportions (docs/design.md §9 frames): the wheelbase and axle positions from the CG
+    // (a, b), overhangs of 2.4 R in front and 2.2 R behind, half width T/2 + 0.07 m (the tires'
+    // outer faces stand 3 cm proud, as under wheel arches), the belt line and roof above the CG
+    // height h. Heights here are above the road; the mesh is built relative to the CG.
+    const float a = static_cast<float>(c.mp.a_m), b = static_cast<float>(c.mp.b_m);
+    const float r = static_cast<float>(car.wheel_radius_m), h = static_cast<float>(car.cg_height_m);
+    c.hw = static_cast<float>(0.5 * car.track_width_m) + 0.07f;
+    c.front = a + 2.4f * r;
+    c.rear = -b - 2.2f * r;
+    c.zs = 0.45f * r;
+    c.zb = h + 0.28f;
+    c.zr = h + 0.82f;
+    c.roof_front = a - 0.55f - 0.8f;
+    c.roof_rear = -b + 0.15f;
+    c.roof_hw = c.hw - 0.18f;
+    // Skid marks: one ribbon per wheel from its contact point (hub position rotated by ψ), a
+    // segment every 8 cm of travel, darkness from the combined slip |(κ, sin α)| (0 below 0.05,
+    // full black at 0.5 and beyond): ABS's λ ≈ 0.1 leaves a faint trace, a locked wheel a black
+    // one.
+    std::vector<float>& sv = car_skid_v.emplace_back();
+    std::vector<float>& pv = car_path_v.emplace_back();
+    c.skid_upto.assign(n, 0);
+    c.path_upto.assign(n, 0);
+    std::array<float, kCarWheels> lx{}, ly{}, la{};
+    float px = 0, py = 0;
+    const Color lane_color = kLaneColors[(cars.size() - 1) % std::size(kLaneColors)];
+    for (size_t i = 0; i < n; ++i) {
+      const double x = tb.at(i, k.x), y = tb.at(i, k.y), yaw = tb.at(i, k.yaw) * kRad;
+      const double cs = std::cos(yaw), sn = std::sin(yaw);
+      for (int w = 0; w < kCarWheels; ++w) {
+        const float cx = static_cast<float>(x + cs * c.mp.hub_x_m[w] - sn * c.mp.hub_y_m[w]);
+        const float cy = static_cast<float>(y + sn * c.mp.hub_x_m[w] + cs * c.mp.hub_y_m[w]);
+        const double slide =
+            std::hypot(tb.at(i, k.w[w][kSlip]), std::sin(tb.at(i, k.w[w][kSlipAngle]) * kRad));
+        const float alpha = static_cast<float>(std::clamp((slide - 0.05) / 0.45, 0.0, 1.0)) * 0.85f;
+        if (i == 0) {
+          lx[w] = cx, ly[w] = cy, la[w] = alpha;
+          continue;
+        }
+        if (std::hypot(cx - lx[w], cy - ly[w]) < 0.08f) continue;
+        if (la[w] > 0.01f || alpha > 0.01f) {
+          PushSegment(sv, lx[w], ly[w], cx, cy, 0.2f, 0.0f, {0.03f, 0.03f, 0.03f, la[w]},
+                      {0.03f, 0.03f, 0.03f, alpha});
+        }
+        lx[w] = cx, ly[w] = cy, la[w] = alpha;
+      }
+      c.skid_upto[i] = static_cast<GLsizei>(sv.size() / 7);
+      const float fx = static_cast<float>(x), fy = static_cast<float>(y);
+      if (i == 0) {
+        px = fx, py = fy;
+      } else if (std::hypot(fx - px, fy - py) >= 0.1f) {
+        PushSegment(pv, px, py, fx, fy, 0.08f, 0.0f, lane_color, lane_color);
+        px = fx, py = fy;
+      }
+      c.path_upto[i] = static_cast<GLsizei>(pv.size() / 7);
+    }
+  }
+
+  void UploadRibbon(const std::vector<float>& v, GLuint& vao, GLuint& vbo) {
+    gl.GenVertexArrays(1, &vao);
+    gl.BindVertexArray(vao);
+    gl.GenBuffers(1, &vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)), v.data(),
+                  GL_STATIC_DRAW);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 7 * sizeof(float), nullptr);
+    gl.EnableVertexAttribArray(1);
+    gl.VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, 7 * sizeof(float),
+                           reinterpret_cast<void*>(3 * sizeof(float)));
+  }
+
+  void UploadCar(CarLane& c) {
+    size_t idx = 0;
+    for (size_t k = 0; k < cars.size(); ++k) {
+      if (cars[k].get() == &c) break;
+      if (cars[k]) ++idx;
+    }
+    UploadRibbon(car_skid_v[idx], c.skid_vao, c.skid_vbo);
+    UploadRibbon(car_path_v[idx], c.path_vao, c.path_vbo);
+    const float h = static_cast<float>(c.cg_height_m);
+    // Lower body: bumper-high nose, bonnet rising to the belt line, flat boot, in the CG frame.
+    std::vector<float> v;
+    Prism({{c.rear, c.zs - h},
+           {c.front, c.zs - h},
+           {c.front, c.zs + 0.34f - h},
+           {c.front - 0.75f, c.zb - h},
+           {c.rear + 0.12f, c.zb - h},
+           {c.rear, c.zb - 0.12f - h}},
+          c.hw, c.hw, v);
+    c.paint_n = static_cast<GLsizei>(v.size() / 6);
+    Upload(v, c.paint_vao, c.paint_vbo, 6, 3);
+    // Cabin (glass): windscreen from the bonnet's end up to the roof, rear window down to the boot.
+    v.clear();
+    Prism({{c.rear + 0.45f, c.zb - h - 0.01f},
+           {c.front - 0.85f, c.zb - h - 0.01f},
+           {c.roof_front, c.zr - h},
+           {c.roof_rear, c.zr - h}},
+          c.hw - 0.04f, c.roof_hw, v);
+    c.glass_n = static_cast<GLsizei>(v.size() / 6);
+    Upload(v, c.glass_vao, c.glass_vbo, 6, 3);
+  }
   void CreateTargets() {
     gl.GenFramebuffers(1, &fbo);
     gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
@@ -321,6 +691,7 @@ struct Renderer::Impl {
     gl.EnableVertexAttribArray(1);
     gl.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
                            reinterpret_cast<void*>(2 * sizeof(float)));
+    UploadRibbon({}, dyn_vao, dyn_vbo);  // per-frame arrows
   }
 
   // Glyph atlas from FreeType (DejaVu Sans): ASCII and Latin-1, plus the few symbols the HUD uses.
@@ -339,8 +710,9 @@ struct Renderer::Impl {
     std::vector<unsigned> codes;
     for (unsigned c = 32; c < 127; ++c) codes.push_back(c);
     for (unsigned c = 160; c < 256; ++c) codes.push_back(c);
-    for (unsigned c : {0x03BBu, 0x03B8u, 0x2248u, 0x2192u, 0x0394u})
-      codes.push_back(c);  // λ θ ≈ → Δ
+    for (unsigned c :
+         {0x03BBu, 0x03B8u, 0x2248u, 0x2192u, 0x0394u, 0x03C8u, 0x03B4u, 0x03BCu, 0x2265u, 0x221Eu})
+      codes.push_back(c);  // λ θ ≈ → Δ ψ δ μ ≥ ∞
     constexpr int kAtlas = 1024;
     std::vector<std::uint8_t> img(kAtlas * kAtlas, 0);
     int pen_x = 1, pen_y = 1, row_h = 0;
@@ -381,20 +753,42 @@ struct Renderer::Impl {
   }
 
   // --- drawing ---------------------------------------------------------------------------
-  void Mesh(GLuint vao, GLsizei n, const Mat4& model, Color c, bool lit = true) {
+  void Mesh(GLuint vao, GLsizei n, const Mat4& model, Color c, bool lit = true, int pattern = 0) {
     const Mat4 mvp = view_proj * model;
-    gl.UniformMatrix4fv(gl.GetUniformLocation(mesh_prog, "mvp"), 1, GL_FALSE, mvp.data());
-    gl.UniformMatrix4fv(gl.GetUniformLocation(mesh_prog, "model"), 1, GL_FALSE, model.data());
-    gl.Uniform4f(gl.GetUniformLocation(mesh_prog, "color"), c.r, c.g, c.b, c.a);
-    gl.Uniform1i(gl.GetUniformLocation(mesh_prog, "lit"), lit ? 1 : 0);
+    gl.UniformMatrix4fv(u.mvp, 1, GL_FALSE, mvp.data());
+    gl.UniformMatrix4fv(u.model, 1, GL_FALSE, model.data());
+    gl.Uniform4f(u.color, c.r, c.g, c.b, c.a);
+    gl.Uniform1i(u.lit, lit ? 1 : 0);
+    gl.Uniform1i(u.pattern, pattern);
     gl.BindVertexArray(vao);
     gl.DrawArrays(GL_TRIANGLES, 0, n);
+  }
+  void Cube(const Mat4& model, Color c, bool lit = true) { Mesh(cube_vao, cube_n, model, c, lit); }
+  void Ground(float x0, float x1, float y0, float y1, const Material& mat) {
+    Mesh(cube_vao, cube_n, Flat(x0, x1, y0, y1, 0.0f), mat.color, false, mat.pattern);
+  }
+
+  void Ribbon(GLuint vao, GLsizei n) {
+    if (n <= 0) return;
+    gl.UseProgram(ribbon_prog);
+    gl.UniformMatrix4fv(u.ribbon_mvp, 1, GL_FALSE, view_proj.data());
+    gl.BindVertexArray(vao);
+    gl.DrawArrays(GL_TRIANGLES, 0, n);
+    gl.UseProgram(mesh_prog);
+  }
+  void DynamicRibbon(const std::vector<float>& v) {
+    if (v.empty()) return;
+    gl.BindVertexArray(dyn_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, dyn_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)), v.data(),
+                  GL_STREAM_DRAW);
+    Ribbon(dyn_vao, static_cast<GLsizei>(v.size() / 7));
   }
 
   void HudQuads(const std::vector<float>& v, Color c, bool textured, GLenum mode = GL_TRIANGLES) {
     if (v.empty()) return;
-    gl.Uniform4f(gl.GetUniformLocation(hud_prog, "color"), c.r, c.g, c.b, c.a);
-    gl.Uniform1i(gl.GetUniformLocation(hud_prog, "textured"), textured ? 1 : 0);
+    gl.Uniform4f(u.hud_color, c.r, c.g, c.b, c.a);
+    gl.Uniform1i(u.hud_textured, textured ? 1 : 0);
     gl.BindVertexArray(hud_vao);
     gl.BindBuffer(GL_ARRAY_BUFFER, hud_vbo);
     gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)), v.data(),
@@ -402,6 +796,16 @@ struct Renderer::Impl {
     gl.DrawArrays(mode, 0, static_cast<GLsizei>(v.size() / 4));
   }
 
+  // The HUD program over a w × h pixel area (y down), text in front of everything.
+  void BeginHud(float w, float h) {
+    gl.UseProgram(hud_prog);
+    const Mat4 proj = Ortho(0, w, h, 0);
+    gl.UniformMatrix4fv(u.hud_proj, 1, GL_FALSE, proj.data());
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_2D, atlas);
+    gl.Uniform1i(u.hud_atlas, 0);
+    gl.Uniform1f(u.hud_depth, -1.0f);
+  }
   void Rect(float x, float y, float w, float h, Color c) {
     HudQuads({x, y, 0, 0, x + w, y,     0, 0, x + w, y + h, 0, 0,
               x, y, 0, 0, x + w, y + h, 0, 0, x,     y + h, 0, 0},
@@ -435,6 +839,21 @@ struct Renderer::Impl {
     return x;
   }
 
+  float TextWidth(const std::string& s) {
+    float w = 0;
+    for (size_t i = 0; i < s.size();) {
+      unsigned cp = static_cast<unsigned char>(s[i]);
+      int len = cp >= 0xF0 ? 4 : cp >= 0xE0 ? 3 : cp >= 0xC0 ? 2 : 1;
+      cp &= len == 4 ? 0x07 : len == 3 ? 0x0F : len == 2 ? 0x1F : 0xFF;
+      for (int k = 1; k < len && i + k < s.size(); ++k)
+        cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
+      i += len;
+      const auto it = glyphs.find(cp);
+      if (it != glyphs.end()) w += it->second.advance;
+    }
+    return w;
+  }
+
   void StripChart(float x, float y, float w, float h,
                   const std::vector<std::pair<double, double>>& pts, double t0, double t1,
                   double lo, double hi, Color c) {
@@ -446,6 +865,582 @@ struct Renderer::Impl {
     }
     HudQuads(v, c, false, GL_LINE_STRIP);
   }
+
+  struct Series {
+    std::vector<std::pair<double, double>> pts;
+    Color color;
+    bool dashed = false;
+  };
+  struct Axis {
+    double lo, hi;
+    int ticks;        // intervals
+    const char* fmt;  // tick label format
+    bool plus_top;    // the top label reads "0.3+": values above are pinned there
+  };
+  // One chart: a panel, its title (with optional coloured legend words), gridlines and tick
+  // values, the time span, and the series (2 px; dashed ones 1 px, 40 ms on, 40 ms off).
+  void Chart(float cx0, float cy, float cw, float ch, const std::string& title,
+             const std::vector<std::pair<std::string, Color>>& legend, const Axis& axis, double t0,
+             double t1, const std::vector<Series>& series) {
+    const float lh = line_height, pad = lh * 0.6f;
+    const Color white{1, 1, 1, 1}, grid{0.55f, 0.6f, 0.65f, 0.45f}, tick{0.75f, 0.8f, 0.85f, 1};
+    Rect(cx0, cy, cw, ch + 2.8f * lh, {0.05f, 0.07f, 0.10f, 0.72f});
+    float tx = Text(title, cx0 + pad, cy + lh, white);
+    for (const auto& [word, c] : legend) tx = Text(word, tx + 0.4f * lh, cy + lh, c);
+    const float label_w = 3.2f * lh;  // room for the tick values on the left
+    const float px0 = cx0 + pad + label_w, pw = cw - 2 * pad - label_w;
+    const float py = cy + 1.9f * lh, phh = ch - 0.2f * lh;
+    for (int k = 0; k <= axis.ticks; ++k) {
+      const double value = axis.lo + (axis.hi - axis.lo) * k / axis.ticks;
+      StripChart(px0, py, pw, phh, {{t0, value}, {t1, value}}, t0, t1, axis.lo, axis.hi, grid);
+      char label[32];
+      std::snprintf(label, sizeof label, axis.fmt, value);
+      std::string s = label;
+      if (s == "-0") s = "0";
+      if (axis.plus_top && k == axis.ticks) s += "+";
+      const float yy = py + phh - static_cast<float>(k) / axis.ticks * phh + 0.35f * lh;
+      Text(s, cx0 + pad, yy, tick);
+    }
+    char tl[32], tr[32];
+    std::snprintf(tl, sizeof tl, "%.1f s", t0);
+    std::snprintf(tr, sizeof tr, "%.1f s", t1);
+    Text(tl, px0, py + phh + 1.05f * lh, tick);
+    Text(tr, px0 + pw - 2.6f * lh, py + phh + 1.05f * lh, tick);
+    for (const Series& s : series) {
+      if (!s.dashed) {
+        gl.LineWidth(2.0f);  // the data lines stand out from the 1-pixel grid
+        StripChart(px0, py, pw, phh, s.pts, t0, t1, axis.lo, axis.hi, s.color);
+        gl.LineWidth(1.0f);
+        continue;
+      }
+      std::vector<std::pair<double, double>> dash;
+      for (const auto& p : s.pts) {
+        const bool on = static_cast<long>(std::floor(p.first / 0.04)) % 2 == 0;
+        if (on) dash.push_back(p);
+        if ((!on || &p == &s.pts.back()) && !dash.empty()) {
+          StripChart(px0, py, pw, phh, dash, t0, t1, axis.lo, axis.hi, s.color);
+          dash.clear();
+        }
+      }
+    }
+  }
+
+  // The last trace row at or before t (the first row before the trace starts).
+  size_t CarRowAt(size_t lane, double t_s) const {
+    const TraceTable& tb = *lanes[lane].table;
+    const size_t tc = cars[lane]->cols.t;
+    size_t lo = 0, hi = tb.rows();  // first row with t > t_s, by bisection
+    while (lo < hi) {
+      const size_t mid = (lo + hi) / 2;
+      if (tb.at(mid, tc) <= t_s) {
+        lo = mid + 1;
+      } else {
+        hi = mid;
+      }
+    }
+    return lo == 0 ? 0 : lo - 1;
+  }
+
+  // A column of a car lane over [t0, t1], at most ~300 points (the chart is ~380 px wide).
+  std::vector<std::pair<double, double>> CarSeries(size_t lane, size_t column, double t0,
+                                                   double t1) const {
+    const TraceTable& tb = *lanes[lane].table;
+    const size_t tc = cars[lane]->cols.t;
+    const size_t i0 = CarRowAt(lane, t0), i1 = CarRowAt(lane, t1);
+    const size_t stride = std::max<size_t>(1, (i1 - i0) / 300);
+    std::vector<std::pair<double, double>> pts;
+    for (size_t i = i0; i <= i1; i += stride) {
+      if (tb.at(i, tc) >= t0) pts.push_back({tb.at(i, tc), tb.at(i, column)});
+    }
+    if (i1 > i0) pts.push_back({tb.at(i1, tc), tb.at(i1, column)});
+    return pts;
+  }
+
+  void DrawCar(const CarLane& c, const CarFrame& f, Color body, bool xray, const View& v) {
+    const float h = static_cast<float>(c.cg_height_m), r = static_cast<float>(c.radius_m);
+    const float x = static_cast<float>(f.x_m), y = static_cast<float>(f.y_m);
+    const float yaw = static_cast<float>(f.yaw_rad);
+    // Body attitude as the Bullet car reports it (plugin/core/car_state.h): R = Rz(ψ) Ry(θ) Rx(φ),
+    // θ > 0 nose down, φ > 0 right side down, about the CG at its height at rest.
+    const Eigen::Affine3f b = Eigen::Translation3f(x, y, h) *
+                              Eigen::AngleAxisf(yaw, Vec3::UnitZ()) *
+                              Eigen::AngleAxisf(static_cast<float>(f.pitch_rad), Vec3::UnitY()) *
+                              Eigen::AngleAxisf(static_cast<float>(f.roll_rad), Vec3::UnitX());
+    const Mat4 bm = b.matrix();
+    Mesh(c.paint_vao, c.paint_n, bm, body);
+    Mesh(c.glass_vao, c.glass_n, bm, {0.20f, 0.27f, 0.35f});
+    Cube(bm * Box(Vec3(0.5f * (c.roof_front + c.roof_rear), 0, c.zr - h + 0.015f),
+                  Vec3(c.roof_front - c.roof_rear + 0.06f, 2 * c.roof_hw + 0.02f, 0.03f)),
+         body);
+    const Color bumper{0.12f, 0.12f, 0.13f};
+    Cube(bm * Box(Vec3(c.front + 0.03f, 0, c.zs - h + 0.1f), Vec3(0.08f, 2 * c.hw - 0.08f, 0.16f)),
+         bumper);
+    Cube(bm * Box(Vec3(c.rear - 0.03f, 0, c.zs - h + 0.1f), Vec3(0.08f, 2 * c.hw - 0.08f, 0.16f)),
+         bumper);
+    for (float s : {-1.0f, 1.0f}) {
+      Cube(bm * Box(Vec3(c.front + 0.01f, s * (c.hw - 0.22f), c.zs + 0.25f - h),
+                    Vec3(0.04f, 0.30f, 0.09f)),
+           {1.0f, 0.95f, 0.75f}, false);
+      Cube(bm * Box(Vec3(c.rear - 0.01f, s * (c.hw - 0.2f), c.zb - 0.16f - h),
+                    Vec3(0.04f, 0.28f, 0.10f)),
+           {0.85f, 0.05f, 0.05f}, false);
+    }
+    if (xray) {
+      // From straight above the body hides the wheels; the top view shows them over it, so
+      // steering and lock read at a glance.
+      gl.Enable(GL_SCISSOR_TEST);
+      gl.Scissor(v.x, v.y, v.w, v.h);
+      gl.Clear(GL_DEPTH_BUFFER_BIT);
+      gl.Disable(GL_SCISSOR_TEST);
+    }
+    const float cs = std::cos(yaw), sn = std::sin(yaw);
+    for (int w = 0; w < kCarWheels; ++w) {
+      const float hx = static_cast<float>(c.mp.hub_x_m[w]),
+                  hy = static_cast<float>(c.mp.hub_y_m[w]);
+      const Vec3 hub(x + cs * hx - sn * hy, y + sn * hx + cs * hy, r);
+      const float heading = yaw + (IsFrontWheel(w) ? static_cast<float>(f.steer_rad) : 0.0f);
+      const float spin = static_cast<float>(f.wheels[w].spin_angle_rad);
+      const float side = IsLeftWheel(w) ? 1.0f : -1.0f;
+      // Positive ω rolls forward: a rotation about the wheel's +y (the top moves forward).
+      const Eigen::Affine3f wf =
+          Eigen::Translation3f(hub) * Eigen::AngleAxisf(heading, Vec3::UnitZ());
+      const Eigen::AngleAxisf turn(spin, Vec3::UnitY());
+      Mesh(cyl_vao, cyl_n, (wf * turn * Eigen::Scaling(r, 0.2f, r)).matrix(),
+           {0.06f, 0.06f, 0.06f});
+      Mesh(cyl_vao, cyl_n,
+           (wf * Eigen::Translation3f(0, side * 0.101f, 0) * turn *
+            Eigen::Scaling(0.64f * r, 0.01f, 0.64f * r))
+               .matrix(),
+           {0.72f, 0.72f, 0.75f});
+      for (int s = 0; s < 5; ++s) {
+        const Eigen::AngleAxisf spoke(spin + 2 * kPi * s / 5, Vec3::UnitY());
+        Cube((wf * Eigen::Translation3f(0, side * 0.108f, 0) * spoke *
+              Eigen::Translation3f(0.3f * r, 0, 0) * Eigen::Scaling(0.58f * r, 0.012f, 0.08f * r))
+                 .matrix(),
+             s == 0 ? Color{0.9f, 0.12f, 0.08f} : Color{0.25f, 0.25f, 0.28f});
+      }
+      // The spin marker on the tread, seen from any side (and from above).
+      Cube((wf * turn * Eigen::Translation3f(0, 0, r) * Eigen::Scaling(0.09f, 0.205f, 0.025f))
+               .matrix(),
+           {0.95f, 0.15f, 0.1f}, false);
+    }
+  }
+
+  // Force arrows at the contact patches in the wheel's frame: Fx along the wheel's heading
+  // (braking-positive in the trace, so a braking force points backwards), Fy along its left.
+  void DrawForces(const CarLane& c, const CarFrame& f) {
+    std::vector<float> v;
+    const double cs = std::cos(f.yaw_rad), sn = std::sin(f.yaw_rad);
+    for (int w = 0; w < kCarWheels; ++w) {
+      const double hx = c.mp.hub_x_m[w], hy = c.mp.hub_y_m[w];
+      const float px = static_cast<float>(f.x_m + cs * hx - sn * hy),
+                  py = static_cast<float>(f.y_m + sn * hx + cs * hy);
+      const double hd = f.yaw_rad + (IsFrontWheel(w) ? f.steer_rad : 0.0);
+      const float ux = static_cast<float>(std::cos(hd)), uy = static_cast<float>(std::sin(hd));
+      const float fx = static_cast<float>(-f.wheels[w].fx_n) * kForceScale_mpn,
+                  fy = static_cast<float>(f.wheels[w].fy_n) * kForceScale_mpn;
+      PushArrow(v, px, py, fx * ux, fx * uy, 0.05f, kFxColor);
+      PushArrow(v, px, py, -fy * uy, fy * ux, 0.06f, kFyColor);
+    }
+    DynamicRibbon(v);
+  }
+
+  // One view: the world around `ids`' vehicles from the camera, then its depth-tested labels.
+  void DrawView(const View& v, const std::vector<size_t>& ids, double t_s,
+                const std::vector<LaneFrame>& qf, const std::vector<CarFrame>& cf) {
+    gl.Viewport(v.x, v.y, v.w, v.h);
+    const float aspect = static_cast<float>(v.w) / static_cast<float>(v.h);
+    const size_t nq = ids.size();
+    float cx = 0, cy = 0, lanes_y = 0, road_y0, road_y1;
+    if (car_scene) {
+      cx = static_cast<float>(cf[ids[0]].x_m);
+      cy = static_cast<float>(cf[ids[0]].y_m);
+      road_y0 = -kCarStripHalf_m;
+      road_y1 = kCarStripHalf_m;
+    } else {
+      for (size_t k : ids) cx = std::max(cx, static_cast<float>(qf[k].row.x_m));
+      lanes_y = static_cast<float>((nq - 1) * kLaneSpacing_m);
+      cy = 0.5f * lanes_y;
+      const float road_w = static_cast<float>(nq * kLaneSpacing_m) + 1.0f;
+      road_y0 = cy - 0.5f * road_w;
+      road_y1 = cy + 0.5f * road_w;
+    }
+    float x_lo = cx - 80.0f, x_hi = cx + 120.0f;
+    Mat4 proj = Perspective(0.75f, aspect, 0.3f, 400.0f), view;
+    const bool top = def.camera == CameraMode::kTop;
+    switch (def.camera) {
+      case CameraMode::kSide:
+        view = car_scene ? LookAt(Vec3(cx, cy - 9.5f, 2.6f), Vec3(cx, cy, 0.6f), Vec3::UnitZ())
+                         : LookAt(Vec3(cx, -7.0f - 1.2f * lanes_y, 2.2f + 1.1f * lanes_y),
+                                  Vec3(cx, cy, 0.6f), Vec3::UnitZ());
+        break;
+      case CameraMode::kChase:  // along the road, not the heading: a spinning car stays readable
+        view = car_scene
+                   ? LookAt(Vec3(cx - 10.0f, cy, 3.4f), Vec3(cx + 5.0f, cy, 0.5f), Vec3::UnitZ())
+                   : LookAt(Vec3(cx - 9.0f, -3.0f, 3.0f), Vec3(cx + 4.0f, cy, 0.4f), Vec3::UnitZ());
+        break;
+      case CameraMode::kFixed:
+        view = LookAt(Vec3(10.0f, -25.0f - lanes_y, 8.0f), Vec3(14.0f, cy, 0.0f), Vec3::UnitZ());
+        x_lo = -80.0f;
+        x_hi = std::max(x_hi, 120.0f);
+        break;
+      case CameraMode::kOrbit: {
+        const float phi = -0.5f * kPi + 0.4f * static_cast<float>(t_s), rad = 10.0f + lanes_y;
+        view =
+            LookAt(Vec3(cx + rad * std::cos(phi), cy + rad * std::sin(phi), 3.5f + 0.5f * lanes_y),
+                   Vec3(cx, cy, 0.6f), Vec3::UnitZ());
+        break;
+      }
+      case CameraMode::kTop: {
+        // Straight down, orthographic (distances read true), x to the right, the driver's left
+        // up; the road's centre line fixed in the frame, so lateral drift shows against it.
+        const float hh = std::max(0.5f * (road_y1 - road_y0) + 0.5f, 20.0f / aspect),
+                    hw = hh * aspect;
+        const float X = cx + 0.2f * hw, Y = car_scene ? 0.0f : cy;
+        view = LookAt(Vec3(X, Y, 60.0f), Vec3(X, Y, 0.0f), Vec3::UnitY());
+        proj = Ortho(-hw, hw, -hh, hh, 1.0f, 120.0f);
+        x_lo = X - hw - 2.0f;
+        x_hi = X + hw + 2.0f;
+        break;
+      }
+    }
+    view_proj = proj * view;
+    for (size_t k : ids) {
+      lane_view_proj[k] = view_proj;
+      lane_view[k] = v;
+    }
+    gl.UseProgram(mesh_prog);
+
+    // Ground layers, flat on z = 0, in painter's order without depth writes (no z-fighting):
+    // grass, road segments, patches, μ-jump lines, lane lines, marker lines, shadows, skid marks.
+    gl.DepthMask(GL_FALSE);
+    Mesh(cube_vao, cube_n, Flat(cx - 400, cx + 400, cy - 400, cy + 400, 0.0f),
+         {0.36f, 0.55f, 0.30f}, false);
+    for (size_t i = 0; i < def.road.size(); ++i) {
+      const float s = i == 0 ? x_lo : static_cast<float>(def.road[i].start_m);
+      const float e = i + 1 < def.road.size() ? static_cast<float>(def.road[i + 1].start_m) : x_hi;
+      const float a = std::max(s, x_lo), b = std::min(e, x_hi);
+      if (b > a) Ground(a, b, road_y0, road_y1, SurfaceMaterial(def.road[i].label));
+    }
+    if (car_scene) {
+      for (const RoadPatchStripe& p : def.patches) {
+        const float a = std::max(static_cast<float>(std::max<double>(p.x_min_m, -1e6)), x_lo),
+                    b = std::min(static_cast<float>(std::min<double>(p.x_max_m, 1e6)), x_hi),
+                    c0 = std::max(static_cast<float>(std::max<double>(p.y_min_m, -1e6)), road_y0),
+                    c1 = std::min(static_cast<float>(std::min<double>(p.y_max_m, 1e6)), road_y1);
+        if (b > a && c1 > c0) Ground(a, b, c0, c1, SurfaceMaterial(p.label));
+      }
+    }
+    const Color paint{0.95f, 0.95f, 0.9f}, jump{1.0f, 0.85f, 0.1f};
+    for (size_t i = 1; i < def.road.size();
+         ++i) {  // μ-jumps: a yellow line where the surface changes
+      const float s = static_cast<float>(def.road[i].start_m);
+      if (s > x_lo && s < x_hi) Cube(Flat(s - 0.06f, s + 0.06f, road_y0, road_y1, 0), jump, false);
+    }
+    if (car_scene) {
+      for (float y : {-kCarEdge_m, kCarEdge_m})
+        Cube(Flat(x_lo, x_hi, y - 0.06f, y + 0.06f, 0), paint, false);
+      for (float y : {-kCarLaneHalf_m, kCarLaneHalf_m}) {
+        for (float x = std::floor(x_lo / 6) * 6; x < x_hi; x += 6)
+          Cube(Flat(x, x + 3.0f, y - 0.05f, y + 0.05f, 0), paint, false);
+      }
+    } else {
+      for (float y : {road_y0 + 0.15f, road_y1 - 0.15f})
+        Cube(Flat(x_lo, x_hi, y - 0.06f, y + 0.06f, 0), paint, false);
+      for (size_t k = 1; k < nq; ++k) {
+        const float y = static_cast<float>((k - 0.5) * kLaneSpacing_m);
+        for (float x = std::floor(x_lo / 6) * 6; x < x_hi; x += 6)
+          Cube(Flat(x, x + 3.0f, y - 0.05f, y + 0.05f, 0), paint, false);
+      }
+    }
+    // Distance markers every 5 m: a line across the road, a post on the far (left) verge, taller
+    // every 10 m, and its label (depth-tested below).
+    std::vector<std::pair<Vec3, int>> marker_labels;
+    const float post_y = road_y1 + 0.4f;
+    if (def.markers) {
+      for (int x = static_cast<int>(std::ceil(std::max(x_lo, 0.0f) / 5)) * 5; x < x_hi; x += 5) {
+        const float fx = static_cast<float>(x);
+        Cube(Flat(fx - 0.03f, fx + 0.03f, road_y0 + 0.3f, road_y1 - 0.3f, 0),
+             {0.85f, 0.85f, 0.8f, 0.5f}, false);
+        const float hgt = x % 10 == 0 ? 0.8f : 0.5f;
+        // Labelled within 50 m ahead of the vehicle (farther ones crowd the horizon); in the
+        // top view on the road's left edge, inside the frame.
+        if (fx < cx + 50.0f || top || def.camera == CameraMode::kFixed) {
+          marker_labels.push_back(
+              {top ? Vec3(fx + 0.3f, road_y1 - 0.3f, 0.01f) : Vec3(fx, post_y, hgt + 0.15f), x});
+        }
+      }
+    }
+    for (size_t k : ids) {
+      if (car_scene) {
+        const CarLane& c = *cars[k];
+        const CarFrame& f = cf[k];
+        const Eigen::Affine3f sh =
+            Eigen::Translation3f(static_cast<float>(f.x_m), static_cast<float>(f.y_m), 0) *
+            Eigen::AngleAxisf(static_cast<float>(f.yaw_rad), Vec3::UnitZ()) *
+            Eigen::Translation3f(0.5f * (c.front + c.rear), 0, 0) *
+            Eigen::Scaling(0.5f * (c.front - c.rear) + 0.1f, c.hw + 0.15f, 1.0f);
+        Mesh(disc_vao, disc_n, sh.matrix(), {0, 0, 0, 0.35f}, false);
+        const size_t row = CarRowAt(k, t_s);
+        Ribbon(c.skid_vao, c.skid_upto[row]);
+        if (top) Ribbon(c.path_vao, c.path_upto[row]);
+        continue;
+      }
+      const LaneFrame& f = qf[k];
+      const float y = static_cast<float>(k * kLaneSpacing_m);
+      const float x = static_cast<float>(f.row.x_m);
+      for (const auto& [s, e] : skids[k]) {
+        const float a = static_cast<float>(s), b = std::min(static_cast<float>(e), x);
+        if (b > a) Cube(Flat(a, b, y - 0.79f, y - 0.41f, 0), {0.05f, 0.05f, 0.05f, 0.85f}, false);
+      }
+      Mesh(disc_vao, disc_n, Box(Vec3(x, y, 0), Vec3(1.6f, 1.0f, 1.0f)), {0, 0, 0, 0.35f}, false);
+    }
+    gl.DepthMask(GL_TRUE);
+    if (def.markers) {
+      for (int x = static_cast<int>(std::ceil(std::max(x_lo, 0.0f) / 5)) * 5; x < x_hi; x += 5) {
+        const float hgt = x % 10 == 0 ? 0.8f : 0.5f;
+        Cube(Box(Vec3(static_cast<float>(x), post_y, hgt / 2), Vec3(0.08f, 0.08f, hgt)),
+             {0.97f, 0.97f, 0.97f});
+      }
+    }
+
+    // Vehicles.
+    std::vector<std::pair<Vec3, size_t>> lane_labels;
+    for (size_t k : ids) {
+      const Color body = kLaneColors[k % std::size(kLaneColors)];
+      if (car_scene) {
+        DrawCar(*cars[k], cf[k], body, top, v);
+        continue;
+      }
+      const LaneFrame& f = qf[k];
+      const float y = static_cast<float>(k * kLaneSpacing_m);
+      const float r = static_cast<float>(lanes[k].wheel_radius_m);
+      const float x = static_cast<float>(f.row.x_m);
+      lane_labels.push_back({Vec3(x, y, r + 1.6f), k});
+      Cube(Box(Vec3(x, y, r + 0.55f), Vec3(2.2f, 1.0f, 0.55f)), body);
+      Cube(Box(Vec3(x - 0.2f, y, r + 1.0f), Vec3(1.1f, 0.9f, 0.4f)), {0.75f, 0.85f, 0.95f});
+      // Wheel on the near side. Positive ω rolls forward: rotation about +y.
+      const float ang = static_cast<float>(f.wheel_angle_rad);
+      const Vec3 hub(x, y - 0.62f, r);
+      Mesh(cyl_vao, cyl_n, Box(hub, Vec3(r, 0.24f, r)), {0.08f, 0.08f, 0.08f});
+      Mesh(cyl_vao, cyl_n, Box(hub + Vec3(0, -0.121f, 0), Vec3(0.68f * r, 0.01f, 0.68f * r)),
+           {0.72f, 0.72f, 0.75f});
+      for (int s = 0; s < 5; ++s) {
+        const float a = ang + 2 * kPi * s / 5;
+        const Vec3 c = hub + Vec3(0.34f * r * std::cos(a), -0.13f, -0.34f * r * std::sin(a));
+        Cube(Box(c, Vec3(0.62f * r, 0.015f, 0.07f * r), a),
+             s == 0 ? Color{0.85f, 0.15f, 0.1f} : Color{0.25f, 0.25f, 0.28f});
+      }
+    }
+    if (car_scene && def.forces) {
+      gl.Disable(GL_DEPTH_TEST);  // an overlay: drawn over the body, as the wheels in `top`
+      for (size_t k : ids) DrawForces(*cars[k], cf[k]);
+      gl.Enable(GL_DEPTH_TEST);
+    }
+
+    // Labels in this view's pixels. Marker labels sit at their anchor's depth, so the car in
+    // front hides them (depth test, no depth writes); the rest are drawn in front.
+    BeginHud(static_cast<float>(v.w), static_cast<float>(v.h));
+    gl.DepthMask(GL_FALSE);
+    auto to_px = [&](const Vec3& p, float& sx, float& sy, float& depth) {
+      const Vec4 c = view_proj * Vec4(p.x(), p.y(), p.z(), 1.0f);
+      if (c.w() <= 0) return false;
+      sx = (c.x() / c.w() * 0.5f + 0.5f) * v.w;
+      sy = (0.5f - c.y() / c.w() * 0.5f) * v.h;
+      depth = c.z() / c.w();
+      return true;
+    };
+    float sx, sy, depth;
+    for (const auto& [p, metres] : marker_labels) {
+      if (!to_px(p, sx, sy, depth) || sx < 0 || sx > v.w) continue;
+      gl.Uniform1f(u.hud_depth, depth);
+      Text(std::to_string(metres) + " m", sx - 12, sy, {0.1f, 0.1f, 0.1f, 1});
+    }
+    gl.Uniform1f(u.hud_depth, -1.0f);
+    if (!car_scene) {
+      // Surface labels at the start of each visible road segment, on the far verge.
+      for (const RoadStripe& seg : def.road) {
+        const float sx0 = std::max(static_cast<float>(seg.start_m), cx - 8.0f);  // ~ the left edge
+        if (sx0 > x_hi) continue;
+        if (!to_px(Vec3(sx0 + 0.5f, road_y1 - 0.6f, 0.0f), sx, sy, depth)) continue;
+        if (sx > -200 && sx < v.w) Text(seg.label, std::max(sx, 4.0f), sy, {1.0f, 0.95f, 0.55f, 1});
+      }
+      for (const auto& [p, k] : lane_labels) {
+        if (!to_px(p, sx, sy, depth)) continue;
+        const std::string& label = lanes[k].label;
+        Rect(sx - 0.3f * line_height * label.size() - 4, sy - line_height,
+             0.6f * line_height * label.size() + 8, 1.2f * line_height,
+             {0.05f, 0.07f, 0.10f, 0.6f});
+        Text(label, sx - 0.3f * line_height * label.size(), sy,
+             kLaneColors[k % std::size(kLaneColors)]);
+      }
+    } else {
+      // The lane's name at the top centre of its view.
+      const std::string& label = lanes[ids[0]].label;
+      const float w = TextWidth(label), x0 = 0.5f * (v.w - w);
+      Rect(x0 - 6, 0.3f * line_height, w + 12, 1.3f * line_height, {0.05f, 0.07f, 0.10f, 0.7f});
+      Text(label, x0, 1.3f * line_height, kLaneColors[ids[0] % std::size(kLaneColors)]);
+    }
+    gl.DepthMask(GL_TRUE);
+  }
+
+  // The surface legend: each segment and patch, a swatch in its colour and where it lies.
+  std::vector<std::pair<std::string, Color>> Legend() const {
+    std::vector<std::pair<std::string, Color>> out;
+    for (size_t i = 0; i < def.road.size(); ++i) {
+      std::string where = def.road.size() == 1 ? "" : "  x ≥ " + Metres(def.road[i].start_m);
+      if (i > 0) where += " (μ-jump)";
+      out.push_back({def.road[i].label + where, SurfaceMaterial(def.road[i].label).color});
+    }
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    auto bound = [](double v) {
+      return std::isinf(v) ? std::string(v < 0 ? "-∞" : "∞") : Metres(v);
+    };
+    for (const RoadPatchStripe& p : def.patches) {
+      std::string where;
+      const bool all_x = p.x_min_m == -kInf && p.x_max_m == kInf;
+      if (all_x && p.y_min_m == 0 && p.y_max_m == kInf) {
+        where = "left half (y ≥ 0)";
+      } else if (all_x && p.y_min_m == -kInf && p.y_max_m == 0) {
+        where = "right half (y < 0)";
+      } else {
+        where = "x " + bound(p.x_min_m) + " to " + bound(p.x_max_m) + ", y " + bound(p.y_min_m) +
+                " to " + bound(p.y_max_m);
+      }
+      out.push_back({p.label + ": " + where, SurfaceMaterial(p.label).color});
+    }
+    return out;
+  }
+
+  void DrawQuarterHud(double t_s, const std::vector<LaneFrame>& frames) {
+    const float lh = line_height, pad = lh * 0.6f;
+    const Color white{1, 1, 1, 1}, dim{0.85f, 0.9f, 0.95f, 1};
+    const float panel_w = def.width * 0.34f, panel_h = lh * (1.6f + 4.0f * lanes.size()) + pad;
+    Rect(pad, pad, panel_w, panel_h, {0.05f, 0.07f, 0.10f, 0.72f});
+    float ty = pad + lh * 1.1f;
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%s   t = %.2f s", def.title.c_str(), t_s);
+    Text(buf, 2 * pad, ty, white);
+    ty += lh * 1.5f;
+    for (size_t k = 0; k < lanes.size(); ++k) {
+      const TraceRow& r = frames[k].row;
+      const Color c = kLaneColors[k % std::size(kLaneColors)];
+      Rect(2 * pad, ty - lh * 0.7f, lh * 0.7f, lh * 0.7f, c);
+      Text(lanes[k].label + (frames[k].stopped ? "   stopped" : ""), 2 * pad + lh, ty, white);
+      ty += lh;
+      std::snprintf(buf, sizeof buf, "%.1f km/h (%.2f m/s)   distance %.2f m", r.v_mps * 3.6,
+                    r.v_mps, r.x_m);
+      Text(buf, 2 * pad, ty, dim);
+      ty += lh;
+      std::snprintf(buf, sizeof buf, "slip λ %.3f (λd %.3f)   brake %.0f N·m", r.slip, r.slip_ref,
+                    r.brake_torque_nm);
+      Text(buf, 2 * pad, ty, dim);
+      ty += lh * 1.6f;
+    }
+    // Strip charts: slip (with its reference) and brake torque over the last 3 s, on fixed
+    // axes with gridlines and tick values, so a viewer reads numbers, not just shapes. Slip is
+    // drawn on [0, 0.3] (an ABS band; a locking wheel pins the line at the top, labelled 0.3+);
+    // torque on [0, NiceCeiling of the runs' peak].
+    const float cw = def.width * 0.30f, ch = def.height * 0.16f, cx0 = def.width - cw - pad;
+    const double t1 = std::max(t_s, 3.0), t0 = t1 - 3.0;
+    for (int chart = 0; chart < 2; ++chart) {
+      std::vector<Series> series;
+      for (size_t k = 0; k < lanes.size(); ++k) {
+        Series s{{}, kLaneColors[k % std::size(kLaneColors)]}, ref{{}, white, true};
+        for (const TraceRow& r : *lanes[k].trace) {
+          if (r.t_s < t0 || r.t_s > t_s) continue;
+          s.pts.push_back({r.t_s, chart == 0 ? r.slip : r.brake_torque_nm});
+          if (chart == 0 && k == 0) ref.pts.push_back({r.t_s, r.slip_ref});
+        }
+        series.push_back(std::move(s));
+        if (!ref.pts.empty()) series.push_back(std::move(ref));
+      }
+      Chart(cx0, pad + chart * (ch + 3.6f * lh), cw, ch,
+            chart == 0 ? "slip λ (dashed: λd)" : "brake torque [N·m]", {},
+            chart == 0 ? Axis{0.0, 0.3, 3, "%.1f", true}
+                       : Axis{0.0, torque_axis_nm, 3, "%.0f", false},
+            t0, t1, series);
+    }
+  }
+
+  void DrawCarHud(double t_s, const std::vector<CarFrame>& frames) {
+    const float lh = line_height, pad = lh * 0.6f;
+    const Color white{1, 1, 1, 1}, dim{0.85f, 0.9f, 0.95f, 1};
+    const float panel_w = def.width * 0.30f, panel_h = lh * (1.6f + 4.0f * lanes.size()) + pad;
+    Rect(pad, pad, panel_w, panel_h, {0.05f, 0.07f, 0.10f, 0.72f});
+    float ty = pad + lh * 1.1f;
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%s   t = %.2f s", def.title.c_str(), t_s);
+    Text(buf, 2 * pad, ty, white);
+    ty += lh * 1.5f;
+    constexpr double kDeg = 180.0 / std::numbers::pi;
+    for (size_t k = 0; k < lanes.size(); ++k) {
+      const CarFrame& f = frames[k];
+      Rect(2 * pad, ty - lh * 0.7f, lh * 0.7f, lh * 0.7f, kLaneColors[k % std::size(kLaneColors)]);
+      Text(lanes[k].label + (f.stopped ? "   stopped" : ""), 2 * pad + lh, ty, white);
+      ty += lh;
+      std::snprintf(buf, sizeof buf, "%.1f km/h   x %.1f m   y %+.2f m", f.v_mps * 3.6, f.x_m,
+                    f.y_m);
+      Text(buf, 2 * pad, ty, dim);
+      ty += lh;
+      std::snprintf(buf, sizeof buf, "ψ %.0f°   r %+.0f °/s   δ %+.1f°", f.yaw_rad * kDeg,
+                    f.yaw_rate_radps * kDeg, f.steer_rad * kDeg);
+      Text(buf, 2 * pad, ty, dim);
+      ty += lh * 1.6f;
+    }
+    // Legend: surfaces, then the force arrows' key.
+    const auto legend = Legend();
+    float ly = pad + panel_h + pad;
+    const float legend_h = lh * (1.4f + legend.size() + (def.forces ? 1.0f : 0.0f)) + 0.4f * lh;
+    Rect(pad, ly, panel_w, legend_h, {0.05f, 0.07f, 0.10f, 0.72f});
+    ly += lh * 1.1f;
+    Text("road", 2 * pad, ly, white);
+    for (const auto& [text, c] : legend) {
+      ly += lh;
+      Rect(2 * pad, ly - lh * 0.7f, lh * 0.9f, lh * 0.7f, c);
+      Text(text, 2 * pad + 1.3f * lh, ly, dim);
+    }
+    if (def.forces) {
+      ly += lh;
+      float x = Text("forces:", 2 * pad, ly, dim);
+      x = Text(" Fx", x, ly, kFxColor);
+      x = Text(" Fy", x, ly, kFyColor);
+      Text(" (1 m = 2.5 kN)", x, ly, dim);
+    }
+    // Charts down the right: each lane's four wheel slips with λd, then yaw rate and steering.
+    const size_t n_charts = lanes.size() + 2;
+    const float cw = def.width * 0.28f, cx0 = def.width - cw - pad;
+    const float block = (def.height - pad) / static_cast<float>(n_charts);
+    const float ch = std::max(block - pad - 2.8f * lh, 2.0f * lh);
+    const double t1 = std::max(t_s, 3.0), t0 = t1 - 3.0;
+    for (size_t k = 0; k < lanes.size(); ++k) {
+      const CarLane& c = *cars[k];
+      std::vector<Series> series;
+      std::vector<std::pair<std::string, Color>> words;
+      for (int w = 0; w < kCarWheels; ++w) {
+        series.push_back({CarSeries(k, c.cols.w[w][kSlip], t0, t_s), kWheelColors[w]});
+        words.push_back({std::string(kCarWheelNames[w]), kWheelColors[w]});
+      }
+      series.push_back({CarSeries(k, c.cols.w[0][kSlipRef], t0, t_s), white, true});
+      words.push_back({"- - λd", white});
+      Chart(cx0, pad + k * block, cw, ch, "slip λ " + lanes[k].label, words,
+            {0.0, 0.3, 3, "%.1f", true}, t0, t1, series);
+    }
+    for (int chart = 0; chart < 2; ++chart) {
+      std::vector<Series> series;
+      std::vector<std::pair<std::string, Color>> words;
+      for (size_t k = 0; k < lanes.size(); ++k) {
+        const Color lc = kLaneColors[k % std::size(kLaneColors)];
+        series.push_back(
+            {CarSeries(k, chart == 0 ? cars[k]->cols.yaw_rate : cars[k]->cols.steer, t0, t_s), lc});
+        if (lanes.size() > 1) words.push_back({lanes[k].label, lc});
+      }
+      const double top = chart == 0 ? yaw_rate_axis_degps : steer_axis_deg;
+      Chart(cx0, pad + (lanes.size() + chart) * block, cw, ch,
+            chart == 0 ? "yaw rate r [°/s]" : "steering δ [°]", words, {-top, top, 4, "%g", false},
+            t0, t1, series);
+    }
+  }
 };
 
 Renderer::Renderer(GlContext& context, const RenderDef& def, std::vector<RenderLane> lanes)
@@ -454,12 +1449,15 @@ Renderer::~Renderer() = default;
 
 double Renderer::EndTime() const {
   double t = 0.0;
-  for (const RenderLane& l : impl_->lanes) t = std::max(t, l.trace->back().t_s);
+  for (const RenderLane& l : impl_->lanes) {
+    t = std::max(t, l.is_car() ? l.table->at(l.table->rows() - 1, l.table->Column("t_s"))
+                               : l.trace->back().t_s);
+  }
   return t;
 }
 
 LaneFrame Renderer::Sample(size_t lane, double t_s) const {
-  const auto& tr = *impl_->lanes[lane].trace;
+  const auto& tr = *impl_->lanes.at(lane).trace;
   const auto& ang = impl_->angles[lane];
   LaneFrame f;
   if (t_s >= tr.back().t_s) {
@@ -485,16 +1483,68 @@ LaneFrame Renderer::Sample(size_t lane, double t_s) const {
   return f;
 }
 
+CarFrame Renderer::SampleCar(size_t lane, double t_s) const {
+  const Impl& m = *impl_;
+  if (!m.lanes.at(lane).is_car()) throw std::invalid_argument("renderer: not a car lane");
+  const TraceTable& tb = *m.lanes[lane].table;
+  const Impl::CarLane& c = *m.cars[lane];
+  const CarColumns& k = c.cols;
+  const size_t last = tb.rows() - 1, i = m.CarRowAt(lane, t_s), j = std::min(i + 1, last);
+  const double ta = tb.at(i, k.t), tb_ = tb.at(j, k.t);
+  const bool stopped = t_s >= tb.at(last, k.t);
+  const double w = stopped || !(tb_ > ta) ? 0.0 : std::clamp((t_s - ta) / (tb_ - ta), 0.0, 1.0);
+  auto lerp = [&](size_t col) { return tb.at(i, col) + w * (tb.at(j, col) - tb.at(i, col)); };
+  CarFrame f;
+  f.t_s = t_s;
+  f.x_m = lerp(k.x);
+  f.y_m = lerp(k.y);
+  f.v_mps = stopped ? 0.0 : lerp(k.v);  // the run ends at the stop speed: show it at rest
+  f.yaw_rad = lerp(k.yaw) * kRad;       // yaw_deg is continuous (unwrapped) in the trace
+  f.yaw_rate_radps = stopped ? 0.0 : lerp(k.yaw_rate) * kRad;
+  f.pitch_rad = lerp(k.pitch) * kRad;
+  f.roll_rad = lerp(k.roll) * kRad;
+  f.steer_rad = lerp(k.steer) * kRad;
+  for (int n = 0; n < kCarWheels; ++n) {
+    CarWheelFrame& wf = f.wheels[n];
+    const auto& col = k.w[n];
+    wf.omega_radps = stopped ? 0.0 : lerp(col[kOmega]);
+    wf.slip = lerp(col[kSlip]);
+    wf.slip_ref = lerp(col[kSlipRef]);
+    wf.slip_angle_rad = lerp(col[kSlipAngle]) * kRad;
+    wf.mu = lerp(col[kMu]);
+    wf.fx_n = lerp(col[kFx]);
+    wf.fy_n = lerp(col[kFy]);
+    wf.fz_n = lerp(col[kFz]);
+    wf.brake_torque_nm = lerp(col[kTorque]);
+    wf.spin_angle_rad = c.spin[i][n] + w * (c.spin[j][n] - c.spin[i][n]);
+  }
+  f.stopped = stopped;
+  return f;
+}
+
+std::array<double, 3> Renderer::Project(size_t lane, double x_m, double y_m, double z_m) const {
+  const Impl& m = *impl_;
+  const View& v = m.lane_view.at(lane);
+  const Vec4 c = m.lane_view_proj[lane] *
+                 Vec4(static_cast<float>(x_m), static_cast<float>(y_m), static_cast<float>(z_m), 1);
+  const double nx = c.x() / c.w(), ny = c.y() / c.w(), nz = c.z() / c.w();
+  const double gl_x = v.x + (nx * 0.5 + 0.5) * v.w, gl_y = v.y + (ny * 0.5 + 0.5) * v.h;
+  return {gl_x, m.def.height - gl_y, 0.5 * nz + 0.5};
+}
+
 const std::vector<std::uint8_t>& Renderer::Render(double t_s) {
   Impl& m = *impl_;
   GlApi& gl = m.gl;
   const RenderDef& d = m.def;
-  std::vector<LaneFrame> frames;
-  for (size_t i = 0; i < m.lanes.size(); ++i) frames.push_back(Sample(i, t_s));
-  double lead_x = 0.0;
-  for (const LaneFrame& f : frames) lead_x = std::max(lead_x, f.row.x_m);
-  const float lanes_y = static_cast<float>((m.lanes.size() - 1) * kLaneSpacing_m);
-
+  std::vector<LaneFrame> qf;
+  std::vector<CarFrame> cf;
+  for (size_t i = 0; i < m.lanes.size(); ++i) {
+    if (m.car_scene) {
+      cf.push_back(SampleCar(i, t_s));
+    } else {
+      qf.push_back(Sample(i, t_s));
+    }
+  }
   gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo);
   gl.Viewport(0, 0, d.width, d.height);
   gl.ClearColor(0.62f, 0.78f, 0.92f, 1.0f);
@@ -502,230 +1552,36 @@ const std::vector<std::uint8_t>& Renderer::Render(double t_s) {
   gl.Enable(GL_DEPTH_TEST);
   gl.Enable(GL_BLEND);
   gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-
-  // Camera: side view follows the leading vehicle; chase sits behind it; fixed frames the start.
-  const float cx = static_cast<float>(lead_x);
-  Vec3 eye(cx, -7.0f - 1.2f * lanes_y, 2.2f + 1.1f * lanes_y),
-      at(cx, 0.5f * lanes_y, 0.6f);  // side
-  switch (d.camera) {
-    case CameraMode::kSide:
-      break;
-    case CameraMode::kChase:
-      eye = Vec3(cx - 9.0f, -3.0f, 3.0f);
-      at = Vec3(cx + 4.0f, 0.5f * lanes_y, 0.4f);
-      break;
-    case CameraMode::kFixed:
-      eye = Vec3(10.0f, -25.0f - lanes_y, 8.0f);
-      at = Vec3(14.0f, 0.5f * lanes_y, 0.0f);
-      break;
-  }
-  m.view_proj = Perspective(0.75f, static_cast<float>(d.width) / d.height, 0.1f, 500.0f) *
-                LookAt(eye, at, Vec3::UnitZ());
-  gl.UseProgram(m.mesh_prog);
-
-  // Ground and road: one coloured slab per surface segment, clipped to the visible range.
-  const float x_lo = cx - 80.0f, x_hi = cx + 120.0f;
-  m.Mesh(m.cube_vao, m.cube_n, Box(Vec3(cx, 0, -0.15f), Vec3(400, 400, 0.2f)),
-         {0.36f, 0.55f, 0.30f});
-  const float road_w = static_cast<float>(m.lanes.size() * kLaneSpacing_m) + 1.0f;
-  for (size_t i = 0; i < d.road.size(); ++i) {
-    const float s = std::max(static_cast<float>(d.road[i].start_m), i == 0 ? x_lo : -1e9f);
-    const float e = i + 1 < d.road.size() ? static_cast<float>(d.road[i + 1].start_m) : x_hi;
-    const float a = std::max(s, x_lo), b = std::min(e, x_hi);
-    if (b <= a) continue;
-    m.Mesh(m.cube_vao, m.cube_n,
-           Box(Vec3(0.5f * (a + b), 0.5f * lanes_y, -0.05f), Vec3(b - a, road_w, 0.1f)),
-           SurfaceColor(d.road[i].label));
-  }
-  // Lane markings: solid edges, dashed dividers between lanes.
-  for (float y :
-       {-0.5f * road_w + 0.5f * lanes_y + 0.15f, 0.5f * road_w + 0.5f * lanes_y - 0.15f}) {
-    m.Mesh(m.cube_vao, m.cube_n,
-           Box(Vec3(0.5f * (x_lo + x_hi), y, 0.002f), Vec3(x_hi - x_lo, 0.12f, 0.004f)),
-           {0.95f, 0.95f, 0.9f}, false);
-  }
-  for (size_t k = 1; k < m.lanes.size(); ++k) {
-    const float y = static_cast<float>((k - 0.5) * kLaneSpacing_m);
-    for (float x = std::floor(x_lo / 6) * 6; x < x_hi; x += 6) {
-      m.Mesh(m.cube_vao, m.cube_n, Box(Vec3(x + 1.5f, y, 0.002f), Vec3(3.0f, 0.1f, 0.004f)),
-             {0.95f, 0.95f, 0.9f}, false);
+  const size_t n = m.lanes.size();
+  if (m.car_scene && n > 1) {
+    // Split screen: each car in its own band, on its own copy of the road, top to bottom.
+    const int band = d.height / static_cast<int>(n);
+    for (size_t k = 0; k < n; ++k) {
+      const int y0 = k + 1 == n ? 0 : d.height - static_cast<int>(k + 1) * band;
+      const int h = k + 1 == n ? d.height - static_cast<int>(n - 1) * band : band;
+      m.DrawView({0, y0, d.width, h}, {k}, t_s, qf, cf);
     }
-  }
-  // Distance markers every 5 m (posts on the far verge, behind the vehicles; labelled in the HUD
-  // pass).
-  std::vector<std::pair<Vec3, int>> marker_labels;
-  for (int x = static_cast<int>(std::ceil(std::max(x_lo, 0.0f) / 5)) * 5; x < x_hi; x += 5) {
-    const bool major = x % 10 == 0;
-    const float hgt = major ? 0.8f : 0.5f;
-    const float post_y = 0.5f * lanes_y + 0.5f * road_w + 0.4f;
-    m.Mesh(m.cube_vao, m.cube_n,
-           Box(Vec3(static_cast<float>(x), post_y, hgt / 2), Vec3(0.08f, 0.08f, hgt)),
-           {0.97f, 0.97f, 0.97f});
-    m.Mesh(m.cube_vao, m.cube_n,
-           Box(Vec3(static_cast<float>(x), 0.5f * lanes_y, 0.003f),
-               Vec3(0.06f, road_w - 0.6f, 0.004f)),
-           {0.85f, 0.85f, 0.8f, 0.5f}, false);
-    marker_labels.push_back({Vec3(static_cast<float>(x), post_y, hgt + 0.15f), x});
+  } else {
+    std::vector<size_t> all(n);
+    for (size_t k = 0; k < n; ++k) all[k] = k;
+    m.DrawView({0, 0, d.width, d.height}, all, t_s, qf, cf);
   }
 
-  // Vehicles: skid marks, blob shadow, body, wheel with spokes.
-  std::vector<std::pair<Vec3, size_t>> lane_labels;
-  for (size_t k = 0; k < m.lanes.size(); ++k) {
-    const LaneFrame& f = frames[k];
-    const float y = static_cast<float>(k * kLaneSpacing_m);
-    const float r = static_cast<float>(m.lanes[k].wheel_radius_m);
-    const float x = static_cast<float>(f.row.x_m);
-    for (const auto& [s, e] : m.skids[k]) {
-      const float a = static_cast<float>(s), b = std::min(static_cast<float>(e), x);
-      if (b > a)
-        m.Mesh(m.cube_vao, m.cube_n,
-               Box(Vec3(0.5f * (a + b), y - 0.6f, 0.006f), Vec3(b - a, 0.38f, 0.004f)),
-               {0.05f, 0.05f, 0.05f, 0.85f}, false);
-    }
-    gl.DepthMask(GL_FALSE);
-    m.Mesh(m.disc_vao, m.disc_n, Box(Vec3(x, y, 0.008f), Vec3(1.6f, 1.0f, 1.0f)), {0, 0, 0, 0.35f},
-           false);
-    gl.DepthMask(GL_TRUE);
-    lane_labels.push_back({Vec3(x, y, r + 1.6f), k});
-    const Color body = kLaneColors[k % std::size(kLaneColors)];
-    m.Mesh(m.cube_vao, m.cube_n, Box(Vec3(x, y, r + 0.55f), Vec3(2.2f, 1.0f, 0.55f)), body);
-    m.Mesh(m.cube_vao, m.cube_n, Box(Vec3(x - 0.2f, y, r + 1.0f), Vec3(1.1f, 0.9f, 0.4f)),
-           {0.75f, 0.85f, 0.95f});
-    // Wheel on the near side. Positive ω rolls forward: rotation about +y.
-    const float ang = static_cast<float>(f.wheel_angle_rad);
-    const Vec3 hub(x, y - 0.62f, r);
-    m.Mesh(m.cyl_vao, m.cyl_n, Box(hub, Vec3(r, 0.24f, r)), {0.08f, 0.08f, 0.08f});
-    m.Mesh(m.cyl_vao, m.cyl_n, Box(hub + Vec3(0, -0.121f, 0), Vec3(0.68f * r, 0.01f, 0.68f * r)),
-           {0.72f, 0.72f, 0.75f});
-    for (int s = 0; s < 5; ++s) {
-      const float a = ang + 2 * std::numbers::pi_v<float> * s / 5;
-      const Vec3 c = hub + Vec3(0.34f * r * std::cos(a), -0.13f, -0.34f * r * std::sin(a));
-      m.Mesh(m.cube_vao, m.cube_n, Box(c, Vec3(0.62f * r, 0.015f, 0.07f * r), a),
-             s == 0 ? Color{0.85f, 0.15f, 0.1f} : Color{0.25f, 0.25f, 0.28f});
-    }
-  }
-
-  // HUD: pixel coordinates, y down.
+  // HUD: pixel coordinates over the whole image, y down.
+  gl.Viewport(0, 0, d.width, d.height);
   gl.Disable(GL_DEPTH_TEST);
-  gl.UseProgram(m.hud_prog);
-  const Mat4 proj = Ortho(0, static_cast<float>(d.width), static_cast<float>(d.height), 0);
-  gl.UniformMatrix4fv(gl.GetUniformLocation(m.hud_prog, "proj"), 1, GL_FALSE, proj.data());
-  gl.ActiveTexture(GL_TEXTURE0);
-  gl.BindTexture(GL_TEXTURE_2D, m.atlas);
-  gl.Uniform1i(gl.GetUniformLocation(m.hud_prog, "atlas"), 0);
-  const Color white{1, 1, 1, 1}, dim{0.85f, 0.9f, 0.95f, 1};
-  // Marker labels, projected from the world.
-  for (const auto& [p, metres] : marker_labels) {
-    const Eigen::Vector4f c = m.view_proj * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.0f);
-    if (c.w() <= 0) continue;
-    const float sx = (c.x() / c.w() * 0.5f + 0.5f) * d.width,
-                sy = (0.5f - c.y() / c.w() * 0.5f) * d.height;
-    if (sx > 0 && sx < d.width)
-      m.Text(std::to_string(metres) + " m", sx - 12, sy, {0.1f, 0.1f, 0.1f, 1});
-  }
-  // Surface labels at the start of each visible road segment, on the far verge.
-  for (const RoadStripe& seg : d.road) {
-    const float sx0 = std::max(static_cast<float>(seg.start_m), cx - 8.0f);  // ~ the left edge
-    if (sx0 > x_hi) continue;
-    const Eigen::Vector4f c =
-        m.view_proj *
-        Eigen::Vector4f(sx0 + 0.5f, 0.5f * lanes_y + 0.5f * road_w - 0.6f, 0.0f, 1.0f);
-    if (c.w() <= 0) continue;
-    const float px = (c.x() / c.w() * 0.5f + 0.5f) * d.width,
-                py = (0.5f - c.y() / c.w() * 0.5f) * d.height;
-    if (px > -200 && px < d.width)
-      m.Text(seg.label, std::max(px, 4.0f), py, {1.0f, 0.95f, 0.55f, 1});
-  }
-  // Lane labels above each vehicle.
-  for (const auto& [p, k] : lane_labels) {
-    const Eigen::Vector4f c = m.view_proj * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.0f);
-    if (c.w() <= 0) continue;
-    const float sx = (c.x() / c.w() * 0.5f + 0.5f) * d.width,
-                sy = (0.5f - c.y() / c.w() * 0.5f) * d.height;
-    const std::string& label = m.lanes[k].label;
-    m.Rect(sx - 0.3f * m.line_height * label.size() - 4, sy - m.line_height,
-           0.6f * m.line_height * label.size() + 8, 1.2f * m.line_height,
-           {0.05f, 0.07f, 0.10f, 0.6f});
-    m.Text(label, sx - 0.3f * m.line_height * label.size(), sy,
-           kLaneColors[k % std::size(kLaneColors)]);
+  m.BeginHud(static_cast<float>(d.width), static_cast<float>(d.height));
+  if (m.car_scene && n > 1) {
+    const int band = d.height / static_cast<int>(n);
+    for (size_t k = 1; k < n; ++k)
+      m.Rect(0, static_cast<float>(k * band) - 1.5f, static_cast<float>(d.width), 3.0f,
+             {0.05f, 0.07f, 0.10f, 1});
   }
   if (d.hud) {
-    const float lh = m.line_height, pad = lh * 0.6f;
-    const float panel_w = d.width * 0.34f, panel_h = lh * (1.6f + 4.0f * m.lanes.size()) + pad;
-    m.Rect(pad, pad, panel_w, panel_h, {0.05f, 0.07f, 0.10f, 0.72f});
-    float ty = pad + lh * 1.1f;
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "%s   t = %.2f s", d.title.c_str(), t_s);
-    m.Text(buf, 2 * pad, ty, white);
-    ty += lh * 1.5f;
-    for (size_t k = 0; k < m.lanes.size(); ++k) {
-      const TraceRow& r = frames[k].row;
-      const Color c = kLaneColors[k % std::size(kLaneColors)];
-      m.Rect(2 * pad, ty - lh * 0.7f, lh * 0.7f, lh * 0.7f, c);
-      m.Text(m.lanes[k].label + (frames[k].stopped ? "   stopped" : ""), 2 * pad + lh, ty, white);
-      ty += lh;
-      std::snprintf(buf, sizeof buf, "%.1f km/h (%.2f m/s)   distance %.2f m", r.v_mps * 3.6,
-                    r.v_mps, r.x_m);
-      m.Text(buf, 2 * pad, ty, dim);
-      ty += lh;
-      std::snprintf(buf, sizeof buf, "slip λ %.3f (λd %.3f)   brake %.0f N·m", r.slip, r.slip_ref,
-                    r.brake_torque_nm);
-      m.Text(buf, 2 * pad, ty, dim);
-      ty += lh * 1.6f;
-    }
-    // Strip charts: slip (with its reference) and brake torque over the last 3 s, on fixed
-    // axes with gridlines and tick values, so a viewer reads numbers, not just shapes. Slip is
-    // drawn on [0, 0.3] (an ABS band; a locking wheel pins the line at the top, labelled 0.3+);
-    // torque on [0, NiceCeiling of the runs' peak].
-    const float cw = d.width * 0.30f, ch = d.height * 0.16f, cx0 = d.width - cw - pad;
-    const double t1 = std::max(t_s, 3.0), t0 = t1 - 3.0;
-    const char* names[] = {"slip λ (dashed: λd)", "brake torque [N·m]"};
-    const Color grid{0.55f, 0.6f, 0.65f, 0.45f}, tick{0.75f, 0.8f, 0.85f, 1};
-    for (int chart = 0; chart < 2; ++chart) {
-      const float cy = pad + chart * (ch + 3.6f * lh);
-      m.Rect(cx0, cy, cw, ch + 2.8f * lh, {0.05f, 0.07f, 0.10f, 0.72f});
-      m.Text(names[chart], cx0 + pad, cy + lh, white);
-      const float label_w = 3.2f * lh;  // room for the tick values on the left
-      const float px0 = cx0 + pad + label_w, pw = cw - 2 * pad - label_w;
-      const float py = cy + 1.9f * lh, phh = ch - 0.2f * lh;
-      const double lo = 0.0, hi = chart == 0 ? 0.3 : m.torque_axis_nm;
-      for (int k = 0; k <= 3; ++k) {
-        const double value = lo + (hi - lo) * k / 3.0;
-        m.StripChart(px0, py, pw, phh, {{t0, value}, {t1, value}}, t0, t1, lo, hi, grid);
-        char label[32];
-        if (chart == 0) {
-          std::snprintf(label, sizeof label, k == 3 ? "%.1f+" : "%.1f", value);
-        } else {
-          std::snprintf(label, sizeof label, "%.0f", value);
-        }
-        const float yy = py + phh - static_cast<float>(k) / 3.0f * phh + 0.35f * lh;
-        m.Text(label, cx0 + pad, yy, tick);
-      }
-      char tl[32], tr[32];
-      std::snprintf(tl, sizeof tl, "%.1f s", t0);
-      std::snprintf(tr, sizeof tr, "%.1f s", t1);
-      m.Text(tl, px0, py + phh + 1.05f * lh, tick);
-      m.Text(tr, px0 + pw - 2.6f * lh, py + phh + 1.05f * lh, tick);
-      for (size_t k = 0; k < m.lanes.size(); ++k) {
-        std::vector<std::pair<double, double>> pts, ref;
-        for (const TraceRow& r : *m.lanes[k].trace) {
-          if (r.t_s < t0 || r.t_s > t_s) continue;
-          pts.push_back({r.t_s, chart == 0 ? r.slip : r.brake_torque_nm});
-          if (chart == 0 && k == 0) ref.push_back({r.t_s, r.slip_ref});
-        }
-        gl.LineWidth(2.0f);  // the data lines stand out from the 1-pixel grid
-        m.StripChart(px0, py, pw, phh, pts, t0, t1, lo, hi,
-                     kLaneColors[k % std::size(kLaneColors)]);
-        gl.LineWidth(1.0f);
-        if (!ref.empty()) {
-          std::vector<std::pair<double, double>> dashes;
-          for (size_t i = 0; i < ref.size(); i += 80) {
-            dashes.assign(ref.begin() + static_cast<long>(i),
-                          ref.begin() + static_cast<long>(std::min(i + 40, ref.size())));
-            m.StripChart(px0, py, pw, phh, dashes, t0, t1, lo, hi, white);
-          }
-        }
-      }
+    if (m.car_scene) {
+      m.DrawCarHud(t_s, cf);
+    } else {
+      m.DrawQuarterHud(t_s, qf);
     }
   }
 
