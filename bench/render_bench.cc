@@ -1,11 +1,16 @@
-// Render + encode throughput at 1280x720 for the paper scene (issue #4 target: ≥ 60 fps). Wall
-// time (UseRealTime): llvmpipe and x264 work on their own threads.
+// Render + encode throughput at 1280x720, 60 fps (issue 9 target: ≥ 60 frames per wall second
+// for a car scene; the quarter car's figure beside it). Wall time (UseRealTime): llvmpipe and x264
+// work on their own threads; the CPU time Google Benchmark reports is this thread's only, so
+// measure the whole process's with `perf stat -e task-clock` or /usr/bin/time (bench/README.md).
 // Run: build/brakelab_render_bench --benchmark_repetitions=5
 // --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <ctime>
 #include <filesystem>
 
+#include "brakelab/plugin/core/car_run.h"
 #include "brakelab/plugin/core/run.h"
 #include "brakelab/render/renderer.h"
 #include "brakelab/render/video_writer.h"
@@ -13,6 +18,8 @@
 
 namespace brakelab {
 namespace {
+
+constexpr int kW = 1280, kH = 720, kFps = 60;
 
 const RunResult& PaperRun() {
   static const RunResult r = [] {
@@ -25,31 +32,123 @@ const RunResult& PaperRun() {
   return r;
 }
 
-void Frames(benchmark::State& state, bool encode) {
-  constexpr int kW = 1280, kH = 720, kFps = 60;
-  auto ctx = CreateGlContext(GlBackend::kAuto, kW, kH);
+// The showcase's two runs: scenes/car_split_mu.toml with ndo and with lock, on the Bullet plant.
+struct CarRuns {
+  Scene scene;
+  RunResult ndo, lock;
+};
+RunResult RunCar(const Scene& s) {
+  auto plant = BuildCarPlant(s);
+  std::array<std::unique_ptr<ControlLoop>, kCarWheels> owned;
+  std::array<ControlLoop*, kCarWheels> loops{};
+  for (int i = 0; i < kCarWheels; ++i) {
+    owned[i] = BuildControlLoop(s, i);
+    loops[i] = owned[i].get();
+  }
+  CarRunDef def;
+  def.steering = s.steering;
+  def.driver = s.driver;
+  def.strategy = s.strategy;
+  return RunCarBraking(*plant, loops, def, s.car, BuildRoad(s), s.run);
+}
+const CarRuns& SplitMuRuns() {
+  static const CarRuns r = [] {
+    CarRuns c;
+    c.scene = LoadScene(BRAKELAB_SOURCE_DIR "/scenes/car_split_mu.toml");
+    c.ndo = RunCar(WithController(c.scene, "ndo"));
+    c.lock = RunCar(WithController(c.scene, "lock"));
+    return c;
+  }();
+  return r;
+}
+
+RenderDef ShowcaseDef(CameraMode camera) {
+  const CarRuns& c = SplitMuRuns();
   RenderDef def;
-  def.road = {{0.0, "dry_asphalt"}};
-  def.title = "paper_dry_asphalt.toml";
-  Renderer renderer(*ctx, def, {{"absmc_ndo", &PaperRun().trace, 0.33}});
+  def.camera = camera;
+  def.title = "car_split_mu.toml";
+  for (const SurfaceSpec& s : c.scene.road) def.road.push_back({s.start_m, SurfaceLabel(s)});
+  for (const PatchSpec& p : c.scene.patches) {
+    def.patches.push_back({p.bounds.x_min_m, p.bounds.x_max_m, p.bounds.y_min_m, p.bounds.y_max_m,
+                           SurfaceLabel(p.surface)});
+  }
+  return def;
+}
+
+RenderLane CarLane(const std::string& label, const RunResult& r) {
+  RenderLane l;
+  l.label = label;
+  l.table = &r.table;
+  l.car = SplitMuRuns().scene.car;
+  return l;
+}
+
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+void Frames(benchmark::State& state, Renderer& renderer, bool encode, double period_s) {
   const auto path = std::filesystem::temp_directory_path() / "brakelab_render_bench.mp4";
   auto video = encode ? std::make_unique<VideoWriter>(path, kW, kH, kFps) : nullptr;
   long frame = 0;
+  const double cpu0 = ProcessCpuSeconds();
   for (auto _ : state) {
-    const auto& img = renderer.Render(static_cast<double>(frame % 180) / kFps);
+    const double t = static_cast<double>(frame % static_cast<long>(period_s * kFps)) / kFps;
+    const auto& img = renderer.Render(t);
     if (video) video->AddFrame(img.data());
     ++frame;
   }
+  const double cpu = ProcessCpuSeconds() - cpu0;
   if (video) video->Close();
   std::filesystem::remove(path);
+  // CPU of every thread (llvmpipe's, x264's) per frame: comparable under load, unlike wall time.
+  state.counters["cpu_ms_per_frame"] = 1e3 * cpu / static_cast<double>(std::max(frame, 1L));
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(frame), benchmark::Counter::kIsRate);
 }
 
-void BM_Render720p(benchmark::State& s) { Frames(s, false); }
-void BM_RenderAndEncode720p(benchmark::State& s) { Frames(s, true); }
+void QuarterCar(benchmark::State& state, bool encode) {
+  auto ctx = CreateGlContext(GlBackend::kAuto, kW, kH);
+  RenderDef def;
+  def.road = {{0.0, "dry_asphalt"}};
+  def.title = "paper_dry_asphalt.toml";
+  RenderLane lane;
+  lane.label = "absmc_ndo";
+  lane.trace = &PaperRun().trace;
+  Renderer renderer(*ctx, def, {lane});
+  Frames(state, renderer, encode, 3.0);
+}
+
+// One car, chase camera, forces and HUD on: the first 3.5 s of the ABS stop, looped.
+void Car(benchmark::State& state, bool encode) {
+  auto ctx = CreateGlContext(GlBackend::kAuto, kW, kH);
+  Renderer renderer(*ctx, ShowcaseDef(CameraMode::kChase), {CarLane("ndo", SplitMuRuns().ndo)});
+  Frames(state, renderer, encode, 3.5);
+}
+
+// The showcase: ndo and lock in split screen from the top, the first 6 s, looped.
+void CarSplitTop(benchmark::State& state, bool encode) {
+  auto ctx = CreateGlContext(GlBackend::kAuto, kW, kH);
+  Renderer renderer(*ctx, ShowcaseDef(CameraMode::kTop),
+                    {CarLane("ndo", SplitMuRuns().ndo), CarLane("lock", SplitMuRuns().lock)});
+  Frames(state, renderer, encode, 6.0);
+}
+
+void BM_Render720p(benchmark::State& s) { QuarterCar(s, false); }
+void BM_RenderAndEncode720p(benchmark::State& s) { QuarterCar(s, true); }
+void BM_CarRender720p(benchmark::State& s) { Car(s, false); }
+void BM_CarRenderAndEncode720p(benchmark::State& s) { Car(s, true); }
+void BM_CarSplitTopRenderAndEncode720p(benchmark::State& s) { CarSplitTop(s, true); }
 BENCHMARK(BM_Render720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_RenderAndEncode720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_CarRender720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_CarRenderAndEncode720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_CarSplitTopRenderAndEncode720p)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace brakelab

@@ -39,6 +39,7 @@ constexpr double kLaneSpacing_m = 3.5;
 // surface is drawn past the lines: a car that drifts off the lane is still on that surface.
 constexpr float kCarLaneHalf_m = 1.75f, kCarEdge_m = 5.25f, kCarStripHalf_m = 7.0f;
 // Tire force arrows: metres per newton (1 m per 2.5 kN; a 3 kN wheel load at μ 1.1 gives 1.3 m).
+constexpr float kMarkZ = 0.004f;  // road markings, shadows, skid marks: above the surface
 constexpr float kForceScale_mpn = 1.0f / 2500.0f;
 
 // --- small matrix helpers (column-major, as GL expects) -----------------------------------
@@ -132,42 +133,44 @@ void main() {
   p_world = (model * vec4(pos, 1.0)).xyz;
   gl_Position = mvp * vec4(pos, 1.0);
 })";
-constexpr const char* kMeshFs = R"(#version 330 core
+// Compiled once per pattern (PATTERN defined in front of it, see MeshProgram): a branch on a
+// uniform costs llvmpipe every branch's arithmetic on every pixel.
+constexpr const char* kMeshFs = R"(
 in vec3 n_world;
 in vec3 p_world;
 uniform vec4 color;
 uniform int lit;
-uniform int pattern;
 out vec4 frag;
 float hash(vec2 p) { return fract(sin(dot(p, vec2(127.1, 311.7))) * 43758.5453); }
 void main() {
   vec3 c = color.rgb;
   vec2 p = p_world.xy;
-  if (pattern == 1) {         // dry asphalt: fine grain
-    c *= 0.88 + 0.24 * hash(floor(p * 14.0));
-  } else if (pattern == 2) {  // wet asphalt: glossy streaks along the road
-    float s = 0.5 + 0.5 * sin(p.y * 2.3 + 1.7 * sin(p.x * 0.45));
-    c = mix(c, vec3(0.50, 0.60, 0.75), 0.35 * s * s * s);
-  } else if (pattern == 3) {  // concrete: 4 m slabs
-    vec2 g = fract(p / vec2(4.0, 3.5));
-    c *= min(g.x, g.y) < 0.012 ? 0.7 : 0.96 + 0.06 * hash(floor(p * 6.0));
-  } else if (pattern == 4) {  // cobblestone: stones in a running bond, dark joints
-    vec2 q = p / vec2(0.24, 0.16);
-    q.x += 0.5 * mod(floor(q.y), 2.0);
-    vec2 f = fract(q);
-    float e = min(min(f.x, 1.0 - f.x) * 0.24, min(f.y, 1.0 - f.y) * 0.16);
-    c *= e < 0.018 ? 0.5 : 0.82 + 0.36 * hash(floor(q));
-  } else if (pattern == 5) {  // snow: bright, soft speckle and wheel-rut tone
-    c *= 0.92 + 0.08 * hash(floor(p * 9.0));
-  } else if (pattern == 6) {  // ice: gloss bands and white cracks
-    float k = abs(sin(p.x * 1.1 + 2.0 * sin(p.y * 0.8)) * sin(p.y * 1.7 + p.x * 0.3));
-    c = mix(c, vec3(1.0), smoothstep(0.96, 1.0, k) * 0.7);
-    c = mix(c, vec3(0.85, 0.95, 1.0), 0.25 * (0.5 + 0.5 * sin(p.x * 0.35 - p.y * 0.6)));
-  }
+#if PATTERN == 1  // dry asphalt: 20 cm grain (finer noise costs x264 more than it shows)
+  c *= 0.94 + 0.12 * hash(floor(p * 5.0));
+#elif PATTERN == 2  // wet asphalt: glossy streaks along the road
+  float s = 0.5 + 0.5 * sin(p.y * 2.3 + 1.7 * sin(p.x * 0.45));
+  c = mix(c, vec3(0.50, 0.60, 0.75), 0.35 * s * s * s);
+#elif PATTERN == 3  // concrete: 4 m slabs
+  vec2 g = fract(p / vec2(4.0, 3.5));
+  c *= min(g.x, g.y) < 0.012 ? 0.7 : 0.96 + 0.06 * hash(floor(p * 6.0));
+#elif PATTERN == 4  // cobblestone: stones in a running bond, dark joints
+  vec2 q = p / vec2(0.24, 0.16);
+  q.x += 0.5 * mod(floor(q.y), 2.0);
+  vec2 f = fract(q);
+  float e = min(min(f.x, 1.0 - f.x) * 0.24, min(f.y, 1.0 - f.y) * 0.16);
+  c *= e < 0.018 ? 0.5 : 0.82 + 0.36 * hash(floor(q));
+#elif PATTERN == 5  // snow: bright, soft speckle
+  c *= 0.92 + 0.08 * hash(floor(p * 9.0));
+#elif PATTERN == 6  // ice: gloss bands and white cracks
+  float k = abs(sin(p.x * 1.1 + 2.0 * sin(p.y * 0.8)) * sin(p.y * 1.7 + p.x * 0.3));
+  c = mix(c, vec3(1.0), smoothstep(0.96, 1.0, k) * 0.7);
+  c = mix(c, vec3(0.85, 0.95, 1.0), 0.25 * (0.5 + 0.5 * sin(p.x * 0.35 - p.y * 0.6)));
+#endif
   vec3 l = normalize(vec3(-0.35, -0.55, 0.76));
   float d = lit == 1 ? 0.35 + 0.65 * max(dot(normalize(n_world), l), 0.0) : 1.0;
   frag = vec4(c * d, color.a);
 })";
+constexpr int kPatterns = 7;
 // Per-vertex colour (skid marks, the path, force arrows).
 constexpr const char* kRibbonVs = R"(#version 330 core
 layout(location = 0) in vec3 pos;
@@ -192,15 +195,19 @@ void main() {
   vec4 p = proj * vec4(pos, 0.0, 1.0);
   gl_Position = vec4(p.xy, depth, 1.0);
 })";
-constexpr const char* kHudFs = R"(#version 330 core
+// Two programs (TEXTURED 1: glyphs from the atlas; 0: flat panels and lines), not a branch:
+// llvmpipe would sample the atlas for every panel pixel.
+constexpr const char* kHudFs = R"(
 in vec2 tex_uv;
 uniform sampler2D atlas;
-uniform int textured;
 uniform vec4 color;
 out vec4 frag;
 void main() {
-  float a = textured == 1 ? texture(atlas, tex_uv).r : 1.0;
-  frag = vec4(color.rgb, color.a * a);
+#if TEXTURED
+  frag = vec4(color.rgb, color.a * texture(atlas, tex_uv).r);
+#else
+  frag = vec4(color.rgb, color.a);
+#endif
 })";
 
 // The car trace's columns (plugin/core/car_run.cc), looked up once by name.
@@ -343,7 +350,14 @@ struct Renderer::Impl {
   std::vector<std::unique_ptr<CarLane>> cars;                 // null for a quarter-car lane
   bool car_scene = false;
   GLuint fbo = 0, color_rb = 0, depth_rb = 0;
-  GLuint mesh_prog = 0, hud_prog = 0, ribbon_prog = 0;
+  GLuint mesh_prog = 0, ribbon_prog = 0;
+  std::array<GLuint, 2> hud_progs{};  // plain, textured
+  struct HudUniforms {
+    GLint proj, color, depth, atlas;
+  };
+  std::array<HudUniforms, 2> hu{};
+  float hud_depth = -1.0f;  // NDC depth of the HUD quads (world labels: their anchor's)
+  std::array<GLuint, kPatterns> mesh_progs{};  // mesh_prog is mesh_progs[0]
   GLuint cube_vao = 0, cube_vbo = 0, cyl_vao = 0, cyl_vbo = 0, disc_vao = 0, disc_vbo = 0;
   GLuint hud_vao = 0, hud_vbo = 0, atlas = 0, dyn_vao = 0, dyn_vbo = 0;
   GLsizei cube_n = 0, cyl_n = 0, disc_n = 0;
@@ -359,9 +373,12 @@ struct Renderer::Impl {
   Mat4 view_proj;
   std::vector<Mat4> lane_view_proj;  // per lane, from the last Render (Project)
   std::vector<View> lane_view;
+  struct MeshUniforms {
+    GLint mvp, model, color, lit;
+  };
+  std::array<MeshUniforms, kPatterns> mu{};
   struct Uniforms {
-    GLint mvp, model, color, lit, pattern, hud_proj, hud_color, hud_textured, hud_depth, hud_atlas,
-        ribbon_mvp;
+    GLint ribbon_mvp;
   } u{};
 
   Impl(GlContext& ctx, const RenderDef& d, std::vector<RenderLane> l)
@@ -404,19 +421,16 @@ struct Renderer::Impl {
     }
     torque_axis_nm = NiceCeiling(peak_torque_nm);
     CreateTargets();
-    mesh_prog = Program(kMeshVs, kMeshFs);
-    hud_prog = Program(kHudVs, kHudFs);
+    MeshProgram(0);
+    mesh_prog = mesh_progs[0];
+    for (int t = 0; t < 2; ++t) {
+      const std::string fs = "#version 330 core\n#define TEXTURED " + std::to_string(t) + kHudFs;
+      const GLuint p = Program(kHudVs, fs.c_str());
+      hud_progs[t] = p;
+      hu[t] = {gl.GetUniformLocation(p, "proj"), gl.GetUniformLocation(p, "color"),
+               gl.GetUniformLocation(p, "depth"), gl.GetUniformLocation(p, "atlas")};
+    }
     ribbon_prog = Program(kRibbonVs, kRibbonFs);
-    u.mvp = gl.GetUniformLocation(mesh_prog, "mvp");
-    u.model = gl.GetUniformLocation(mesh_prog, "model");
-    u.color = gl.GetUniformLocation(mesh_prog, "color");
-    u.lit = gl.GetUniformLocation(mesh_prog, "lit");
-    u.pattern = gl.GetUniformLocation(mesh_prog, "pattern");
-    u.hud_proj = gl.GetUniformLocation(hud_prog, "proj");
-    u.hud_color = gl.GetUniformLocation(hud_prog, "color");
-    u.hud_textured = gl.GetUniformLocation(hud_prog, "textured");
-    u.hud_depth = gl.GetUniformLocation(hud_prog, "depth");
-    u.hud_atlas = gl.GetUniformLocation(hud_prog, "atlas");
     u.ribbon_mvp = gl.GetUniformLocation(ribbon_prog, "mvp");
     CreateMeshes();
     for (size_t k = 0; k < lanes.size(); ++k) {
@@ -430,8 +444,10 @@ struct Renderer::Impl {
   }
 
   ~Impl() {
-    gl.DeleteProgram(mesh_prog);
-    gl.DeleteProgram(hud_prog);
+    for (GLuint p : mesh_progs) {
+      if (p != 0) gl.DeleteProgram(p);
+    }
+    for (GLuint p : hud_progs) gl.DeleteProgram(p);
     gl.DeleteProgram(ribbon_prog);
     std::vector<GLuint> vaos = {cube_vao, cyl_vao, disc_vao, hud_vao, dyn_vao};
     std::vector<GLuint> vbos = {cube_vbo, cyl_vbo, disc_vbo, hud_vbo, dyn_vbo};
@@ -514,7 +530,7 @@ struct Renderer::Impl {
         }
         if (std::hypot(cx - lx[w], cy - ly[w]) < 0.08f) continue;
         if (la[w] > 0.01f || alpha > 0.01f) {
-          PushSegment(sv, lx[w], ly[w], cx, cy, 0.2f, 0.0f, {0.03f, 0.03f, 0.03f, la[w]},
+          PushSegment(sv, lx[w], ly[w], cx, cy, 0.2f, kMarkZ, {0.03f, 0.03f, 0.03f, la[w]},
                       {0.03f, 0.03f, 0.03f, alpha});
         }
         lx[w] = cx, ly[w] = cy, la[w] = alpha;
@@ -524,7 +540,7 @@ struct Renderer::Impl {
       if (i == 0) {
         px = fx, py = fy;
       } else if (std::hypot(fx - px, fy - py) >= 0.1f) {
-        PushSegment(pv, px, py, fx, fy, 0.08f, 0.0f, lane_color, lane_color);
+        PushSegment(pv, px, py, fx, fy, 0.08f, kMarkZ, lane_color, lane_color);
         px = fx, py = fy;
       }
       c.path_upto[i] = static_cast<GLsizei>(pv.size() / 7);
@@ -603,6 +619,20 @@ struct Renderer::Impl {
       throw GlContextError(std::string("renderer: shader compile failed: ") + log);
     }
     return s;
+  }
+
+  // The mesh program of a surface pattern, compiled on first use (llvmpipe compiles each
+  // program with LLVM: ~0.1 s, so only the patterns a scene shows).
+  GLuint MeshProgram(int pattern) {
+    if (mesh_progs[pattern] == 0) {
+      const std::string fs =
+          "#version 330 core\n#define PATTERN " + std::to_string(pattern) + kMeshFs;
+      const GLuint p = Program(kMeshVs, fs.c_str());
+      mesh_progs[pattern] = p;
+      mu[pattern] = {gl.GetUniformLocation(p, "mvp"), gl.GetUniformLocation(p, "model"),
+                     gl.GetUniformLocation(p, "color"), gl.GetUniformLocation(p, "lit")};
+    }
+    return mesh_progs[pattern];
   }
 
   GLuint Program(const char* vs, const char* fs) {
@@ -755,17 +785,19 @@ struct Renderer::Impl {
   // --- drawing ---------------------------------------------------------------------------
   void Mesh(GLuint vao, GLsizei n, const Mat4& model, Color c, bool lit = true, int pattern = 0) {
     const Mat4 mvp = view_proj * model;
-    gl.UniformMatrix4fv(u.mvp, 1, GL_FALSE, mvp.data());
-    gl.UniformMatrix4fv(u.model, 1, GL_FALSE, model.data());
-    gl.Uniform4f(u.color, c.r, c.g, c.b, c.a);
-    gl.Uniform1i(u.lit, lit ? 1 : 0);
-    gl.Uniform1i(u.pattern, pattern);
+    if (pattern != 0) gl.UseProgram(MeshProgram(pattern));
+    const MeshUniforms& m = mu[pattern];
+    gl.UniformMatrix4fv(m.mvp, 1, GL_FALSE, mvp.data());
+    gl.UniformMatrix4fv(m.model, 1, GL_FALSE, model.data());
+    gl.Uniform4f(m.color, c.r, c.g, c.b, c.a);
+    gl.Uniform1i(m.lit, lit ? 1 : 0);
     gl.BindVertexArray(vao);
     gl.DrawArrays(GL_TRIANGLES, 0, n);
+    if (pattern != 0) gl.UseProgram(mesh_prog);
   }
   void Cube(const Mat4& model, Color c, bool lit = true) { Mesh(cube_vao, cube_n, model, c, lit); }
-  void Ground(float x0, float x1, float y0, float y1, const Material& mat) {
-    Mesh(cube_vao, cube_n, Flat(x0, x1, y0, y1, 0.0f), mat.color, false, mat.pattern);
+  void Ground(float x0, float x1, float y0, float y1, float z, const Material& mat) {
+    Mesh(cube_vao, cube_n, Flat(x0, x1, y0, y1, z), mat.color, false, mat.pattern);
   }
 
   void Ribbon(GLuint vao, GLsizei n) {
@@ -787,8 +819,10 @@ struct Renderer::Impl {
 
   void HudQuads(const std::vector<float>& v, Color c, bool textured, GLenum mode = GL_TRIANGLES) {
     if (v.empty()) return;
-    gl.Uniform4f(u.hud_color, c.r, c.g, c.b, c.a);
-    gl.Uniform1i(u.hud_textured, textured ? 1 : 0);
+    const int t = textured ? 1 : 0;
+    gl.UseProgram(hud_progs[t]);
+    gl.Uniform4f(hu[t].color, c.r, c.g, c.b, c.a);
+    gl.Uniform1f(hu[t].depth, hud_depth);
     gl.BindVertexArray(hud_vao);
     gl.BindBuffer(GL_ARRAY_BUFFER, hud_vbo);
     gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)), v.data(),
@@ -796,16 +830,19 @@ struct Renderer::Impl {
     gl.DrawArrays(mode, 0, static_cast<GLsizei>(v.size() / 4));
   }
 
-  // The HUD program over a w × h pixel area (y down), text in front of everything.
+  // The HUD programs over a w × h pixel area (y down), in front of everything.
   void BeginHud(float w, float h) {
-    gl.UseProgram(hud_prog);
     const Mat4 proj = Ortho(0, w, h, 0);
-    gl.UniformMatrix4fv(u.hud_proj, 1, GL_FALSE, proj.data());
     gl.ActiveTexture(GL_TEXTURE0);
     gl.BindTexture(GL_TEXTURE_2D, atlas);
-    gl.Uniform1i(u.hud_atlas, 0);
-    gl.Uniform1f(u.hud_depth, -1.0f);
+    for (int t = 0; t < 2; ++t) {
+      gl.UseProgram(hud_progs[t]);
+      gl.UniformMatrix4fv(hu[t].proj, 1, GL_FALSE, proj.data());
+      if (t == 1) gl.Uniform1i(hu[t].atlas, 0);
+    }
+    hud_depth = -1.0f;
   }
+
   void Rect(float x, float y, float w, float h, Color c) {
     HudQuads({x, y, 0, 0, x + w, y,     0, 0, x + w, y + h, 0, 0,
               x, y, 0, 0, x + w, y + h, 0, 0, x,     y + h, 0, 0},
@@ -1111,46 +1148,55 @@ struct Renderer::Impl {
     }
     gl.UseProgram(mesh_prog);
 
-    // Ground layers, flat on z = 0, in painter's order without depth writes (no z-fighting):
-    // grass, road segments, patches, μ-jump lines, lane lines, marker lines, shadows, skid marks.
-    gl.DepthMask(GL_FALSE);
-    Mesh(cube_vao, cube_n, Flat(cx - 400, cx + 400, cy - 400, cy + 400, 0.0f),
-         {0.36f, 0.55f, 0.30f}, false);
-    for (size_t i = 0; i < def.road.size(); ++i) {
-      const float s = i == 0 ? x_lo : static_cast<float>(def.road[i].start_m);
-      const float e = i + 1 < def.road.size() ? static_cast<float>(def.road[i + 1].start_m) : x_hi;
-      const float a = std::max(s, x_lo), b = std::min(e, x_hi);
-      if (b > a) Ground(a, b, road_y0, road_y1, SurfaceMaterial(def.road[i].label));
-    }
+    // Ground layers, topmost first with depth writes, so each road pixel is shaded once (llvmpipe
+    // skips the shader where the early depth test fails): patches (later ones on top, a
+    // fraction of a millimetre higher), segments 2 mm below, grass 2 cm below. Then the
+    // markings on top (4 mm up, polygon offset, no depth writes, painter's order): μ-jump
+    // lines, lane lines, marker lines, shadows, skid marks, the path.
     if (car_scene) {
-      for (const RoadPatchStripe& p : def.patches) {
+      for (size_t j = def.patches.size(); j-- > 0;) {
+        const RoadPatchStripe& p = def.patches[j];
         const float a = std::max(static_cast<float>(std::max<double>(p.x_min_m, -1e6)), x_lo),
                     b = std::min(static_cast<float>(std::min<double>(p.x_max_m, 1e6)), x_hi),
                     c0 = std::max(static_cast<float>(std::max<double>(p.y_min_m, -1e6)), road_y0),
                     c1 = std::min(static_cast<float>(std::min<double>(p.y_max_m, 1e6)), road_y1);
-        if (b > a && c1 > c0) Ground(a, b, c0, c1, SurfaceMaterial(p.label));
+        if (b > a && c1 > c0)
+          Ground(a, b, c0, c1, 0.0005f * static_cast<float>(j), SurfaceMaterial(p.label));
       }
     }
+    for (size_t i = 0; i < def.road.size(); ++i) {
+      const float s = i == 0 ? x_lo : static_cast<float>(def.road[i].start_m);
+      const float e = i + 1 < def.road.size() ? static_cast<float>(def.road[i + 1].start_m) : x_hi;
+      const float a = std::max(s, x_lo), b = std::min(e, x_hi);
+      if (b > a) Ground(a, b, road_y0, road_y1, -0.002f, SurfaceMaterial(def.road[i].label));
+    }
+    Mesh(cube_vao, cube_n, Flat(cx - 400, cx + 400, cy - 400, cy + 400, -0.02f),
+         {0.36f, 0.55f, 0.30f}, false);
+    gl.DepthMask(GL_FALSE);
+    gl.DepthFunc(GL_LEQUAL);
+    gl.Enable(GL_POLYGON_OFFSET_FILL);
+    gl.PolygonOffset(-1.0f, -4.0f);
     const Color paint{0.95f, 0.95f, 0.9f}, jump{1.0f, 0.85f, 0.1f};
     for (size_t i = 1; i < def.road.size();
          ++i) {  // μ-jumps: a yellow line where the surface changes
       const float s = static_cast<float>(def.road[i].start_m);
-      if (s > x_lo && s < x_hi) Cube(Flat(s - 0.06f, s + 0.06f, road_y0, road_y1, 0), jump, false);
+      if (s > x_lo && s < x_hi)
+        Cube(Flat(s - 0.06f, s + 0.06f, road_y0, road_y1, kMarkZ), jump, false);
     }
     if (car_scene) {
       for (float y : {-kCarEdge_m, kCarEdge_m})
-        Cube(Flat(x_lo, x_hi, y - 0.06f, y + 0.06f, 0), paint, false);
+        Cube(Flat(x_lo, x_hi, y - 0.06f, y + 0.06f, kMarkZ), paint, false);
       for (float y : {-kCarLaneHalf_m, kCarLaneHalf_m}) {
         for (float x = std::floor(x_lo / 6) * 6; x < x_hi; x += 6)
-          Cube(Flat(x, x + 3.0f, y - 0.05f, y + 0.05f, 0), paint, false);
+          Cube(Flat(x, x + 3.0f, y - 0.05f, y + 0.05f, kMarkZ), paint, false);
       }
     } else {
       for (float y : {road_y0 + 0.15f, road_y1 - 0.15f})
-        Cube(Flat(x_lo, x_hi, y - 0.06f, y + 0.06f, 0), paint, false);
+        Cube(Flat(x_lo, x_hi, y - 0.06f, y + 0.06f, kMarkZ), paint, false);
       for (size_t k = 1; k < nq; ++k) {
         const float y = static_cast<float>((k - 0.5) * kLaneSpacing_m);
         for (float x = std::floor(x_lo / 6) * 6; x < x_hi; x += 6)
-          Cube(Flat(x, x + 3.0f, y - 0.05f, y + 0.05f, 0), paint, false);
+          Cube(Flat(x, x + 3.0f, y - 0.05f, y + 0.05f, kMarkZ), paint, false);
       }
     }
     // Distance markers every 5 m: a line across the road, a post on the far (left) verge, taller
@@ -1160,7 +1206,7 @@ struct Renderer::Impl {
     if (def.markers) {
       for (int x = static_cast<int>(std::ceil(std::max(x_lo, 0.0f) / 5)) * 5; x < x_hi; x += 5) {
         const float fx = static_cast<float>(x);
-        Cube(Flat(fx - 0.03f, fx + 0.03f, road_y0 + 0.3f, road_y1 - 0.3f, 0),
+        Cube(Flat(fx - 0.03f, fx + 0.03f, road_y0 + 0.3f, road_y1 - 0.3f, kMarkZ),
              {0.85f, 0.85f, 0.8f, 0.5f}, false);
         const float hgt = x % 10 == 0 ? 0.8f : 0.5f;
         // Labelled within 50 m ahead of the vehicle (farther ones crowd the horizon); in the
@@ -1176,7 +1222,7 @@ struct Renderer::Impl {
         const CarLane& c = *cars[k];
         const CarFrame& f = cf[k];
         const Eigen::Affine3f sh =
-            Eigen::Translation3f(static_cast<float>(f.x_m), static_cast<float>(f.y_m), 0) *
+            Eigen::Translation3f(static_cast<float>(f.x_m), static_cast<float>(f.y_m), kMarkZ) *
             Eigen::AngleAxisf(static_cast<float>(f.yaw_rad), Vec3::UnitZ()) *
             Eigen::Translation3f(0.5f * (c.front + c.rear), 0, 0) *
             Eigen::Scaling(0.5f * (c.front - c.rear) + 0.1f, c.hw + 0.15f, 1.0f);
@@ -1191,10 +1237,14 @@ struct Renderer::Impl {
       const float x = static_cast<float>(f.row.x_m);
       for (const auto& [s, e] : skids[k]) {
         const float a = static_cast<float>(s), b = std::min(static_cast<float>(e), x);
-        if (b > a) Cube(Flat(a, b, y - 0.79f, y - 0.41f, 0), {0.05f, 0.05f, 0.05f, 0.85f}, false);
+        if (b > a)
+          Cube(Flat(a, b, y - 0.79f, y - 0.41f, kMarkZ), {0.05f, 0.05f, 0.05f, 0.85f}, false);
       }
-      Mesh(disc_vao, disc_n, Box(Vec3(x, y, 0), Vec3(1.6f, 1.0f, 1.0f)), {0, 0, 0, 0.35f}, false);
+      Mesh(disc_vao, disc_n, Box(Vec3(x, y, kMarkZ), Vec3(1.6f, 1.0f, 1.0f)), {0, 0, 0, 0.35f},
+           false);
     }
+    gl.Disable(GL_POLYGON_OFFSET_FILL);
+    gl.DepthFunc(GL_LESS);
     gl.DepthMask(GL_TRUE);
     if (def.markers) {
       for (int x = static_cast<int>(std::ceil(std::max(x_lo, 0.0f) / 5)) * 5; x < x_hi; x += 5) {
@@ -1253,10 +1303,10 @@ struct Renderer::Impl {
     float sx, sy, depth;
     for (const auto& [p, metres] : marker_labels) {
       if (!to_px(p, sx, sy, depth) || sx < 0 || sx > v.w) continue;
-      gl.Uniform1f(u.hud_depth, depth);
+      hud_depth = depth;
       Text(std::to_string(metres) + " m", sx - 12, sy, {0.1f, 0.1f, 0.1f, 1});
     }
-    gl.Uniform1f(u.hud_depth, -1.0f);
+    hud_depth = -1.0f;
     if (!car_scene) {
       // Surface labels at the start of each visible road segment, on the far verge.
       for (const RoadStripe& seg : def.road) {

@@ -27,6 +27,26 @@ std::unique_ptr<GlContext> ContextOrSkip(int w, int h) {
 #define SKIP_WITHOUT_GL(ctx) \
   if (!(ctx)) GTEST_SKIP() << "no OpenGL backend (OSMesa or EGL) can start here"
 
+RenderDef Def(int w, int h, CameraMode camera, std::vector<RoadStripe> road,
+              const std::string& title, bool hud) {
+  RenderDef d;
+  d.width = w;
+  d.height = h;
+  d.camera = camera;
+  d.road = std::move(road);
+  d.title = title;
+  d.hud = hud;
+  return d;
+}
+
+std::vector<RenderLane> QuarterLane(const RunResult& run) {
+  RenderLane l;
+  l.label = "lock";
+  l.trace = &run.trace;
+  l.wheel_radius_m = 0.33;
+  return {l};
+}
+
 RunResult LockedRun() {
   return testing::Brake(testing::Which::kAnalytic, MakeLockBrake({3000.0})).result;
 }
@@ -43,8 +63,8 @@ TEST(Renderer, DrawsAnImageThatIsNotBlack) {
   auto ctx = ContextOrSkip(320, 180);
   SKIP_WITHOUT_GL(ctx);
   const RunResult run = LockedRun();
-  Renderer r(*ctx, {320, 180, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "test", true},
-             {{"lock", &run.trace, 0.33}});
+  Renderer r(*ctx, Def(320, 180, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "test", true),
+             QuarterLane(run));
   const auto& img = r.Render(0.5);
   long lit = 0;
   for (size_t i = 0; i < img.size(); i += 4) lit += (img[i] + img[i + 1] + img[i + 2]) > 60;
@@ -55,8 +75,8 @@ TEST(Renderer, ChangesTheImageAsTheStateChanges) {
   auto ctx = ContextOrSkip(320, 180);
   SKIP_WITHOUT_GL(ctx);
   const RunResult run = LockedRun();
-  Renderer r(*ctx, {320, 180, CameraMode::kFixed, {{0.0, "dry_asphalt"}}, "test", false},
-             {{"lock", &run.trace, 0.33}});
+  Renderer r(*ctx, Def(320, 180, CameraMode::kFixed, {{0.0, "dry_asphalt"}}, "test", false),
+             QuarterLane(run));
   const std::vector<std::uint8_t> a = r.Render(0.0), b = r.Render(1.0);
   long differ = 0;
   for (size_t i = 0; i < a.size(); ++i) differ += a[i] != b[i];
@@ -69,8 +89,8 @@ TEST(Renderer, PutsTheSkyAtTheTopOfTheImage) {
   auto ctx = ContextOrSkip(320, 180);
   SKIP_WITHOUT_GL(ctx);
   const RunResult run = LockedRun();
-  Renderer r(*ctx, {320, 180, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "test", false},
-             {{"lock", &run.trace, 0.33}});
+  Renderer r(*ctx, Def(320, 180, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "test", false),
+             QuarterLane(run));
   const auto& img = r.Render(0.2);
   const Px top = At(img, 320, 160, 2), bottom = At(img, 320, 160, 177);
   EXPECT_NEAR(top.r, 158, 3);  // clear colour (0.62, 0.78, 0.92)
@@ -84,8 +104,8 @@ TEST(Renderer, SamplesTheStateAtRestAfterTheStop) {
   auto ctx = ContextOrSkip(64, 64);
   SKIP_WITHOUT_GL(ctx);
   const RunResult run = LockedRun();
-  Renderer r(*ctx, {64, 64, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "t", false},
-             {{"lock", &run.trace, 0.33}});
+  Renderer r(*ctx, Def(64, 64, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "t", false),
+             QuarterLane(run));
   const LaneFrame f = r.Sample(0, run.trace.back().t_s + 1.0);
   EXPECT_TRUE(f.stopped);
   EXPECT_DOUBLE_EQ(f.row.x_m, run.trace.back().x_m);
@@ -167,8 +187,9 @@ TEST(Renderer, MatchesTheReferenceImageOfAFixedState) {
   SKIP_WITHOUT_GL(ctx);
   const RunResult run = LockedRun();
   Renderer r(
-      *ctx, {320, 180, CameraMode::kSide, {{0.0, "dry_asphalt"}, {20.0, "ice"}}, "reference", true},
-      {{"lock", &run.trace, 0.33}});
+      *ctx,
+      Def(320, 180, CameraMode::kSide, {{0.0, "dry_asphalt"}, {20.0, "ice"}}, "reference", true),
+      QuarterLane(run));
   const auto& img = r.Render(1.0);
   const fs::path ref = BRAKELAB_SOURCE_DIR "/tests/testdata/render_reference.png";
   if (std::getenv("BRAKELAB_UPDATE_REFERENCE")) WritePng(ref, 320, 180, img.data());
@@ -197,8 +218,8 @@ TEST(Renderer, GivesTheSameImageOnOsMesaAndEgl) {
   }
   const RunResult run = LockedRun();
   const std::vector<std::uint8_t> img_a =
-      Renderer(*a, {160, 90, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "t", true},
-               {{"lock", &run.trace, 0.33}})
+      Renderer(*a, Def(160, 90, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "t", true),
+               QuarterLane(run))
           .Render(0.7);
   a.reset();
   try {
@@ -207,8 +228,8 @@ TEST(Renderer, GivesTheSameImageOnOsMesaAndEgl) {
     GTEST_SKIP() << "no EGL";
   }
   const std::vector<std::uint8_t> img_b =
-      Renderer(*b, {160, 90, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "t", true},
-               {{"lock", &run.trace, 0.33}})
+      Renderer(*b, Def(160, 90, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "t", true),
+               QuarterLane(run))
           .Render(0.7);
   EXPECT_EQ(img_a, img_b);
 }
