@@ -301,6 +301,12 @@ void PushArrow(std::vector<float>& v, float x, float y, float dx, float dy, floa
   PushVertex(v, x + dx, y + dy, z, c);
 }
 
+// A road marking: the rectangle [x0, x1] × [y0, y1] just above the surface.
+void Mark(std::vector<float>& v, float x0, float x1, float y0, float y1, const Color& c) {
+  for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y0}, {x1, y1}, {x0, y1}})
+    PushVertex(v, x, y, kMarkZ, c);
+}
+
 // A GL sub-rectangle of the image (GL's origin: bottom-left).
 struct View {
   int x = 0, y = 0, w = 1, h = 1;
@@ -1102,7 +1108,8 @@ struct Renderer::Impl {
       road_y0 = cy - 0.5f * road_w;
       road_y1 = cy + 0.5f * road_w;
     }
-    float x_lo = cx - 80.0f, x_hi = cx + 120.0f;
+    // Drawn x range: 30 m behind the vehicle (side and chase look ahead), 80 m when orbiting.
+    float x_lo = cx - (def.camera == CameraMode::kOrbit ? 80.0f : 30.0f), x_hi = cx + 120.0f;
     Mat4 proj = Perspective(0.75f, aspect, 0.3f, 400.0f), view;
     const bool top = def.camera == CameraMode::kTop;
     switch (def.camera) {
@@ -1176,27 +1183,28 @@ struct Renderer::Impl {
     gl.DepthFunc(GL_LEQUAL);
     gl.Enable(GL_POLYGON_OFFSET_FILL);
     gl.PolygonOffset(-1.0f, -4.0f);
+    // All flat markings in one draw (llvmpipe pays per draw call).
+    std::vector<float> marks;
     const Color paint{0.95f, 0.95f, 0.9f}, jump{1.0f, 0.85f, 0.1f};
     for (size_t i = 1; i < def.road.size();
          ++i) {  // μ-jumps: a yellow line where the surface changes
       const float s = static_cast<float>(def.road[i].start_m);
-      if (s > x_lo && s < x_hi)
-        Cube(Flat(s - 0.06f, s + 0.06f, road_y0, road_y1, kMarkZ), jump, false);
+      if (s > x_lo && s < x_hi) Mark(marks, s - 0.06f, s + 0.06f, road_y0, road_y1, jump);
     }
     if (car_scene) {
       for (float y : {-kCarEdge_m, kCarEdge_m})
-        Cube(Flat(x_lo, x_hi, y - 0.06f, y + 0.06f, kMarkZ), paint, false);
+        Mark(marks, x_lo, x_hi, y - 0.06f, y + 0.06f, paint);
       for (float y : {-kCarLaneHalf_m, kCarLaneHalf_m}) {
         for (float x = std::floor(x_lo / 6) * 6; x < x_hi; x += 6)
-          Cube(Flat(x, x + 3.0f, y - 0.05f, y + 0.05f, kMarkZ), paint, false);
+          Mark(marks, x, x + 3.0f, y - 0.05f, y + 0.05f, paint);
       }
     } else {
       for (float y : {road_y0 + 0.15f, road_y1 - 0.15f})
-        Cube(Flat(x_lo, x_hi, y - 0.06f, y + 0.06f, kMarkZ), paint, false);
+        Mark(marks, x_lo, x_hi, y - 0.06f, y + 0.06f, paint);
       for (size_t k = 1; k < nq; ++k) {
         const float y = static_cast<float>((k - 0.5) * kLaneSpacing_m);
         for (float x = std::floor(x_lo / 6) * 6; x < x_hi; x += 6)
-          Cube(Flat(x, x + 3.0f, y - 0.05f, y + 0.05f, kMarkZ), paint, false);
+          Mark(marks, x, x + 3.0f, y - 0.05f, y + 0.05f, paint);
       }
     }
     // Distance markers every 5 m: a line across the road, a post on the far (left) verge, taller
@@ -1206,8 +1214,8 @@ struct Renderer::Impl {
     if (def.markers) {
       for (int x = static_cast<int>(std::ceil(std::max(x_lo, 0.0f) / 5)) * 5; x < x_hi; x += 5) {
         const float fx = static_cast<float>(x);
-        Cube(Flat(fx - 0.03f, fx + 0.03f, road_y0 + 0.3f, road_y1 - 0.3f, kMarkZ),
-             {0.85f, 0.85f, 0.8f, 0.5f}, false);
+        Mark(marks, fx - 0.03f, fx + 0.03f, road_y0 + 0.3f, road_y1 - 0.3f,
+             {0.85f, 0.85f, 0.8f, 0.5f});
         const float hgt = x % 10 == 0 ? 0.8f : 0.5f;
         // Labelled within 50 m ahead of the vehicle (farther ones crowd the horizon); in the
         // top view on the road's left edge, inside the frame.
@@ -1217,6 +1225,7 @@ struct Renderer::Impl {
         }
       }
     }
+    DynamicRibbon(marks);
     for (size_t k : ids) {
       if (car_scene) {
         const CarLane& c = *cars[k];

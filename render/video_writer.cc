@@ -166,7 +166,7 @@ VideoWriter::VideoWriter(const std::filesystem::path& path, int width, int heigh
   m.enc->max_b_frames = 0;
   if (m.fmt->oformat->flags & AVFMT_GLOBALHEADER) m.enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   // Fast and clean for synthetic scenes; plays in common players (yuv420p, no B-frames needed).
-  av_opt_set(m.enc->priv_data, "preset", "veryfast", 0);
+  av_opt_set(m.enc->priv_data, "preset", "superfast", 0);
   av_opt_set(m.enc->priv_data, "crf", "20", 0);
   Check(avcodec_open2(m.enc, codec, nullptr), "open encoder");
   Check(avcodec_parameters_from_context(m.stream->codecpar, m.enc), "stream parameters");
