@@ -122,9 +122,11 @@ void QuarterCar(benchmark::State& state, bool encode) {
 }
 
 // One car, chase camera, forces and HUD on: the first 3.5 s of the ABS stop, looped.
-void Car(benchmark::State& state, bool encode) {
+void Car(benchmark::State& state, bool encode, bool hud = true) {
   auto ctx = CreateGlContext(GlBackend::kAuto, kW, kH);
-  Renderer renderer(*ctx, ShowcaseDef(CameraMode::kChase), {CarLane("ndo", SplitMuRuns().ndo)});
+  RenderDef def = ShowcaseDef(CameraMode::kChase);
+  def.hud = hud;
+  Renderer renderer(*ctx, def, {CarLane("ndo", SplitMuRuns().ndo)});
   Frames(state, renderer, encode, 3.5);
 }
 
@@ -140,11 +142,13 @@ void BM_Render720p(benchmark::State& s) { QuarterCar(s, false); }
 void BM_RenderAndEncode720p(benchmark::State& s) { QuarterCar(s, true); }
 void BM_CarRender720p(benchmark::State& s) { Car(s, false); }
 void BM_CarRenderAndEncode720p(benchmark::State& s) { Car(s, true); }
+void BM_CarRenderNoHud720p(benchmark::State& s) { Car(s, false, false); }
 void BM_CarSplitTopRenderAndEncode720p(benchmark::State& s) { CarSplitTop(s, true); }
 BENCHMARK(BM_Render720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_RenderAndEncode720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_CarRender720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_CarRenderAndEncode720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_CarRenderNoHud720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_CarSplitTopRenderAndEncode720p)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)

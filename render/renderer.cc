@@ -141,7 +141,12 @@ in vec3 p_world;
 uniform vec4 color;
 uniform int lit;
 out vec4 frag;
-float hash(vec2 p) { return fract(sin(dot(p, vec2(127.1, 311.7))) * 43758.5453); }
+// A hash of the cell without sin (llvmpipe's sin is a long polynomial): fract of products.
+float hash(vec2 p) {
+  vec3 q = fract(vec3(p.xyx) * 0.1031);
+  q += dot(q, q.yzx + 33.33);
+  return fract((q.x + q.y) * q.z);
+}
 void main() {
   vec3 c = color.rgb;
   vec2 p = p_world.xy;
@@ -162,9 +167,9 @@ void main() {
 #elif PATTERN == 5  // snow: bright, soft speckle
   c *= 0.92 + 0.08 * hash(floor(p * 9.0));
 #elif PATTERN == 6  // ice: gloss bands and white cracks
-  float k = abs(sin(p.x * 1.1 + 2.0 * sin(p.y * 0.8)) * sin(p.y * 1.7 + p.x * 0.3));
-  c = mix(c, vec3(1.0), smoothstep(0.96, 1.0, k) * 0.7);
-  c = mix(c, vec3(0.85, 0.95, 1.0), 0.25 * (0.5 + 0.5 * sin(p.x * 0.35 - p.y * 0.6)));
+  float k = sin(p.x * 1.1 + 2.0 * sin(p.y * 0.8));
+  c = mix(c, vec3(1.0), smoothstep(0.985, 1.0, abs(k)) * 0.7);
+  c = mix(c, vec3(0.85, 0.95, 1.0), 0.12 * (k + 1.0));
 #endif
   vec3 l = normalize(vec3(-0.35, -0.55, 0.76));
   float d = lit == 1 ? 0.35 + 0.65 * max(dot(normalize(n_world), l), 0.0) : 1.0;
@@ -933,9 +938,14 @@ struct Renderer::Impl {
     const float label_w = 3.2f * lh;  // room for the tick values on the left
     const float px0 = cx0 + pad + label_w, pw = cw - 2 * pad - label_w;
     const float py = cy + 1.9f * lh, phh = ch - 0.2f * lh;
+    std::vector<float> grid_v;  // every gridline in one GL_LINES draw
+    for (int k = 0; k <= axis.ticks; ++k) {
+      const float gy = py + phh - static_cast<float>(k) / axis.ticks * phh;
+      grid_v.insert(grid_v.end(), {px0, gy, 0, 0, px0 + pw, gy, 0, 0});
+    }
+    HudQuads(grid_v, grid, false, GL_LINES);
     for (int k = 0; k <= axis.ticks; ++k) {
       const double value = axis.lo + (axis.hi - axis.lo) * k / axis.ticks;
-      StripChart(px0, py, pw, phh, {{t0, value}, {t1, value}}, t0, t1, axis.lo, axis.hi, grid);
       char label[32];
       std::snprintf(label, sizeof label, axis.fmt, value);
       std::string s = label;
@@ -956,15 +966,23 @@ struct Renderer::Impl {
         gl.LineWidth(1.0f);
         continue;
       }
-      std::vector<std::pair<double, double>> dash;
-      for (const auto& p : s.pts) {
-        const bool on = static_cast<long>(std::floor(p.first / 0.04)) % 2 == 0;
-        if (on) dash.push_back(p);
-        if ((!on || &p == &s.pts.back()) && !dash.empty()) {
-          StripChart(px0, py, pw, phh, dash, t0, t1, axis.lo, axis.hi, s.color);
-          dash.clear();
-        }
+      // Dashes as GL_LINES pairs (one draw): a segment wherever both ends are "on".
+      std::vector<float> dash_v;
+      auto on = [](double t) { return static_cast<long>(std::floor(t / 0.04)) % 2 == 0; };
+      auto px = [&](const std::pair<double, double>& q) {
+        return std::array<float, 2>{
+            px0 + static_cast<float>((q.first - t0) / (t1 - t0)) * pw,
+            py + phh -
+                static_cast<float>((std::clamp(q.second, axis.lo, axis.hi) - axis.lo) /
+                                   (axis.hi - axis.lo)) *
+                    phh};
+      };
+      for (size_t i = 1; i < s.pts.size(); ++i) {
+        if (!on(s.pts[i - 1].first) || !on(s.pts[i].first)) continue;
+        const auto p0 = px(s.pts[i - 1]), p1 = px(s.pts[i]);
+        dash_v.insert(dash_v.end(), {p0[0], p0[1], 0, 0, p1[0], p1[1], 0, 0});
       }
+      HudQuads(dash_v, s.color, false, GL_LINES);
     }
   }
 
@@ -1217,9 +1235,9 @@ struct Renderer::Impl {
         Mark(marks, fx - 0.03f, fx + 0.03f, road_y0 + 0.3f, road_y1 - 0.3f,
              {0.85f, 0.85f, 0.8f, 0.5f});
         const float hgt = x % 10 == 0 ? 0.8f : 0.5f;
-        // Labelled within 50 m ahead of the vehicle (farther ones crowd the horizon); in the
+        // Labelled within 35 m ahead of the vehicle (farther ones crowd the horizon); in the
         // top view on the road's left edge, inside the frame.
-        if (fx < cx + 50.0f || top || def.camera == CameraMode::kFixed) {
+        if (fx < cx + 35.0f || top || def.camera == CameraMode::kFixed) {
           marker_labels.push_back(
               {top ? Vec3(fx + 0.3f, road_y1 - 0.3f, 0.01f) : Vec3(fx, post_y, hgt + 0.15f), x});
         }
