@@ -168,7 +168,7 @@ void main() {
   c *= 0.92 + 0.08 * hash(floor(p * 9.0));
 #elif PATTERN == 6  // ice: gloss bands and white cracks
   float k = sin(p.x * 1.1 + 2.0 * sin(p.y * 0.8));
-  c = mix(c, vec3(1.0), smoothstep(0.985, 1.0, abs(k)) * 0.7);
+  c = mix(c, vec3(1.0), smoothstep(0.994, 1.0, abs(k)) * 0.45);
   c = mix(c, vec3(0.85, 0.95, 1.0), 0.12 * (k + 1.0));
 #endif
   vec3 l = normalize(vec3(-0.35, -0.55, 0.76));
