@@ -360,6 +360,7 @@ struct Renderer::Impl {
   std::vector<std::vector<std::pair<double, double>>> skids;  // quarter car: [x0, x1] per lane
   std::vector<std::unique_ptr<CarLane>> cars;                 // null for a quarter-car lane
   bool car_scene = false;
+  bool patches_cover_strip = false;  // the car's segments are all under patches
   GLuint fbo = 0, color_rb = 0, depth_rb = 0;
   GLuint mesh_prog = 0, ribbon_prog = 0;
   std::array<GLuint, 2> hud_progs{};  // plain, textured
@@ -431,6 +432,19 @@ struct Renderer::Impl {
         throw std::invalid_argument("renderer: the lanes mix the quarter car and the car");
     }
     torque_axis_nm = NiceCeiling(peak_torque_nm);
+    // Patches over all x that together cover the car's strip (split-μ's two halves) hide the
+    // segments entirely: those are not drawn.
+    std::vector<std::pair<double, double>> spans;
+    for (const RoadPatchStripe& p : def.patches) {
+      if (std::isinf(p.x_min_m) && p.x_min_m < 0 && std::isinf(p.x_max_m) && p.x_max_m > 0)
+        spans.push_back({p.y_min_m, p.y_max_m});
+    }
+    std::sort(spans.begin(), spans.end());
+    double covered = -kCarStripHalf_m;
+    for (const auto& [lo, hi] : spans) {
+      if (lo <= covered) covered = std::max(covered, hi);
+    }
+    patches_cover_strip = car_scene && covered >= kCarStripHalf_m;
     CreateTargets();
     MeshProgram(0);
     mesh_prog = mesh_progs[0];
@@ -811,12 +825,12 @@ struct Renderer::Impl {
     Mesh(cube_vao, cube_n, Flat(x0, x1, y0, y1, z), mat.color, false, mat.pattern);
   }
 
-  void Ribbon(GLuint vao, GLsizei n) {
-    if (n <= 0) return;
+  void Ribbon(GLuint vao, GLsizei n, GLsizei first = 0) {
+    if (n <= first) return;
     gl.UseProgram(ribbon_prog);
     gl.UniformMatrix4fv(u.ribbon_mvp, 1, GL_FALSE, view_proj.data());
     gl.BindVertexArray(vao);
-    gl.DrawArrays(GL_TRIANGLES, 0, n);
+    gl.DrawArrays(GL_TRIANGLES, first, n - first);
     gl.UseProgram(mesh_prog);
   }
   void DynamicRibbon(const std::vector<float>& v) {
@@ -1000,6 +1014,23 @@ struct Renderer::Impl {
       }
     }
     return lo == 0 ? 0 : lo - 1;
+  }
+
+  // The first row at which the car's x reaches x_m (x only grows while the car moves forward;
+  // the bisection needs no more than that).
+  size_t CarRowAtX(size_t lane, double x_m) const {
+    const TraceTable& tb = *lanes[lane].table;
+    const size_t xc = cars[lane]->cols.x;
+    size_t lo = 0, hi = tb.rows();
+    while (lo < hi) {
+      const size_t mid = (lo + hi) / 2;
+      if (tb.at(mid, xc) < x_m) {
+        lo = mid + 1;
+      } else {
+        hi = mid;
+      }
+    }
+    return std::min(lo, tb.rows() - 1);
   }
 
   // A column of a car lane over [t0, t1], at most ~300 points (the chart is ~380 px wide).
@@ -1189,14 +1220,16 @@ struct Renderer::Impl {
           Ground(a, b, c0, c1, 0.0005f * static_cast<float>(j), SurfaceMaterial(p.label));
       }
     }
-    for (size_t i = 0; i < def.road.size(); ++i) {
+    for (size_t i = 0; i < def.road.size() && !patches_cover_strip; ++i) {
       const float s = i == 0 ? x_lo : static_cast<float>(def.road[i].start_m);
       const float e = i + 1 < def.road.size() ? static_cast<float>(def.road[i + 1].start_m) : x_hi;
       const float a = std::max(s, x_lo), b = std::min(e, x_hi);
       if (b > a) Ground(a, b, road_y0, road_y1, -0.002f, SurfaceMaterial(def.road[i].label));
     }
-    Mesh(cube_vao, cube_n, Flat(cx - 400, cx + 400, cy - 400, cy + 400, -0.02f),
-         {0.36f, 0.55f, 0.30f}, false);
+    // Grass beside the road only: early depth rejection still costs llvmpipe a pass per pixel.
+    const Color grass{0.36f, 0.55f, 0.30f};
+    Mesh(cube_vao, cube_n, Flat(cx - 400, cx + 400, road_y1, cy + 400, -0.02f), grass, false);
+    Mesh(cube_vao, cube_n, Flat(cx - 400, cx + 400, cy - 400, road_y0, -0.02f), grass, false);
     gl.DepthMask(GL_FALSE);
     gl.DepthFunc(GL_LEQUAL);
     gl.Enable(GL_POLYGON_OFFSET_FILL);
@@ -1255,8 +1288,14 @@ struct Renderer::Impl {
             Eigen::Scaling(0.5f * (c.front - c.rear) + 0.1f, c.hw + 0.15f, 1.0f);
         Mesh(disc_vao, disc_n, sh.matrix(), {0, 0, 0, 0.35f}, false);
         const size_t row = CarRowAt(k, t_s);
-        Ribbon(c.skid_vao, c.skid_upto[row]);
-        if (top) Ribbon(c.path_vao, c.path_upto[row]);
+        // Only what was laid down since the car passed the drawn range's start (x_lo, less 5 m
+        // for the car's length): a locked car leaves ~14 000 skid triangles over 136 m, and
+        // llvmpipe shades every vertex it is given, visible or not.
+        const size_t from = CarRowAtX(k, x_lo - 5.0);
+        const GLsizei skid0 = from == 0 ? 0 : c.skid_upto[from - 1];
+        const GLsizei path0 = from == 0 ? 0 : c.path_upto[from - 1];
+        Ribbon(c.skid_vao, c.skid_upto[row], std::min(skid0, c.skid_upto[row]));
+        if (top) Ribbon(c.path_vao, c.path_upto[row], std::min(path0, c.path_upto[row]));
         continue;
       }
       const LaneFrame& f = qf[k];
