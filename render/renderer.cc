@@ -1628,8 +1628,8 @@ CarFrame Renderer::SampleCar(size_t lane, double t_s) const {
     wf.slip_ref = lerp(col[kSlipRef]);
     wf.slip_angle_rad = lerp(col[kSlipAngle]) * kRad;
     wf.mu = lerp(col[kMu]);
-    wf.fx_n = lerp(col[kFx]);
-    wf.fy_n = lerp(col[kFy]);
+    wf.fx_n = stopped ? 0.0 : lerp(col[kFx]);  // at rest: no arrows frozen at the stop speed's
+    wf.fy_n = stopped ? 0.0 : lerp(col[kFy]);
     wf.fz_n = lerp(col[kFz]);
     wf.brake_torque_nm = lerp(col[kTorque]);
     wf.spin_angle_rad = c.spin[i][n] + w * (c.spin[j][n] - c.spin[i][n]);
