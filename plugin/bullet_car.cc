@@ -6,7 +6,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "brakelab/controller/slip.h"
 #include "brakelab/controller/validate.h"
 
 namespace brakelab {
@@ -82,6 +81,7 @@ BulletCar::BulletCar(btDiscreteDynamicsWorld& world, const CarDef& def, Road roa
     // Static equilibrium: the tire carries the static corner load at the loaded radius R (so the
     // hubs sit at R and the CG at cg_height_m), and the spring carries it less the wheel's weight.
     c.free_radius_m = r + props_.static_fz_n[i] / kt;
+    c.relax = SlipRelaxation(def.relaxation);
     c.preload_n = props_.static_fz_n[i] - def.wheel_mass_kg * g;
 
     c.shape = std::make_unique<btSphereShape>(r);
@@ -242,8 +242,11 @@ bool BulletCar::WheelSubsteps(int i, double step_s, btVector3& tire_impulse,
   const double contact_x = s.hub.x() - options_.start_x_m;
   const double contact_y = s.hub.y() - options_.start_y_m;
   const TireModel& tire = road_.TireAt(contact_x, contact_y);
-  // Slip angle, regularised at low speed with the slip's own speed floor (controller/slip.h).
-  const double alpha = std::atan2(s.vy_mps, std::max(std::abs(s.vx_mps), floor));
+  // The tire's slip angle (relaxation.h TireSlipAngle): at or above the floor the kinematic
+  // atan2(vy, |vx|), constant over the wheel substeps (the hub's velocity is held); below it the
+  // relaxed z enters and changes every wheel substep.
+  const bool relaxed = std::abs(s.vx_mps) < floor;
+  double alpha = 0.0;
   const double lever = s.loaded_radius_m;  // the force acts at the road, this far below the hub
 
   // The wheel's spin loop in n substeps of h, the chassis's motion held over the world step:
@@ -266,7 +269,9 @@ bool BulletCar::WheelSubsteps(int i, double step_s, btVector3& tire_impulse,
       c.brake_torque_nm = std::isfinite(tb) ? std::max(tb, 0.0) : 0.0;
     }
     const double tb = c.brake_torque_nm;
-    const double kappa = BrakingSlip(s.vx_mps, omega, r, floor);
+    const WheelVelocity wv{s.vx_mps, s.vy_mps, omega * r};
+    if (k == 0 || relaxed) alpha = c.relax.TireSlipAngleAt(wv, floor);
+    const double kappa = c.relax.TireSlipRatioAt(wv, floor);
     const TireForce f = tire.Force(TireSlip{kappa, alpha, fz});
     if (!std::isfinite(f.fx_n) || !std::isfinite(f.fy_n) || !std::isfinite(kappa) ||
         !std::isfinite(alpha) || !std::isfinite(fz)) {
@@ -281,6 +286,7 @@ bool BulletCar::WheelSubsteps(int i, double step_s, btVector3& tire_impulse,
       c.applied.slip = kappa;
       c.applied.slip_angle_rad = alpha;
     }
+    c.relax.Track(wv, h, floor, tire);
     const double omega_free = omega + h * lever * f.fx_n / j;
     double brake_nm, omega_next;
     if (std::abs(omega_free) * j <= tb * h) {

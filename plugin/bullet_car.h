@@ -27,6 +27,7 @@
 #include "brakelab/plugin/bullet_wheel.h"
 #include "brakelab/plugin/core/car_def.h"
 #include "brakelab/plugin/core/car_state.h"
+#include "brakelab/plugin/tire/relaxation.h"
 #include "brakelab/plugin/tire/road.h"
 
 namespace brakelab {
@@ -133,6 +134,7 @@ class BulletCar final : public btActionInterface {
     std::unique_ptr<ControlLoop> loop;
     SlipReferenceDef reference;
     double brake_torque_nm = 0.0;
+    SlipRelaxation relax;  // κ', z (relaxation.h), tracked every wheel substep
     Solved solved;
     Applied applied;
   };

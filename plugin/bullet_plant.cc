@@ -18,6 +18,9 @@ void ValidateBulletWorldDef(const BulletWorldDef& def) {
   if (def.solver_iterations < 1 || def.solver_iterations > 1000) {
     throw ConfigError("sim.solver_iterations", "an integer in [1, 1000]");
   }
+  if (def.wheel_substeps < 1 || def.wheel_substeps > 1000) {
+    throw ConfigError("sim.wheel_substeps", "an integer in [1, 1000]");
+  }
 }
 
 // The car is declared after the world, so it leaves the world before the world goes.
@@ -41,7 +44,9 @@ BulletPlant::BulletPlant(const QuarterCarDef& def, Road road, const BulletWorldD
   w.ground->setRollingFriction(0.0);
   w.ground->setRestitution(0.0);
   w.bullet.world.addRigidBody(w.ground.get());
-  w.car = BulletQuarterCar::Attach(w.bullet.world, def, std::move(road));
+  BulletQuarterCarPlacement place;
+  place.wheel_substeps = wdef.wheel_substeps;
+  w.car = BulletQuarterCar::Attach(w.bullet.world, def, std::move(road), place);
 }
 
 BulletPlant::~BulletPlant() = default;

@@ -1,5 +1,6 @@
 // BulletPlant: a self-contained Bullet world (flat frictionless ground, gravity −z) holding one
-// BulletQuarterCar, stepped one fixed substep per Advance. This is the default plant of
+// BulletQuarterCar, stepped one fixed substep per Advance (the wheel's loop in wheel_substeps
+// parts of it). This is the default plant of
 // `brakelab run`. To use the quarter car in your own world, see BulletQuarterCar::Attach.
 #ifndef BRAKELAB_PLUGIN_BULLET_PLANT_H_
 #define BRAKELAB_PLUGIN_BULLET_PLANT_H_
@@ -20,6 +21,10 @@ struct BulletWorldDef {
   // stopping distance moves < 2e-5 relative against 50 (tests/plugin/bullet_invariants_test.cc),
   // and the step costs 30 % fewer instructions than Bullet's default of 10 (bench/README.md).
   int solver_iterations = 4;
+  // sim.wheel_substeps: the wheel's spin / tire / brake loop in this many parts of each substep
+  // (plugin/README.md, "Wheel substeps"). 1 (the default) steps everything at physics_step_s;
+  // scenes/paper_dry_asphalt_constant.toml runs Bullet at 1e-3 s with 10.
+  int wheel_substeps = 1;
 };
 
 void ValidateBulletWorldDef(const BulletWorldDef& def);  // throws ConfigError

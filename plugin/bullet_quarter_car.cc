@@ -17,6 +17,7 @@ std::unique_ptr<BulletQuarterCar> BulletQuarterCar::Attach(btDiscreteDynamicsWor
   RequireFinite(place.start_x_m, "start_x_m");
   RequireFinite(place.ground_z_m, "ground_z_m");
   RequirePositive(place.chassis_height_m, "chassis_height_m");
+  ValidateWheelDef(WheelDefOf(def, place.wheel_substeps));
   return std::unique_ptr<BulletQuarterCar>(
       new BulletQuarterCar(world, def, std::move(road), place));
 }
@@ -46,8 +47,9 @@ BulletQuarterCar::BulletQuarterCar(btDiscreteDynamicsWorld& world, const Quarter
   world_.addRigidBody(chassis_.get(), btBroadphaseProxy::DefaultFilter, 0);
 
   // The wheel: hub below the chassis centre, rolling freely with it.
-  wheel_ = BulletWheel::Attach(world_, *chassis_, btVector3(0.0, 0.0, -place.chassis_height_m),
-                               WheelDefOf(def), std::move(road), place.start_x_m);
+  wheel_ =
+      BulletWheel::Attach(world_, *chassis_, btVector3(0.0, 0.0, -place.chassis_height_m),
+                          WheelDefOf(def, place.wheel_substeps), std::move(road), place.start_x_m);
 }
 
 BulletQuarterCar::~BulletQuarterCar() {

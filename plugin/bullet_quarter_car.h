@@ -30,6 +30,9 @@ struct BulletQuarterCarPlacement {
       0.0;  // world x of the wheel centre at t = 0; road distance is measured from it
   double ground_z_m = 0.0;        // world z of the (flat) ground surface the wheel starts on
   double chassis_height_m = 0.5;  // chassis centre of mass above the wheel centre
+  // sim.wheel_substeps: the wheel's spin / tire / brake loop in this many parts of each Bullet
+  // substep (WheelDef::substeps; plugin/README.md, "Wheel substeps").
+  int wheel_substeps = 1;
 };
 
 class BulletQuarterCar {
@@ -48,7 +51,7 @@ class BulletQuarterCar {
   // Brake torque capacity [N·m] for the following substeps (≥ 0).
   void SetBrakeTorque(double torque_nm) { wheel_->SetBrakeTorque(torque_nm); }
 
-  // Optional: run `loop` inside every substep (BulletWheel::SetControlLoop).
+  // Optional: run `loop` inside every wheel substep (BulletWheel::SetControlLoop).
   void SetControlLoop(std::unique_ptr<ControlLoop> loop, const SlipReferenceDef& reference = {}) {
     wheel_->SetControlLoop(std::move(loop), reference);
   }

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "brakelab/controller/slip.h"
 #include "brakelab/controller/validate.h"
 
 namespace brakelab {
@@ -41,8 +40,10 @@ void MakeFrictionlessMover(btRigidBody& body, GyroscopicTerm gyroscopic) {
   body.setFlags(flags);
 }
 
-WheelDef WheelDefOf(const QuarterCarDef& car) {
+WheelDef WheelDefOf(const QuarterCarDef& car, int substeps) {
   WheelDef w;
+  w.relaxation = car.relaxation;
+  w.substeps = substeps;
   w.mass_kg = car.wheel_mass_kg;
   w.inertia_kgm2 = car.wheel_inertia_kgm2;
   w.radius_m = car.wheel_radius_m;
@@ -56,7 +57,11 @@ void ValidateWheelDef(const WheelDef& def) {
   RequirePositive(def.inertia_kgm2, "vehicle.wheel_inertia_kgm2");
   RequirePositive(def.radius_m, "vehicle.wheel_radius_m");
   RequirePositive(def.slip_speed_floor_mps, "tire.slip_speed_floor_mps");
+  ValidateRelaxationDef(def.relaxation);
   ValidateDisturbanceDef(def.disturbance);
+  if (def.substeps < 1 || def.substeps > 1000) {
+    throw ConfigError("sim.wheel_substeps", "an integer in [1, 1000]");
+  }
 }
 
 std::unique_ptr<BulletWheel> BulletWheel::Attach(btDiscreteDynamicsWorld& world,
@@ -78,7 +83,8 @@ BulletWheel::BulletWheel(btDiscreteDynamicsWorld& world, btRigidBody& chassis,
       chassis_(chassis),
       def_(def),
       road_(std::move(road)),
-      road_origin_x_m_(road_origin_x_m) {
+      road_origin_x_m_(road_origin_x_m),
+      relax_(def.relaxation) {
   const double r = def.radius_m;
   const btTransform& chassis_pose = chassis.getWorldTransform();
   const btVector3 hub = chassis_pose * hub_in_chassis;
@@ -109,7 +115,10 @@ BulletWheel::BulletWheel(btDiscreteDynamicsWorld& world, btRigidBody& chassis,
   world_.addRigidBody(wheel_.get());
   world_.addConstraint(hinge_.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
   world_.addAction(this);
-  solved_ = Capture();
+  solved_.x_m = wheel_->getCenterOfMassPosition().x() - road_origin_x_m_;
+  solved_ = Capture(solved_, 0.0);
+  last_slip_ = TireSlipRatio(solved_.hub_speed_mps, solved_.omega_radps * r, relax_.slip_ratio(),
+                             def_.slip_speed_floor_mps);
 }
 
 BulletWheel::~BulletWheel() {
@@ -118,10 +127,10 @@ BulletWheel::~BulletWheel() {
   world_.removeRigidBody(wheel_.get());
 }
 
-BulletWheel::Solved BulletWheel::Capture() const {
+BulletWheel::Solved BulletWheel::Capture(const Solved& previous, double step_s) const {
   Solved s;
-  s.x_m = wheel_->getCenterOfMassPosition().x() - road_origin_x_m_;
   s.hub_speed_mps = wheel_->getLinearVelocity().dot(Forward(chassis_));
+  s.x_m = previous.x_m + 0.5 * (previous.hub_speed_mps + s.hub_speed_mps) * step_s;
   s.chassis_speed_mps = chassis_.getLinearVelocity().dot(Forward(chassis_));
   s.omega_radps =
       (wheel_->getAngularVelocity() - chassis_.getAngularVelocity()).dot(Axle(chassis_));
@@ -157,10 +166,9 @@ void BulletWheel::updateAction(btCollisionWorld*, btScalar step_s) {
   const double h = step_s;
   time_s_ += h;
   if (!fault_.empty()) return;
-  const double r = def_.radius_m;
-  solved_ = Capture();
+  const Solved previous = solved_;
+  solved_ = Capture(previous, h);
   const double omega = solved_.omega_radps;
-  const double v_hub = solved_.hub_speed_mps;
 
   // 1. Ledger for the substep just solved: the brake torque the hinge motor actually delivered
   //    (joint feedback, torque on the wheel about the axle; the point rows act at the hub and
@@ -168,48 +176,96 @@ void BulletWheel::updateAction(btCollisionWorld*, btScalar step_s) {
   const double brake_applied_nm = -feedback_.m_appliedTorqueBodyB.dot(Axle(chassis_));
   ledger_.brake_work_j += brake_applied_nm * omega * h;
 
-  // 2. Control (optional, zero-order hold inside the loop) for the next substep.
-  if (loop_) {
-    BrakeMeasurement m;
-    m.t_s = time_s_;
-    m.omega_radps = omega;
-    m.v_mps = v_hub;
-    const TireModel& here = road_.TireAt(solved_.x_m);
-    const SlipReferenceValue ref = EvaluateSlipReference(reference_, time_s_, here.OptimalSlip());
-    m.slip_ref = ref.value;
-    m.slip_ref_rate = ref.rate;
-    m.slip_ref_accel = ref.accel;
-    SetBrakeTorque(loop_->Advance(m));
-  }
-
-  // 3. Tire force from this substep's normal load, applied as an impulse F·h at the contact patch.
-  //    An impulse changes the velocity at once, so it acts in exactly one substep however the
-  //    caller steps the world (a force would persist over all substeps of one stepSimulation).
+  // 2. The spin / tire / brake loop (and the ABS loop) over the coming substep in wheel substeps,
+  //    with this substep's normal load and the hub's acceleration over the substep just solved.
   const double fz = NormalLoadFromContacts(step_s);
-  const double slip = BrakingSlip(v_hub, omega, r, def_.slip_speed_floor_mps);
-  const double mu = road_.TireAt(solved_.x_m).Mu(slip);
-  const double fx = fz * mu;
-  if (!std::isfinite(fx) || !std::isfinite(slip)) {
-    std::ostringstream os;
-    os << "tire callback: non-finite value at t = " << time_s_ << " s (Fz = " << fz
-       << " N, slip = " << slip << ", v = " << v_hub << " m/s, omega = " << omega << " rad/s)";
-    fault_ = os.str();
-    return;
-  }
-  last_mu_ = mu;
-  last_fx_n_ = fx;
-  last_fz_n_ = fz;
-  ledger_.tire_impulse_ns += fx * h;
-  ledger_.slip_work_j += fx * (v_hub - omega * r) * h;
-  // The braking force on the tire points backwards at the patch (−R up from the hub): the torque
-  // (−R up) × (−Fx forward) = +R Fx axle spins the wheel up (paper eq. 1).
-  wheel_->applyImpulse(-Forward(chassis_) * (fx * h), -kUp * r);
+  const double accel = started_ ? (solved_.hub_speed_mps - previous.hub_speed_mps) / h : 0.0;
+  started_ = true;
+  double tire_impulse = 0.0, motor_impulse = 0.0;
+  if (!WheelSubsteps(h, fz, accel, tire_impulse, motor_impulse)) return;
 
-  // 4. Friction brake for the next substep (docs/design.md §4): motor to 0 rad/s, |impulse| ≤ C·h,
-  // with
-  //    C = max(0, Tb + T_d) the capacity under the brake-torque ripple at the substep's midpoint.
-  const double capacity = def_.disturbance.BrakeCapacity(brake_torque_nm_, time_s_ + 0.5 * h);
-  hinge_->enableAngularMotor(true, 0.0, capacity * h);
+  // 3. The tire impulse at the contact patch. An impulse changes the velocity at once, so it acts
+  //    in exactly one substep however the caller steps the world (a force would persist over all
+  //    substeps of one stepSimulation). The braking force on the tire points backwards at the
+  //    patch (−R up from the hub): the torque (−R up) × (−Fx forward) = +R Fx axle spins the
+  //    wheel up (paper eq. 1).
+  wheel_->applyImpulse(-Forward(chassis_) * tire_impulse, -kUp * def_.radius_m);
+
+  // 4. Friction brake for the next solve (docs/design.md §4): motor to 0 rad/s, |impulse| at most
+  //    what the wheel substeps' brake delivered (below).
+  hinge_->enableAngularMotor(true, 0.0, motor_impulse);
+}
+
+bool BulletWheel::WheelSubsteps(double step_s, double fz, double accel_mps2,
+                                double& tire_impulse_ns, double& motor_impulse_ns) {
+  const int n = def_.substeps;
+  const double h = step_s / n, r = def_.radius_m, j = def_.inertia_kgm2;
+  const TireModel& tire = road_.TireAt(solved_.x_m);
+  // The chassis's motion over the Bullet substep is extrapolated at its last solved acceleration
+  // (v_k = v_0 + a k h; exact for n = 1, where only v_0 is used): this wheel cannot know the
+  // other forces on its chassis, and a held v_0 would bias the slip by a h (1 − λ)/(2 v) per
+  // step. ω is the wheel's own state: J ω' = R Fx − T_b with the friction brake of
+  // docs/design.md §4 (opposes ω with at most T_b, holds ω = 0, never reverses it).
+  double omega = solved_.omega_radps;
+  double sum_fx = 0.0, capacity_impulse = 0.0, delivered = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double t = time_s_ + k * h;
+    const double v = solved_.hub_speed_mps + accel_mps2 * (k * h);
+    if (loop_) {
+      BrakeMeasurement m;
+      m.t_s = t;
+      m.omega_radps = omega;
+      m.v_mps = v;
+      const SlipReferenceValue ref = EvaluateSlipReference(reference_, t, tire.OptimalSlip());
+      m.slip_ref = ref.value;
+      m.slip_ref_rate = ref.rate;
+      m.slip_ref_accel = ref.accel;
+      SetBrakeTorque(loop_->Advance(m));
+    }
+    const WheelVelocity wv{v, 0.0, omega * r};
+    const double slip = relax_.TireSlipRatioAt(wv, def_.slip_speed_floor_mps);
+    const double mu = tire.Mu(slip);
+    const double fx = fz * mu;
+    if (!std::isfinite(fx) || !std::isfinite(slip)) {
+      std::ostringstream os;
+      os << "tire callback: non-finite value at t = " << t << " s (Fz = " << fz
+         << " N, slip = " << slip << ", v = " << v << " m/s, omega = " << omega << " rad/s)";
+      fault_ = os.str();
+      return false;
+    }
+    if (k == 0) {
+      last_slip_ = slip;
+      last_mu_ = mu;
+      last_fx_n_ = fx;
+      last_fz_n_ = fz;
+    }
+    ledger_.tire_impulse_ns += fx * h;
+    ledger_.slip_work_j += fx * (v - omega * r) * h;
+    relax_.Track(wv, h, def_.slip_speed_floor_mps, tire);
+    // The brake's capacity under the ripple, C = max(0, Tb + T_d), at the wheel substep's middle.
+    const double cap = def_.disturbance.BrakeCapacity(brake_torque_nm_, t + 0.5 * h);
+    const double omega_free = omega + h * r * fx / j;
+    double brake_nm, omega_next;
+    if (std::abs(omega_free) * j <= cap * h) {
+      brake_nm = omega_free * j / h;  // the brake holds the wheel with what that takes
+      omega_next = 0.0;
+    } else {
+      brake_nm = std::copysign(cap, omega_free);
+      omega_next = omega_free - brake_nm * h / j;
+    }
+    sum_fx += fx;
+    capacity_impulse += cap * h;
+    delivered += std::abs(brake_nm) * h;
+    omega = omega_next;
+  }
+  tire_impulse_ns = sum_fx * h;
+  // Bullet's motor brakes the real spin DOF in the next solve. One substep (n = 1): the capacity,
+  // the motor then delivering what it needs up to it. More: a wheel that ends locked gets the full
+  // capacity (the motor holds it); a spinning one gets the impulse the substeps delivered, so the
+  // motor saturates at it and Bullet's ω lands where the substeps' ω did (plugin/README.md,
+  // "Wheel substeps"; the car's scheme, bullet_car.cc).
+  motor_impulse_ns = (n == 1 || omega == 0.0) ? capacity_impulse : delivered;
+  return true;
 }
 
 WheelState BulletWheel::State() const {
@@ -219,8 +275,7 @@ WheelState BulletWheel::State() const {
   s.hub_speed_mps = solved_.hub_speed_mps;
   s.chassis_speed_mps = solved_.chassis_speed_mps;
   s.omega_radps = solved_.omega_radps;
-  s.slip = BrakingSlip(solved_.hub_speed_mps, solved_.omega_radps, def_.radius_m,
-                       def_.slip_speed_floor_mps);
+  s.slip = last_slip_;
   s.mu = last_mu_;
   s.fx_n = last_fx_n_;
   s.fz_n = last_fz_n_;

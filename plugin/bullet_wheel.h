@@ -19,6 +19,7 @@
 #include "brakelab/controller/control_loop.h"
 #include "brakelab/controller/slip_reference.h"
 #include "brakelab/plugin/core/quarter_car_def.h"
+#include "brakelab/plugin/tire/relaxation.h"
 #include "brakelab/plugin/tire/road.h"
 
 namespace brakelab {
@@ -28,22 +29,27 @@ struct WheelDef {
   double inertia_kgm2 = 0.65;  // vehicle.wheel_inertia_kgm2: spin inertia J
   double radius_m = 0.33;      // vehicle.wheel_radius_m: rolling radius R
   double slip_speed_floor_mps = kDefaultSlipSpeedFloorMps;  // tire.slip_speed_floor_mps
-  DisturbanceDef disturbance;                               // brake-torque ripple of this brake
+  RelaxationDef relaxation;    // tire.relaxation_longitudinal_m: κ' below the floor
+  DisturbanceDef disturbance;  // brake-torque ripple of this brake
+  // sim.wheel_substeps: the spin / tire / brake loop (and an attached ABS loop) runs in this
+  // many equal parts of every Bullet substep (plugin/README.md, "Wheel substeps"); 1 = at it.
+  int substeps = 1;
 };
 
-// The wheel of a quarter car (its wheel_* keys, slip floor and disturbance).
-WheelDef WheelDefOf(const QuarterCarDef& car);
+// The wheel of a quarter car (its wheel_* keys, slip floor, relaxation and disturbance), its
+// loop in `substeps` parts of each Bullet substep.
+WheelDef WheelDefOf(const QuarterCarDef& car, int substeps = 1);
 
 void ValidateWheelDef(const WheelDef& def);  // throws ConfigError naming the scene key
 
 // What the wheel's sensors and tire saw in the last substep.
 struct WheelState {
   double t_s = 0.0;                // time since Attach
-  double x_m = 0.0;                // hub position along the road (world x − road origin)
+  double x_m = 0.0;                // hub's distance along the road (odometer, see Capture)
   double hub_speed_mps = 0.0;      // hub velocity along the forward direction
   double chassis_speed_mps = 0.0;  // the chassis's centre-of-mass velocity along it, same instant
   double omega_radps = 0.0;        // spin relative to the chassis, about the axle
-  double slip = 0.0;               // braking slip (controller/slip.h)
+  double slip = 0.0;  // the tire's braking slip (relaxation.h TireSlipRatio) at this instant
   double mu = 0.0, fx_n = 0.0, fz_n = 0.0;  // the tire force applied for the coming substep
   double brake_torque_nm = 0.0;             // brake capacity commanded for the coming substep
 };
@@ -72,10 +78,11 @@ class BulletWheel final : public btActionInterface {
   // Brake torque capacity [N·m] for the following substeps (≥ 0; non-finite means 0).
   void SetBrakeTorque(double torque_nm);
 
-  // Optional: run `loop` inside every substep (zero-order hold at its control period), so the ABS
-  // runs at its own rate however the caller steps the world. It measures the hub speed and ω.
-  // Pass nullptr to go back to SetBrakeTorque. The loop's physics_step_s must equal the world's
-  // fixed substep. `reference` is the slip reference λd(t) given to the controller.
+  // Optional: run `loop` inside every wheel substep (zero-order hold at its control period), so the
+  // ABS runs at its own rate however the caller steps the world. It measures the hub speed and ω.
+  // Pass nullptr to go back to SetBrakeTorque. The loop's physics_step_s must equal the wheel
+  // substep (the world's fixed substep / WheelDef::substeps). `reference` is the slip reference
+  // λd(t) given to the controller.
   void SetControlLoop(std::unique_ptr<ControlLoop> loop, const SlipReferenceDef& reference = {});
 
   WheelState State() const;
@@ -99,10 +106,17 @@ class BulletWheel final : public btActionInterface {
 
   // The state Bullet solved in the last substep, captured before the tire impulse for the next
   // substep changes the velocities: every constraint holds in it, so it is what sensors read.
+  // x_m is the hub's odometer: the trapezoid rule over the solved hub speeds, second order in the
+  // step where Bullet's semi-implicit Euler position (x + h v_new) is first order (at a 1e-3 s
+  // step it would put the 23 m constant-torque stop 1 cm short, plugin/README.md).
   struct Solved {
     double x_m = 0.0, hub_speed_mps = 0.0, chassis_speed_mps = 0.0, omega_radps = 0.0;
   };
-  Solved Capture() const;
+  Solved Capture(const Solved& previous, double step_s) const;
+  // Runs the spin / tire / brake loop over the Bullet substep `step_s` in def_.substeps parts;
+  // returns false (and sets fault_) on a non-finite value.
+  bool WheelSubsteps(double step_s, double fz_n, double accel_mps2, double& tire_impulse_ns,
+                     double& motor_impulse_ns);
 
   btDiscreteDynamicsWorld& world_;
   btRigidBody& chassis_;
@@ -119,8 +133,10 @@ class BulletWheel final : public btActionInterface {
 
   double brake_torque_nm_ = 0.0;
   double time_s_ = 0.0;
+  bool started_ = false;  // a substep has been solved (the hub acceleration is known)
   Solved solved_;
-  double last_mu_ = 0.0, last_fx_n_ = 0.0, last_fz_n_ = 0.0;
+  SlipRelaxation relax_;  // κ' (relaxation.h)
+  double last_slip_ = 0.0, last_mu_ = 0.0, last_fx_n_ = 0.0, last_fz_n_ = 0.0;
   WheelLedger ledger_;
   std::string fault_;
 };

@@ -169,11 +169,16 @@ const char* VehicleTypeName(VehicleType type) {
 std::unique_ptr<Plant> BuildPlant(const Scene& scene) {
   QuarterCarDef car = scene.vehicle;
   if (scene.plant == PlantKind::kAnalytic) {
-    return std::make_unique<AnalyticPlant>(car, BuildRoad(scene), scene.physics_step_s);
+    // As the car's (BuildCarPlant): the reference integrates at the wheel substep.
+    auto plant = std::make_unique<AnalyticPlant>(car, BuildRoad(scene),
+                                                 scene.physics_step_s / scene.wheel_substeps);
+    if (scene.wheel_substeps == 1) return plant;
+    return std::make_unique<SubsteppedPlant>(std::move(plant), scene.wheel_substeps);
   }
   BulletWorldDef w;
   w.physics_step_s = scene.physics_step_s;
   w.solver_iterations = scene.solver_iterations;
+  w.wheel_substeps = scene.wheel_substeps;
   return std::make_unique<BulletPlant>(car, BuildRoad(scene), w);
 }
 
@@ -211,11 +216,10 @@ void ValidateScene(const Scene& scene) {
     ValidateBulletCarWorldDef(
         {scene.physics_step_s, scene.wheel_substeps, scene.solver_iterations});
   } else {
-    ValidateBulletWorldDef({scene.physics_step_s, scene.solver_iterations});
+    ValidateBulletWorldDef({scene.physics_step_s, scene.solver_iterations, scene.wheel_substeps});
   }
   RequirePositive(scene.run.max_time_s, "sim.max_time_s");
-  const double steps =
-      scene.run.max_time_s / scene.physics_step_s * (car ? scene.wheel_substeps : 1);
+  const double steps = scene.run.max_time_s / scene.physics_step_s * scene.wheel_substeps;
   if (!(steps <= kMaxPhysicsSteps)) {
     throw ConfigError(
         "sim.physics_step_s",
@@ -280,7 +284,8 @@ void ValidateScene(const Scene& scene) {
                           scene.physics_step_s / scene.wheel_substeps);
   } else {
     ValidateStepStability(v.mass_kg * v.gravity_mps2, v.wheel_inertia_kgm2, v.wheel_radius_m,
-                          v.slip_speed_floor_mps, road, scene.physics_step_s);
+                          v.slip_speed_floor_mps, road,
+                          scene.physics_step_s / scene.wheel_substeps);
   }
 }
 

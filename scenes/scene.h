@@ -93,7 +93,8 @@ struct Scene {
   double physics_step_s = 1e-4;
   double control_period_s = 1e-4;
   int solver_iterations = 4;  // see BulletWorldDef; the car's default is 6 (BulletCarWorldDef)
-  int wheel_substeps = 10;    // sim.wheel_substeps: the car's wheel loop at physics_step_s / this
+  // sim.wheel_substeps: the wheel loop at physics_step_s / this; the car's default is 10
+  int wheel_substeps = 1;
   RunDef run;
   bool is_car() const { return vehicle_type == VehicleType::kCar; }
 };

@@ -188,6 +188,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
       sc.physics_step_s = 1e-3;
       sc.control_period_s = 1e-3;
       sc.solver_iterations = 6;
+      sc.wheel_substeps = 10;
     } else {
       r.Number("mass_kg", sc.vehicle.mass_kg);
       r.Number("wheel_mass_kg", sc.vehicle.wheel_mass_kg);
@@ -240,6 +241,9 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("theta", sc.theta);
     r.Number("slip_speed_floor_mps", sc.vehicle.slip_speed_floor_mps);
     sc.car.slip_speed_floor_mps = sc.vehicle.slip_speed_floor_mps;
+    r.Number("relaxation_longitudinal_m", sc.vehicle.relaxation.longitudinal_m);
+    r.Number("relaxation_lateral_m", sc.vehicle.relaxation.lateral_m);
+    sc.car.relaxation = sc.vehicle.relaxation;
     r.NumberArray("slip", tire_table.slip);
     r.NumberArray("mu", tire_table.mu);
     r.Finish();
@@ -392,10 +396,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("physics_step_s", sc.physics_step_s);
     r.Number("control_period_s", sc.control_period_s);
     r.Integer("solver_iterations", sc.solver_iterations);
-    if (const toml::node* n = r.Get("wheel_substeps")) {
-      car_only(*n, "sim.wheel_substeps");
-      r.Integer("wheel_substeps", sc.wheel_substeps);
-    }
+    r.Integer("wheel_substeps", sc.wheel_substeps);
     r.Number("stop_speed_mps", sc.run.stop_speed_mps);
     r.Number("max_time_s", sc.run.max_time_s);
     r.Number("output_period_s", sc.run.output_period_s);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "brakelab/controller/slip.h"
 #include "brakelab/controller/validate.h"
 
 namespace brakelab {
@@ -11,8 +10,14 @@ namespace brakelab {
 AnalyticPlant::AnalyticPlant(const QuarterCarDef& def, Road road, double step_s)
     : def_(def), road_(std::move(road)), h_(step_s) {
   ValidateQuarterCarDef(def);
+  relax_ = SlipRelaxation(def.relaxation);
   RequirePositive(step_s, "sim.physics_step_s");
   y_ = {0.0, def.initial_speed_mps, def.initial_speed_mps / def.wheel_radius_m, 0.0, 0.0, 0.0};
+}
+
+double AnalyticPlant::TireSlip(double v_mps, double omega_radps) const {
+  return TireSlipRatio(v_mps, omega_radps * def_.wheel_radius_m, relax_.slip_ratio(),
+                       def_.slip_speed_floor_mps);
 }
 
 AnalyticPlant::Y AnalyticPlant::Derivative(const Y& y, double t_s, double tb_nm) const {
@@ -20,7 +25,7 @@ AnalyticPlant::Y AnalyticPlant::Derivative(const Y& y, double t_s, double tb_nm)
   const double w = std::max(y[2], 0.0);
   const double r = def_.wheel_radius_m;
   const double fz = def_.mass_kg * def_.gravity_mps2;
-  const double fx = fz * road_.TireAt(y[0]).Mu(BrakingSlip(v, w, r, def_.slip_speed_floor_mps));
+  const double fx = fz * road_.TireAt(y[0]).Mu(TireSlip(v, w));
   // Friction brake (see header): full capacity while spinning, a holding torque of at most the
   // capacity at rest. The ripple is part of the capacity (quarter_car_def.h).
   const double cap = def_.disturbance.BrakeCapacity(tb_nm, t_s);
@@ -32,6 +37,8 @@ AnalyticPlant::Y AnalyticPlant::Derivative(const Y& y, double t_s, double tb_nm)
 
 void AnalyticPlant::Advance(double brake_torque_nm) {
   tb_ = brake_torque_nm;
+  const WheelVelocity start{y_[1], 0.0, y_[2] * def_.wheel_radius_m};
+  const TireModel& start_tire = road_.TireAt(y_[0]);
   auto axpy = [](const Y& a, double s, const Y& b) {
     Y out;
     for (size_t i = 0; i < out.size(); ++i) out[i] = a[i] + s * b[i];
@@ -45,6 +52,7 @@ void AnalyticPlant::Advance(double brake_torque_nm) {
     y_[i] += h_ / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
   y_[2] = std::max(y_[2], 0.0);  // the friction brake cannot reverse the wheel
+  relax_.Track(start, h_, def_.slip_speed_floor_mps, start_tire);
   t_ += h_;
 }
 
@@ -55,7 +63,7 @@ PlantState AnalyticPlant::State() const {
   s.v_mps = y_[1];
   s.omega_radps = y_[2];
   s.rolling_speed_mps = y_[2] * def_.wheel_radius_m;
-  s.slip = BrakingSlip(s.v_mps, s.omega_radps, def_.wheel_radius_m, def_.slip_speed_floor_mps);
+  s.slip = TireSlip(s.v_mps, s.omega_radps);
   const TireModel& tire = road_.TireAt(s.x_m);
   s.mu = tire.Mu(s.slip);
   s.theta = tire.theta();

@@ -1,5 +1,9 @@
 // Analytic reference plant: paper eqs. 1–7, integrated with fixed-step RK4 (docs/design.md §2).
-//   J ω' = R Fx − Tb_f     m v' = −Fx     x' = v     Fx = Fz μ(λ),  Fz = m g (flat road)
+//   J ω' = R Fx − Tb_f     m v' = −Fx     x' = v     Fx = Fz μ(λt),  Fz = m g (flat road)
+// λt is the tire's slip (plugin/tire/relaxation.h TireSlipRatio): the kinematic slip at or above
+// the speed floor, blended with the relaxed slip κ' (σκ κ̇' + |v| κ' = v − ωR) below it. κ' is
+// held over each RK4 step and then advanced by its exact solution with the step's initial v and
+// ω, the update the Bullet wheel uses every substep (docs/design.md §9).
 // Brake semantics match the Bullet plant: Tb_f is a friction torque of capacity
 // C = max(0, Tb + T_d(t)) (T_d: the brake-torque ripple). While ω > 0 it is C; at
 // ω = 0 it holds the wheel with whatever torque up to C is needed, so it never spins the wheel
@@ -32,6 +36,7 @@ class AnalyticPlant final : public Plant {
   // y = [x, v, ω, ∫Fx, ∫Tb_f ω, ∫Fx(v−ωR)]
   using Y = std::array<double, 6>;
   Y Derivative(const Y& y, double t_s, double tb_nm) const;
+  double TireSlip(double v_mps, double omega_radps) const;
 
   QuarterCarDef def_;
   Road road_;
@@ -39,6 +44,7 @@ class AnalyticPlant final : public Plant {
   double t_ = 0.0;
   double tb_ = 0.0;
   Y y_{};
+  SlipRelaxation relax_;  // κ' (the lateral state is unused: the quarter car has no α)
 };
 
 }  // namespace brakelab

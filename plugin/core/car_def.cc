@@ -31,6 +31,7 @@ void ValidateCarDef(const CarDef& d) {
   RequireNonNegative(d.initial_speed_mps, "vehicle.initial_speed_mps");
   RequirePositive(d.gravity_mps2, "sim.gravity_mps2");
   RequirePositive(d.slip_speed_floor_mps, "tire.slip_speed_floor_mps");
+  ValidateRelaxationDef(d.relaxation);
 }
 
 CarMassProperties DeriveMassProperties(const CarDef& d) {

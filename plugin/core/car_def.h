@@ -16,6 +16,7 @@
 #include <string_view>
 
 #include "brakelab/controller/slip.h"
+#include "brakelab/plugin/tire/relaxation.h"
 
 namespace brakelab {
 
@@ -43,6 +44,9 @@ struct CarDef {
   double initial_speed_mps = 100.0 / 3.6;     // vehicle.initial_speed_mps: v0, straight ahead
   double gravity_mps2 = 9.81;                 // sim.gravity_mps2
   double slip_speed_floor_mps = kDefaultSlipSpeedFloorMps;  // tire.slip_speed_floor_mps
+  // tire.relaxation_*_m: the relaxed κ' and tan α' that take over below the floor
+  // (plugin/tire/relaxation.h TireSlipRatio, TireSlipAngle), every wheel.
+  RelaxationDef relaxation;
 };
 
 // Throws ConfigError naming the scene key: every value finite and positive, the CG strictly

@@ -5,7 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "brakelab/controller/slip.h"
 #include "brakelab/controller/validate.h"
 
 namespace brakelab {
@@ -23,6 +22,7 @@ struct DoubleTrackPlant::Eval {
     double steer_rad = 0.0;
     double vx_mps = 0.0, vy_mps = 0.0;  // hub velocity in the wheel's heading frame
     double contact_x_m = 0.0, contact_y_m = 0.0;
+    double omega_radps = 0.0;
     const TireModel* tire = nullptr;
     TireSlip slip;       // κ, α and (once solved) Fz
     TireForce force;     // heading frame, braking-positive Fx
@@ -43,6 +43,7 @@ DoubleTrackPlant::DoubleTrackPlant(const CarDef& def, Road road, double step_s,
       solve_(solve),
       front_roll_share_(mp_.b_m / def.wheelbase_m) {
   RequirePositive(step_s, "sim.physics_step_s");
+  relax_.fill(SlipRelaxation(def.relaxation));
   y_[3] = def.initial_speed_mps;
   for (int i = 0; i < kCarWheels; ++i) y_[6 + i] = def.initial_speed_mps / def.wheel_radius_m;
 }
@@ -66,8 +67,10 @@ DoubleTrackPlant::Eval DoubleTrackPlant::Evaluate(const Y& y, Accel guess) const
     w.contact_y_m = y[1] + s_psi * xi + c_psi * yi;
     w.tire = &road_.TireAt(w.contact_x_m, w.contact_y_m);
     const double omega = std::max(y[6 + i], 0.0);
-    w.slip.slip_ratio = BrakingSlip(w.vx_mps, omega, radius, def_.slip_speed_floor_mps);
-    w.slip.slip_angle_rad = std::atan2(w.vy_mps, std::abs(w.vx_mps));
+    w.omega_radps = omega;
+    const double floor = def_.slip_speed_floor_mps;
+    w.slip.slip_ratio = TireSlipRatio(w.vx_mps, omega * radius, relax_[i].slip_ratio(), floor);
+    w.slip.slip_angle_rad = TireSlipAngle(w.vx_mps, w.vy_mps, relax_[i].tan_slip_angle(), floor);
   }
   // Quasi-static loads at acceleration a (docs/design.md §9), then the forces they give.
   const double m = def_.mass_kg;
@@ -158,7 +161,9 @@ void DoubleTrackPlant::Advance(const std::array<double, kCarWheels>& brake_torqu
     warm = e.accel;
     return Derivative(e, y);
   };
-  const Y k1 = stage(y_);
+  const Eval start = Evaluate(y_, lagged ? accel_ : warm);
+  warm = start.accel;
+  const Y k1 = Derivative(start, y_);
   const Y k2 = stage(axpy(y_, 0.5 * h_, k1));
   const Y k3 = stage(axpy(y_, 0.5 * h_, k2));
   const Y k4 = stage(axpy(y_, h_, k3));
@@ -167,6 +172,9 @@ void DoubleTrackPlant::Advance(const std::array<double, kCarWheels>& brake_torqu
   }
   for (int i = 0; i < kCarWheels; ++i) {
     y_[6 + i] = std::max(y_[6 + i], 0.0);  // the friction brake cannot reverse the wheel
+    const auto& w = start.wheels[i];
+    relax_[i].Track({w.vx_mps, w.vy_mps, w.omega_radps * def_.wheel_radius_m}, h_,
+                    def_.slip_speed_floor_mps, *w.tire);
   }
   t_ += h_;
   // kPreviousStep: the acceleration of the new state under the loads just used (one evaluation

@@ -12,9 +12,12 @@
 // m is the whole car's mass and Iz its whole yaw inertia (chassis + wheels,
 // CarMassProperties::total_yaw_inertia_kgm2), so it agrees with the Bullet car built from the same
 // CarDef. Each wheel's hub velocity is rotated into its heading (the front wheels steered by δ),
-// giving κ = BrakingSlip(v_x, ω, R, floor) (controller/slip.h) and α = atan2(v_y, |v_x|)
-// (TireSlip); the surface under the wheel's contact point (Road::TireAt(x, y), the road frame being
-// the world frame with its origin at the start CG) gives TireModel::Force, rotated back.
+// giving the tire's slip κ = TireSlipRatio(v_x, ωR, κ', floor) and α = TireSlipAngle(v_x, v_y, z,
+// floor) (plugin/tire/relaxation.h: the kinematic slip at or above the speed floor, blended with
+// the relaxed states κ', z = tan α' below it; those are held over each RK4 step and then tracked
+// with the step's initial velocities, as the Bullet car does every wheel substep); the surface
+// under the wheel's contact point (Road::TireAt(x, y), the road frame being the world frame with
+// its origin at the start CG) gives TireModel::Force, rotated back.
 //
 // Brake: a friction torque of capacity C = max(0, Tb) per wheel, as AnalyticPlant: C while ω > 0;
 // at ω = 0 it holds the wheel with whatever torque up to C is needed (clamp(R Fx, −C, C)), so it
@@ -34,7 +37,7 @@
 //
 // The ledger integrals (tire impulse in the road frame, brake work) are RK4 states, so the
 // momentum ledger closes to integrator precision. The plant models forward motion until the
-// stop: ω ≥ 0, and vx is assumed positive (κ's floor keeps it finite near rest).
+// stop: ω ≥ 0, and vx is assumed positive (κ's floor and relaxation keep it finite near rest).
 #ifndef BRAKELAB_PLUGIN_CORE_DOUBLE_TRACK_PLANT_H_
 #define BRAKELAB_PLUGIN_CORE_DOUBLE_TRACK_PLANT_H_
 
@@ -96,6 +99,7 @@ class DoubleTrackPlant final : public CarPlant {
   std::array<double, kCarWheels> tb_{};
   Accel accel_;  // kFixedPoint: warm start; kPreviousStep: the loads' acceleration
   Y y_{};
+  std::array<SlipRelaxation, kCarWheels> relax_;  // κ', z per wheel
 };
 
 }  // namespace brakelab

@@ -3,6 +3,7 @@
 #ifndef BRAKELAB_PLUGIN_CORE_PLANT_H_
 #define BRAKELAB_PLUGIN_CORE_PLANT_H_
 
+#include <memory>
 #include <string>
 
 namespace brakelab {
@@ -17,11 +18,11 @@ struct PlantState {
   double v_mps = 0.0;              // vehicle speed (centre-of-mass velocity)
   double omega_radps = 0.0;        // wheel spin rate
   double rolling_speed_mps = 0.0;  // ωR: circumferential speed of the wheel
-  double slip = 0.0;               // braking slip λ (controller/slip.h)
-  double mu = 0.0;                 // μ(λ) on the surface under the wheel, θ included
-  double fx_n = 0.0;               // tire longitudinal force Fx = Fz μ
-  double fz_n = 0.0;               // normal load (Bullet: from the contact solver)
-  double brake_torque_nm = 0.0;    // brake torque capacity held over the last step
+  double slip = 0.0;  // the tire's braking slip λ (plugin/tire/relaxation.h TireSlipRatio)
+  double mu = 0.0;    // μ(λ) on the surface under the wheel, θ included
+  double fx_n = 0.0;  // tire longitudinal force Fx = Fz μ
+  double fz_n = 0.0;  // normal load (Bullet: from the contact solver)
+  double brake_torque_nm = 0.0;  // brake torque capacity held over the last step
 };
 
 // Running totals for the physics-consistency tests (impulse and energy ledgers).
@@ -42,6 +43,25 @@ class Plant {
   virtual PlantLedger Ledger() const = 0;
   virtual double step_s() const = 0;
   virtual std::string Name() const = 0;  // "analytic" or "bullet"
+};
+
+// A plant stepped `substeps` times per Advance with the brake held: the analytic reference at the
+// quarter car's wheel substep (sim.wheel_substeps), seen by the run loop at the Bullet step.
+class SubsteppedPlant final : public Plant {
+ public:
+  SubsteppedPlant(std::unique_ptr<Plant> inner, int substeps)
+      : inner_(std::move(inner)), substeps_(substeps) {}
+  void Advance(double brake_torque_nm) override {
+    for (int i = 0; i < substeps_; ++i) inner_->Advance(brake_torque_nm);
+  }
+  PlantState State() const override { return inner_->State(); }
+  PlantLedger Ledger() const override { return inner_->Ledger(); }
+  double step_s() const override { return inner_->step_s() * substeps_; }
+  std::string Name() const override { return inner_->Name(); }
+
+ private:
+  std::unique_ptr<Plant> inner_;
+  int substeps_;
 };
 
 }  // namespace brakelab

@@ -19,6 +19,7 @@ void ValidateQuarterCarDef(const QuarterCarDef& def) {
   RequireNonNegative(def.initial_speed_mps, "vehicle.initial_speed_mps");
   RequirePositive(def.gravity_mps2, "sim.gravity_mps2");
   RequirePositive(def.slip_speed_floor_mps, "tire.slip_speed_floor_mps");
+  ValidateRelaxationDef(def.relaxation);
   ValidateDisturbanceDef(def.disturbance);
 }
 

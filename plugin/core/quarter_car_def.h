@@ -3,6 +3,7 @@
 #define BRAKELAB_PLUGIN_CORE_QUARTER_CAR_DEF_H_
 
 #include "brakelab/controller/slip.h"
+#include "brakelab/plugin/tire/relaxation.h"
 
 namespace brakelab {
 
@@ -30,6 +31,9 @@ struct QuarterCarDef {
   double initial_speed_mps = 20.0;  // vehicle.initial_speed_mps: v0 (wheel rolls freely: ω0 = v0/R)
   double gravity_mps2 = 9.8;        // sim.gravity_mps2: paper Table 1 uses 9.8
   double slip_speed_floor_mps = kDefaultSlipSpeedFloorMps;  // tire.slip_speed_floor_mps
+  // tire.relaxation_*_m: the relaxed slip that takes over below the floor (relaxation.h
+  // TireSlipRatio; the quarter car uses the longitudinal length only).
+  RelaxationDef relaxation;
   DisturbanceDef disturbance;
 };
 

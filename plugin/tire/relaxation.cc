@@ -1,5 +1,6 @@
 #include "brakelab/plugin/tire/relaxation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -22,18 +23,45 @@ double RelaxStep(double x, double u, double vx_abs, double sigma, double h) {
 
 }  // namespace
 
-SlipRelaxation::SlipRelaxation(const RelaxationDef& def) : def_(def) {
+void ValidateRelaxationDef(const RelaxationDef& def) {
   RequirePositive(def.longitudinal_m, "tire.relaxation_longitudinal_m");
   RequirePositive(def.lateral_m, "tire.relaxation_lateral_m");
 }
 
-void SlipRelaxation::Step(const WheelVelocity& v, double step_s) {
+double TireSlipAngle(double vx_mps, double vy_mps, double tan_alpha_state, double speed_floor_mps) {
+  const double v = std::abs(vx_mps);
+  const double d = std::max(v, speed_floor_mps);
+  return std::atan2(vy_mps + (d - v) * tan_alpha_state, d);
+}
+
+SlipRelaxation::SlipRelaxation(const RelaxationDef& def) : def_(def) { ValidateRelaxationDef(def); }
+
+void SlipRelaxation::Step(const WheelVelocity& v, double step_s) { Step(v, step_s, 1.0); }
+
+void SlipRelaxation::Step(const WheelVelocity& v, double step_s, double stiffness_ratio) {
   if (!std::isfinite(step_s) || step_s < 0.0) {
     throw std::invalid_argument("SlipRelaxation::Step: step_s must be finite and >= 0");
   }
   const double vx_abs = std::abs(v.vx_mps);
-  kappa_ = RelaxStep(kappa_, v.vx_mps - v.rolling_speed_mps, vx_abs, def_.longitudinal_m, step_s);
-  tan_alpha_ = RelaxStep(tan_alpha_, v.vy_mps, vx_abs, def_.lateral_m, step_s);
+  kappa_ = RelaxStep(kappa_, v.vx_mps - v.rolling_speed_mps, vx_abs,
+                     def_.longitudinal_m * stiffness_ratio, step_s);
+  tan_alpha_ = RelaxStep(tan_alpha_, v.vy_mps, vx_abs, def_.lateral_m * stiffness_ratio, step_s);
+}
+
+void SlipRelaxation::Track(const WheelVelocity& v, double step_s, double speed_floor_mps,
+                           const TireModel& tire) {
+  const double vx_abs = std::abs(v.vx_mps);
+  if (vx_abs >= speed_floor_mps) {
+    kappa_ = (v.vx_mps - v.rolling_speed_mps) / vx_abs;
+    tan_alpha_ = v.vy_mps / vx_abs;
+    return;
+  }
+  // The resultant slip of the relaxed state, as TireModel::Force forms it.
+  const double alpha = std::atan(tan_alpha_);
+  const double s = std::hypot(kappa_ * std::cos(alpha), std::sin(alpha));
+  const double slope0 = tire.MuSlope(0.0);
+  const double ratio = slope0 > 0.0 ? tire.MuSlope(s) / slope0 : 1.0;
+  Step(v, step_s, std::clamp(ratio, kMinRelaxationRatio, 1.0));
 }
 
 void SlipRelaxation::Reset(double slip_ratio, double slip_angle_rad) {
