@@ -47,6 +47,8 @@ BulletPlant::BulletPlant(const QuarterCarDef& def, Road road, const BulletWorldD
   BulletQuarterCarPlacement place;
   place.wheel_substeps = wdef.wheel_substeps;
   w.car = BulletQuarterCar::Attach(w.bullet.world, def, std::move(road), place);
+  // The brake of each Advance then acts over that same step, as in the analytic plant.
+  w.car->PlanFirstStep(wdef.physics_step_s);
 }
 
 BulletPlant::~BulletPlant() = default;

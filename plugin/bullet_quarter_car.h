@@ -51,6 +51,10 @@ class BulletQuarterCar {
   // Brake torque capacity [N·m] for the following substeps (≥ 0).
   void SetBrakeTorque(double torque_nm) { wheel_->SetBrakeTorque(torque_nm); }
 
+  // BulletWheel::PlanFirstStep: a brake torque set before the first stepSimulation then acts in
+  // its first substep (of step_s).
+  void PlanFirstStep(double step_s) { wheel_->PlanFirstStep(step_s); }
+
   // Optional: run `loop` inside every wheel substep (BulletWheel::SetControlLoop).
   void SetControlLoop(std::unique_ptr<ControlLoop> loop, const SlipReferenceDef& reference = {}) {
     wheel_->SetControlLoop(std::move(loop), reference);

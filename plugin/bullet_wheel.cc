@@ -138,7 +138,40 @@ BulletWheel::Solved BulletWheel::Capture(const Solved& previous, double step_s) 
 }
 
 void BulletWheel::SetBrakeTorque(double torque_nm) {
-  brake_torque_nm_ = std::isfinite(torque_nm) ? std::max(torque_nm, 0.0) : 0.0;
+  const double tb = std::isfinite(torque_nm) ? std::max(torque_nm, 0.0) : 0.0;
+  const bool changed = tb != brake_torque_nm_;
+  brake_torque_nm_ = tb;
+  if (!changed || !plan_.valid || loop_ || !fault_.empty()) return;
+  // Take the planned tire impulse back and plan the substep again with the new torque.
+  wheel_->applyImpulse(Forward(chassis_) * plan_.tire_impulse_ns, -kUp * def_.radius_m);
+  ApplyPlan();
+}
+
+void BulletWheel::PlanFirstStep(double step_s) {
+  RequirePositive(step_s, "sim.physics_step_s");
+  if (plan_.valid) return;
+  plan_ = {true, step_s, 0.0, 0.0, relax_, ledger_, 0.0};
+  ApplyPlan();
+}
+
+void BulletWheel::ApplyPlan() {
+  relax_ = plan_.relax;
+  ledger_ = plan_.ledger;
+  double tire_impulse = 0.0, motor_impulse = 0.0;
+  if (!WheelSubsteps(plan_.step_s, plan_.fz_n, plan_.accel_mps2, tire_impulse, motor_impulse)) {
+    plan_.valid = false;
+    return;
+  }
+  // The tire impulse at the contact patch. An impulse changes the velocity at once, so it acts in
+  // exactly one substep however the caller steps the world (a force would persist over all
+  // substeps of one stepSimulation). The braking force on the tire points backwards at the
+  // patch (−R up from the hub): the torque (−R up) × (−Fx forward) = +R Fx axle spins the wheel
+  // up (paper eq. 1).
+  wheel_->applyImpulse(-Forward(chassis_) * tire_impulse, -kUp * def_.radius_m);
+  plan_.tire_impulse_ns = tire_impulse;
+  // Friction brake for the next solve (docs/design.md §4): motor to 0 rad/s, |impulse| at most
+  // what the wheel substeps' brake delivered (WheelSubsteps).
+  hinge_->enableAngularMotor(true, 0.0, motor_impulse);
 }
 
 void BulletWheel::SetControlLoop(std::unique_ptr<ControlLoop> loop,
@@ -181,19 +214,8 @@ void BulletWheel::updateAction(btCollisionWorld*, btScalar step_s) {
   const double fz = NormalLoadFromContacts(step_s);
   const double accel = started_ ? (solved_.hub_speed_mps - previous.hub_speed_mps) / h : 0.0;
   started_ = true;
-  double tire_impulse = 0.0, motor_impulse = 0.0;
-  if (!WheelSubsteps(h, fz, accel, tire_impulse, motor_impulse)) return;
-
-  // 3. The tire impulse at the contact patch. An impulse changes the velocity at once, so it acts
-  //    in exactly one substep however the caller steps the world (a force would persist over all
-  //    substeps of one stepSimulation). The braking force on the tire points backwards at the
-  //    patch (−R up from the hub): the torque (−R up) × (−Fx forward) = +R Fx axle spins the
-  //    wheel up (paper eq. 1).
-  wheel_->applyImpulse(-Forward(chassis_) * tire_impulse, -kUp * def_.radius_m);
-
-  // 4. Friction brake for the next solve (docs/design.md §4): motor to 0 rad/s, |impulse| at most
-  //    what the wheel substeps' brake delivered (below).
-  hinge_->enableAngularMotor(true, 0.0, motor_impulse);
+  plan_ = {true, h, fz, accel, relax_, ledger_, 0.0};
+  ApplyPlan();
 }
 
 bool BulletWheel::WheelSubsteps(double step_s, double fz, double accel_mps2,
@@ -220,7 +242,8 @@ bool BulletWheel::WheelSubsteps(double step_s, double fz, double accel_mps2,
       m.slip_ref = ref.value;
       m.slip_ref_rate = ref.rate;
       m.slip_ref_accel = ref.accel;
-      SetBrakeTorque(loop_->Advance(m));
+      const double tb = loop_->Advance(m);
+      brake_torque_nm_ = std::isfinite(tb) ? std::max(tb, 0.0) : 0.0;
     }
     const WheelVelocity wv{v, 0.0, omega * r};
     const double slip = relax_.TireSlipRatioAt(wv, def_.slip_speed_floor_mps);

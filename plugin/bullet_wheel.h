@@ -75,8 +75,15 @@ class BulletWheel final : public btActionInterface {
   BulletWheel(const BulletWheel&) = delete;
   BulletWheel& operator=(const BulletWheel&) = delete;
 
-  // Brake torque capacity [N·m] for the following substeps (≥ 0; non-finite means 0).
+  // Brake torque capacity [N·m] for the following substeps (≥ 0; non-finite means 0). Set
+  // between two stepSimulation calls, it acts from the next solve on: the coming substep, which
+  // updateAction planned with the old torque, is planned again (its tire impulse taken back).
   void SetBrakeTorque(double torque_nm);
+
+  // Plans the first substep (of step_s, the world's fixed substep) now, so that a brake torque set
+  // before the first stepSimulation acts in it, as in the analytic plant; without it the brake
+  // starts one substep late. BulletPlant calls it. No normal load is known yet: Fx = 0 in it.
+  void PlanFirstStep(double step_s);
 
   // Optional: run `loop` inside every wheel substep (zero-order hold at its control period), so the
   // ABS runs at its own rate however the caller steps the world. It measures the hub speed and ω.
@@ -113,6 +120,8 @@ class BulletWheel final : public btActionInterface {
     double x_m = 0.0, hub_speed_mps = 0.0, chassis_speed_mps = 0.0, omega_radps = 0.0;
   };
   Solved Capture(const Solved& previous, double step_s) const;
+  // Plans the coming substep from plan_ (restoring the states it saved) and applies it.
+  void ApplyPlan();
   // Runs the spin / tire / brake loop over the Bullet substep `step_s` in def_.substeps parts;
   // returns false (and sets fault_) on a non-finite value.
   bool WheelSubsteps(double step_s, double fz_n, double accel_mps2, double& tire_impulse_ns,
@@ -137,6 +146,15 @@ class BulletWheel final : public btActionInterface {
   Solved solved_;
   SlipRelaxation relax_;  // κ' (relaxation.h)
   double last_slip_ = 0.0, last_mu_ = 0.0, last_fx_n_ = 0.0, last_fz_n_ = 0.0;
+  // The coming substep's plan: its inputs and the states before it, so SetBrakeTorque can redo it.
+  struct Plan {
+    bool valid = false;
+    double step_s = 0.0, fz_n = 0.0, accel_mps2 = 0.0;
+    SlipRelaxation relax;
+    WheelLedger ledger;
+    double tire_impulse_ns = 0.0;  // applied to the wheel
+  };
+  Plan plan_;
   WheelLedger ledger_;
   std::string fault_;
 };
