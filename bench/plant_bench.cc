@@ -71,6 +71,51 @@ void BM_BareBulletStep(benchmark::State& state) {
 }
 BENCHMARK(BM_BareBulletStep)->Arg(4)->Arg(10)->Unit(benchmark::kMillisecond);
 
+// The quarter car's two step schemes over the same 2 s of braking at 1000 N·m, against bare Bullet
+// at the same world step (4 solver iterations). Args: {Bullet step [µs], wheel substeps}; 100/1 is
+// everything at 1e-4 s, 1000/10 Bullet at 1e-3 s with the wheel loop in 10 substeps
+// (plugin/README.md, "Wheel substeps"). us_per_step is per Bullet step.
+constexpr double kSchemeSimulatedS = 2.0;
+
+template <typename Make, typename StepFn>
+void SchemeLoop(benchmark::State& state, double step_s, Make make, StepFn step) {
+  const long steps = std::lround(kSchemeSimulatedS / step_s);
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto p = make();
+    state.ResumeTiming();
+    for (long i = 0; i < steps; ++i) step(*p);
+    benchmark::ClobberMemory();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["us_per_step"] = benchmark::Counter(
+      n * steps * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["realtime_factor"] =
+      benchmark::Counter(n * kSchemeSimulatedS, benchmark::Counter::kIsRate);
+}
+
+void BM_BulletQuarterCarScheme(benchmark::State& state) {
+  BulletWorldDef w;
+  w.physics_step_s = static_cast<double>(state.range(0)) * 1e-6;
+  w.wheel_substeps = static_cast<int>(state.range(1));
+  SchemeLoop(
+      state, w.physics_step_s,
+      [&] { return std::make_unique<BulletPlant>(QuarterCarDef{}, DryAsphalt(), w); },
+      [](Plant& p) { p.Advance(1000.0); });
+}
+BENCHMARK(BM_BulletQuarterCarScheme)
+    ->Args({100, 1})
+    ->Args({1000, 10})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_BareBulletScheme(benchmark::State& state) {
+  const double step_s = static_cast<double>(state.range(0)) * 1e-6;
+  SchemeLoop(
+      state, step_s, [&] { return std::make_unique<bench::BareBulletWorld>(step_s, 4); },
+      [](bench::BareBulletWorld& w) { w.Step(); });
+}
+BENCHMARK(BM_BareBulletScheme)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+
 // The constant-torque scene (scenes/paper_dry_asphalt_constant.toml) from file to summary.
 void DefaultScene(benchmark::State& state, const char* plant) {
   double simulated_s = 0.0;
