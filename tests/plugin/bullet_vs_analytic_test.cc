@@ -34,13 +34,46 @@ TEST_P(ConstantTorque, BulletAgreesWithAnalyticOnDistanceTimeAndSlip) {
   const auto b = Brake(Which::kBullet, MakeConstantBrake({torque}));
   ASSERT_TRUE(a.result.summary.stopped);
   ASSERT_TRUE(b.result.summary.stopped);
+  // Measured 4.5e-9 (500 N·m) and 3.6e-8 (1000 N·m) in distance (docs/design.md §4).
   EXPECT_LT(RelErr(b.result.summary.stopping_distance_m, a.result.summary.stopping_distance_m),
-            1e-3);
-  EXPECT_LT(RelErr(b.result.summary.stopping_time_s, a.result.summary.stopping_time_s), 1e-3);
+            1e-6);
+  EXPECT_LT(RelErr(b.result.summary.stopping_time_s, a.result.summary.stopping_time_s), 1e-6);
   EXPECT_LT(SlipRmsDifference(a.result.trace, b.result.trace), 1e-3);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperVehicleDryAsphalt, ConstantTorque, ::testing::Values(500.0, 1000.0));
+
+// The quarter car's coarse scheme (plugin/README.md, "Wheel substeps"): Bullet at 1e-3 s with the
+// wheel loop in 10 substeps, the analytic plant at 1e-4 s seen every 1e-3 s. Measured: distance
+// 1.5e-5 (500 N·m) and 4.5e-5 (1000 N·m) relative, time 1e-12.
+class WheelSubsteps : public ::testing::TestWithParam<double> {};
+
+TEST_P(WheelSubsteps, BulletAtAMillisecondAgreesWithAnalyticOnDistanceAndTime) {
+  const Road road = PresetRoad();
+  ControlLoopDef loop_def;
+  loop_def.physics_step_s = 1e-3;
+  loop_def.control_period_s = 1e-3;
+  RunSummary sum[2];
+  for (int i = 0; i < 2; ++i) {
+    std::unique_ptr<Plant> plant;
+    if (i == 0) {
+      plant = std::make_unique<SubsteppedPlant>(
+          std::make_unique<AnalyticPlant>(QuarterCarDef{}, road, 1e-4), 10);
+    } else {
+      BulletWorldDef w;
+      w.physics_step_s = 1e-3;
+      w.wheel_substeps = 10;
+      plant = std::make_unique<BulletPlant>(QuarterCarDef{}, road, w);
+    }
+    ControlLoop loop(MakeConstantBrake({GetParam()}), loop_def);
+    sum[i] = RunBraking(*plant, loop, road, RunDef{}).summary;
+    ASSERT_TRUE(sum[i].stopped);
+  }
+  EXPECT_LT(RelErr(sum[1].stopping_distance_m, sum[0].stopping_distance_m), 1e-4);
+  EXPECT_LT(RelErr(sum[1].stopping_time_s, sum[0].stopping_time_s), 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperVehicleDryAsphalt, WheelSubsteps, ::testing::Values(500.0, 1000.0));
 
 TEST(LockedWheel, BothPlantsStopWithinOnePercentOfTheSlidingClosedForm) {
   const double mu1 = PresetRoad().TireAt(0).Mu(1.0);
