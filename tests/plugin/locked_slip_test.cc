@@ -107,5 +107,24 @@ TEST(TireRelaxation, StopsAConstantTorqueQuarterCarSmoothlyBelowTheFloor) {
   EXPECT_NEAR(stop[1], stop[0], 1e-4 * stop[0]);
 }
 
+TEST(TireRelaxation, RefusesANonPositiveRelaxationLengthNamingTheSceneKey) {
+  QuarterCarDef quarter;
+  quarter.relaxation.longitudinal_m = 0.0;
+  try {
+    ValidateQuarterCarDef(quarter);
+    ADD_FAILURE() << "accepted a zero relaxation length";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "tire.relaxation_longitudinal_m");
+  }
+  CarDef car;
+  car.relaxation.lateral_m = -0.1;
+  try {
+    ValidateCarDef(car);
+    ADD_FAILURE() << "accepted a negative relaxation length";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "tire.relaxation_lateral_m");
+  }
+}
+
 }  // namespace
 }  // namespace brakelab
