@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "brakelab/controller/validate.h"
 #include "brakelab/plugin/bullet_car_plant.h"
 #include "brakelab/plugin/core/double_track_plant.h"
 #include "brakelab/tests/support/braking_fixture.h"
