@@ -62,6 +62,12 @@ void SlipRelaxation::Track(const WheelVelocity& v, double step_s, double speed_f
   const double slope0 = tire.MuSlope(0.0);
   const double ratio = slope0 > 0.0 ? tire.MuSlope(s) / slope0 : 1.0;
   Step(v, step_s, std::clamp(ratio, kMinRelaxationRatio, 1.0));
+  // Full sliding bounds the carcass deflection: |κ'| ≤ 1 (every model's μ is flat past |κ| = 1)
+  // and |α'| ≤ 45°. Unbounded, the steady state (vx − ωR)/|vx| of a wheel whose hub nearly stops
+  // would wind κ' far past −1, and unwinding it would drive the wheel backwards (a car spinning
+  // on split-μ tripped the run's backwards-spin guard).
+  kappa_ = std::clamp(kappa_, -1.0, 1.0);
+  tan_alpha_ = std::clamp(tan_alpha_, -kMaxRelaxedTanSlipAngle, kMaxRelaxedTanSlipAngle);
 }
 
 void SlipRelaxation::Reset(double slip_ratio, double slip_angle_rad) {

@@ -15,6 +15,9 @@ namespace brakelab {
 // The smallest σ_eff/σ0 of SlipRelaxation::Track (a sliding tire: σ_eff = 2 mm for σ0 = 0.2 m).
 inline constexpr double kMinRelaxationRatio = 0.01;
 
+// Below the floor the states saturate at full sliding: |κ'| ≤ 1 and |tan α'| ≤ this (45°).
+inline constexpr double kMaxRelaxedTanSlipAngle = 1.0;
+
 struct RelaxationDef {
   double longitudinal_m = 0.2;  // tire.relaxation_longitudinal_m: σκ
   double lateral_m = 0.3;       // tire.relaxation_lateral_m: σα
