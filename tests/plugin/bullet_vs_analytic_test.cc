@@ -45,7 +45,9 @@ INSTANTIATE_TEST_SUITE_P(PaperVehicleDryAsphalt, ConstantTorque, ::testing::Valu
 
 // The quarter car's coarse scheme (plugin/README.md, "Wheel substeps"): Bullet at 1e-3 s with the
 // wheel loop in 10 substeps, the analytic plant at 1e-4 s seen every 1e-3 s. Measured: distance
-// 1.5e-5 (500 N·m) and 4.5e-5 (1000 N·m) relative, time 1e-12.
+// 1.5e-5 (500 N·m) and 4.5e-5 (1000 N·m) relative, time 1e-12. The distance gap is the contact's
+// Fz, which 4 solver iterations leave scattered at 1e-3 s (plugin/README.md); hence 1e-4, not the
+// fine scheme's 1e-6.
 class WheelSubsteps : public ::testing::TestWithParam<double> {};
 
 TEST_P(WheelSubsteps, BulletAtAMillisecondAgreesWithAnalyticOnDistanceAndTime) {
