@@ -9,6 +9,7 @@ namespace brakelab {
 void ValidateSlipReferenceDef(const SlipReferenceDef& def) {
   RequireInRange(def.slip, 0.0, 1.0, "reference.slip");
   RequirePositive(def.ramp_time_s, "reference.ramp_time_s");
+  if (def.type == SlipReferenceType::kIdentified) ValidateSurfaceIdentifierDef(def.identifier);
 }
 
 const char* SlipReferenceName(SlipReferenceType type) {
@@ -19,6 +20,8 @@ const char* SlipReferenceName(SlipReferenceType type) {
       return "ramp";
     case SlipReferenceType::kOptimal:
       return "optimal";
+    case SlipReferenceType::kIdentified:
+      return "identified";
   }
   return "?";
 }
@@ -33,6 +36,7 @@ SlipReferenceValue EvaluateSlipReference(const SlipReferenceDef& def, double t_s
         return {def.slip * t_s / def.ramp_time_s, def.slip / def.ramp_time_s, 0.0};
       return {def.slip, 0.0, 0.0};
     case SlipReferenceType::kOptimal:
+    case SlipReferenceType::kIdentified:
       return {optimal_slip_here, 0.0, 0.0};
   }
   return {};

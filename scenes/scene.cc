@@ -158,6 +158,31 @@ BurckhardtCoefficients SurfaceCoefficients(const SurfaceSpec& s) {
 
 std::string SurfaceLabel(const SurfaceSpec& s) { return s.has_coefficients ? "custom" : s.preset; }
 
+void FillEcuModel(Scene& scene) {
+  const int wheels = scene.is_car() ? kCarWheels : 1;
+  SurfaceIdentifierDef& id = scene.run.reference.identifier;
+  id.normal_load_n.clear();
+  for (int i = 0; i < wheels; ++i) {
+    const NominalModel m = BuildNominalModel(scene, i);
+    if (i == 0) {
+      id.wheel_inertia_kgm2 = m.wheel_inertia_kgm2;
+      id.wheel_radius_m = m.wheel_radius_m;
+      id.slip_speed_floor_mps = m.slip_speed_floor_mps;
+      scene.run.sensors.wheel_radius_m = m.wheel_radius_m;
+    }
+    id.normal_load_n.push_back(m.normal_load_n);
+  }
+  id.candidates.clear();
+  for (const std::string& name : BurckhardtPresetNames()) {
+    BurckhardtDef def;
+    def.c = *BurckhardtPreset(name);
+    def.label = name;
+    auto tire = std::make_shared<BurckhardtTire>(def);
+    id.candidates.push_back(
+        {name, [tire](double slip) { return tire->Mu(slip); }, tire->OptimalSlip()});
+  }
+}
+
 double InitialSpeed(const Scene& scene) {
   return scene.is_car() ? scene.car.initial_speed_mps : scene.vehicle.initial_speed_mps;
 }

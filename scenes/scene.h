@@ -141,6 +141,12 @@ NominalModel BuildNominalModel(const Scene& scene, int wheel = 0);
 BurckhardtCoefficients SurfaceCoefficients(const SurfaceSpec& surface);
 std::string SurfaceLabel(const SurfaceSpec& surface);  // the preset's name, or "custom"
 
+// Fills what the ECU knows of its own vehicle into scene.run (the loader calls it after reading
+// every key): the nominal wheel (controller.model_* or the vehicle's) for sensors.wheel_radius_m
+// and the identifier, the identifier's F̂z per wheel (the nominal model's, car_def.h order), and
+// its candidate surfaces: the seven Burckhardt presets at θ = 1 (docs/design.md §10).
+void FillEcuModel(Scene& scene);
+
 // The vehicle's initial speed and its name ("quarter_car" or "car").
 double InitialSpeed(const Scene& scene);
 const char* VehicleTypeName(VehicleType type);

@@ -368,13 +368,39 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
   }
   if (const toml::table* t = top.Table("reference")) {
     KeyReader r(*t, "reference.", file, pos);
-    std::string type = SlipReferenceName(sc.run.reference.type);
-    r.String("type", type, {"step", "ramp", "optimal"});
-    sc.run.reference.type = type == "step"   ? SlipReferenceType::kStep
-                            : type == "ramp" ? SlipReferenceType::kRamp
-                                             : SlipReferenceType::kOptimal;
+    r.Enum("type", sc.run.reference.type, {"step", "ramp", "optimal", "identified"});
     r.Number("slip", sc.run.reference.slip);
     r.Number("ramp_time_s", sc.run.reference.ramp_time_s);
+    SurfaceIdentifierDef& id = sc.run.reference.identifier;
+    r.Number("memory_s", id.memory_s);
+    r.Number("filter_s", id.filter_s);
+    r.Number("min_speed_mps", id.min_speed_mps);
+    r.Finish();
+  }
+  if (const toml::table* t = top.Table("sensors")) {
+    KeyReader r(*t, "sensors.", file, pos);
+    SensorDef& d = sc.run.sensors;
+    auto boolean = [&r](std::string_view key, bool& out) {
+      const toml::node* n = r.Get(key);
+      if (!n) return;
+      const auto* b = n->as_boolean();
+      if (!b) r.Fail(*n, r.Full(key), "expected a boolean, got " + TypeName(*n));
+      out = b->get();
+    };
+    boolean("oracle", d.oracle);
+    r.Integer("wheel_teeth", d.wheel_teeth);
+    r.Number("wheel_noise_radps", d.wheel_noise_radps);
+    r.Number("wheel_resolution_radps", d.wheel_resolution_radps);
+    boolean("accelerometer", d.accelerometer);
+    r.Number("accel_noise_mps2", d.accel_noise_mps2);
+    r.Number("accel_bias_mps2", d.accel_bias_mps2);
+    r.Number("accel_resolution_mps2", d.accel_resolution_mps2);
+    r.Number("accel_margin_mps2", d.accel_margin_mps2);
+    r.Number("max_decel_mps2", d.max_decel_mps2);
+    r.Number("max_accel_mps2", d.max_accel_mps2);
+    int seed = static_cast<int>(d.seed);
+    r.Integer("seed", seed);
+    d.seed = seed;
     r.Finish();
   }
   if (const toml::table* t = top.Table("disturbance")) {
@@ -410,6 +436,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
   // Range checks live in the factories (one source of truth); map their key back to a position.
   try {
     ValidateScene(sc);
+    FillEcuModel(sc);  // from the validated vehicle and controller model
   } catch (const ConfigError& e) {
     // The factories name the exact key path (road.segments[1].c2); a key the file does not give
     // (its default is at fault) points at the nearest enclosing table that it does give.

@@ -4,9 +4,12 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
+#include "brakelab/controller/speed_estimator.h"
+#include "brakelab/controller/surface_identifier.h"
 #include "brakelab/plugin/core/slip_metrics.h"
 
 namespace brakelab {
@@ -21,22 +24,28 @@ constexpr double kLockMinDuration_s = 0.05;  // ... for more than 50 ms
 constexpr double kBackwardsRimSpeedMps = 0.01;
 
 // One list each for the body's and a wheel's columns: the header and the rows both read it.
+struct BodyInputs {
+  double steer_rad = 0.0;
+  double v_est_mps = 0.0;  // the speed the ECU used (the CG's true speed under sensors.oracle)
+};
 struct CarColumn {
   const char* name;
-  double (*value)(const CarState& s, double steer_rad);
+  double (*value)(const CarState& s, const BodyInputs& in);
 };
 const CarColumn kBodyColumns[] = {
-    {"t_s", [](const CarState& s, double) { return s.t_s; }},
-    {"x_m", [](const CarState& s, double) { return s.x_m; }},
-    {"y_m", [](const CarState& s, double) { return s.y_m; }},
-    {"v_mps", [](const CarState& s, double) { return s.speed_mps; }},
-    {"vx_mps", [](const CarState& s, double) { return s.vx_mps; }},
-    {"vy_mps", [](const CarState& s, double) { return s.vy_mps; }},
-    {"yaw_deg", [](const CarState& s, double) { return s.yaw_rad * kDeg; }},
-    {"yaw_rate_degps", [](const CarState& s, double) { return s.yaw_rate_radps * kDeg; }},
-    {"pitch_deg", [](const CarState& s, double) { return s.pitch_rad * kDeg; }},
-    {"roll_deg", [](const CarState& s, double) { return s.roll_rad * kDeg; }},
-    {"steer_deg", [](const CarState&, double steer) { return steer * kDeg; }},
+    {"t_s", [](const CarState& s, const BodyInputs&) { return s.t_s; }},
+    {"x_m", [](const CarState& s, const BodyInputs&) { return s.x_m; }},
+    {"y_m", [](const CarState& s, const BodyInputs&) { return s.y_m; }},
+    {"v_mps", [](const CarState& s, const BodyInputs&) { return s.speed_mps; }},
+    {"vx_mps", [](const CarState& s, const BodyInputs&) { return s.vx_mps; }},
+    {"vy_mps", [](const CarState& s, const BodyInputs&) { return s.vy_mps; }},
+    {"yaw_deg", [](const CarState& s, const BodyInputs&) { return s.yaw_rad * kDeg; }},
+    {"yaw_rate_degps",
+     [](const CarState& s, const BodyInputs&) { return s.yaw_rate_radps * kDeg; }},
+    {"pitch_deg", [](const CarState& s, const BodyInputs&) { return s.pitch_rad * kDeg; }},
+    {"roll_deg", [](const CarState& s, const BodyInputs&) { return s.roll_rad * kDeg; }},
+    {"steer_deg", [](const CarState&, const BodyInputs& in) { return in.steer_rad * kDeg; }},
+    {"v_est_mps", [](const CarState&, const BodyInputs& in) { return in.v_est_mps; }},
 };
 
 struct WheelInputs {
@@ -51,6 +60,7 @@ const WheelColumn kWheelColumns[] = {
     {"omega_radps", [](const CarWheelState& w, const WheelInputs&) { return w.omega_radps; }},
     {"slip", [](const CarWheelState& w, const WheelInputs&) { return w.slip; }},
     {"slip_ref", [](const CarWheelState&, const WheelInputs& in) { return in.slip_ref; }},
+    {"slip_opt_true", [](const CarWheelState& w, const WheelInputs&) { return w.optimal_slip; }},
     {"slip_angle_deg",
      [](const CarWheelState& w, const WheelInputs&) { return w.slip_angle_rad * kDeg; }},
     {"mu", [](const CarWheelState& w, const WheelInputs&) { return w.mu; }},
@@ -73,9 +83,9 @@ const WheelColumn kWheelColumns[] = {
      }},
 };
 
-void AppendRow(const CarState& s, double steer, const std::array<WheelInputs, kCarWheels>& in,
-               std::vector<double>& out) {
-  for (const CarColumn& c : kBodyColumns) out.push_back(c.value(s, steer));
+void AppendRow(const CarState& s, const BodyInputs& body,
+               const std::array<WheelInputs, kCarWheels>& in, std::vector<double>& out) {
+  for (const CarColumn& c : kBodyColumns) out.push_back(c.value(s, body));
   for (int i = 0; i < kCarWheels; ++i) {
     for (const WheelColumn& c : kWheelColumns) out.push_back(c.value(s.wheels[i], in[i]));
   }
@@ -156,15 +166,43 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
   CarState s = plant.State();
   const double yaw0 = s.yaw_rad;
   sum.ideal_distance_m = CarIdealStoppingDistance(car, road, s.speed_mps, def.stop_speed_mps);
+  // The ECU's inputs (docs/design.md §10): under sensors.oracle each wheel's true ω and its hub's
+  // true speed; else the four wheel sensors' ω and one v̂ for every wheel (no yaw correction to the
+  // hubs). Under reference.type = "identified" each wheel its own identifier.
+  std::optional<EcuSensors> ecu;
+  std::array<double, kCarWheels> omega_true{};
+  auto true_omegas = [&](const CarState& st) {
+    for (int i = 0; i < kCarWheels; ++i) omega_true[i] = st.wheels[i].omega_radps;
+    return std::span<const double>(omega_true);
+  };
+  if (!def.sensors.oracle) {
+    ecu.emplace(def.sensors, kCarWheels, def.sensors.wheel_radius_m);
+    ecu->Reset(s.t_s, true_omegas(s));
+  }
+  std::vector<SurfaceIdentifier> identifiers;
+  if (def.reference.type == SlipReferenceType::kIdentified) {
+    for (int i = 0; i < kCarWheels; ++i) {
+      identifiers.emplace_back(def.reference.identifier, i, def.reference.slip);
+    }
+  }
+  auto reference_slip = [&](int i, const CarWheelState& w) {
+    return identifiers.empty() ? w.optimal_slip : identifiers[i].optimal_slip();
+  };
+  const double ts = loops[0]->steps_per_period() * h;  // the ECU samples at wheel 0's period
+  double v_at_tick = s.speed_mps;
+  std::array<double, kCarWheels> omega_used{};
+  BodyInputs body{0.0, s.speed_mps};
   std::array<WheelInputs, kCarWheels> in{};
   for (int i = 0; i < kCarWheels; ++i) {
-    in[i].slip_ref = EvaluateSlipReference(def.reference, s.t_s, s.wheels[i].optimal_slip).value;
+    in[i].slip_ref =
+        EvaluateSlipReference(def.reference, s.t_s, reference_slip(i, s.wheels[i])).value;
   }
   driver.Reset();
   double steer =
       car_run.driver.type == DriverType::kOpenLoop ? SteeringAngleAt(car_run.steering, s.t_s) : 0.0;
+  body.steer_rad = steer;
   std::vector<double> prev_row, row;
-  AppendRow(s, steer, in, prev_row);
+  AppendRow(s, body, in, prev_row);
   table.values.insert(table.values.end(), prev_row.begin(), prev_row.end());
 
   std::array<SlipMetrics, kCarWheels> metrics;
@@ -179,13 +217,28 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
   long step = 0;
   while (s.speed_mps > def.stop_speed_mps && step < max_steps) {
     std::array<double, kCarWheels> tb{};
+    const bool control_tick = step % loops[0]->steps_per_period() == 0;
+    if (control_tick && ecu) {
+      ecu->Sample(s.t_s, (s.speed_mps - v_at_tick) / ts, ts);
+      v_at_tick = s.speed_mps;
+      for (int i = 0; i < kCarWheels; ++i) omega_used[i] = ecu->omega_radps(i);
+      body.v_est_mps = ecu->v_mps();
+    } else if (!ecu) {
+      for (int i = 0; i < kCarWheels; ++i) omega_used[i] = s.wheels[i].omega_radps;
+    }
     for (int i = 0; i < kCarWheels; ++i) {
       const CarWheelState& w = s.wheels[i];
-      const SlipReferenceValue ref = EvaluateSlipReference(def.reference, s.t_s, w.optimal_slip);
+      // The oracle: the wheel centre's true speed along its heading.
+      const double v_used = ecu ? ecu->v_mps() : w.hub_speed_mps;
+      if (control_tick && !identifiers.empty()) {
+        identifiers[i].Update(loops[i]->torque_nm(), omega_used[i], v_used, ts);
+      }
+      const SlipReferenceValue ref =
+          EvaluateSlipReference(def.reference, s.t_s, reference_slip(i, w));
       BrakeMeasurement m;
       m.t_s = s.t_s;
-      m.omega_radps = w.omega_radps;
-      m.v_mps = w.hub_speed_mps;  // the oracle: the wheel centre's true speed along its heading
+      m.omega_radps = omega_used[i];
+      m.v_mps = v_used;
       m.slip_ref = ref.value;
       m.slip_ref_rate = ref.rate;
       m.slip_ref_accel = ref.accel;
@@ -197,6 +250,11 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
     ++step;
     s = plant.State();
     RequireFinite(s, sum.plant);
+    if (ecu) {
+      ecu->Observe(s.t_s, true_omegas(s));
+    } else {
+      body.v_est_mps = s.speed_mps;
+    }
     distance += 0.5 * (prev_speed + s.speed_mps) * h;
     prev_speed = s.speed_mps;
     const bool window = in_window && s.speed_mps >= def.metrics_end_speed_mps;
@@ -214,7 +272,7 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
            << " rad/s) at t = " << s.t_s << " s; the result would be wrong";
         throw std::runtime_error(os.str());
       }
-      in[i].slip_ref = EvaluateSlipReference(def.reference, s.t_s, w.optimal_slip).value;
+      in[i].slip_ref = EvaluateSlipReference(def.reference, s.t_s, reference_slip(i, w)).value;
       WheelSummary& ws = sum.wheels[i];
       ws.peak_brake_torque_nm = std::max(ws.peak_brake_torque_nm, w.brake_torque_nm);
       sum.peak_brake_torque_nm = std::max(sum.peak_brake_torque_nm, w.brake_torque_nm);
@@ -223,7 +281,8 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
     }
     sum.max_yaw_rate_degps = std::max(sum.max_yaw_rate_degps, std::abs(s.yaw_rate_radps) * kDeg);
     row.clear();
-    AppendRow(s, steer, in, row);
+    body.steer_rad = steer;
+    AppendRow(s, body, in, row);
 
     if (s.speed_mps <= def.stop_speed_mps) {
       // Interpolate every column at the crossing of the stop speed within this step.

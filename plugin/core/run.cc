@@ -4,9 +4,12 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
+#include "brakelab/controller/speed_estimator.h"
+#include "brakelab/controller/surface_identifier.h"
 #include "brakelab/controller/validate.h"
 #include "brakelab/plugin/core/slip_metrics.h"
 
@@ -18,16 +21,18 @@ constexpr double kLockMinDuration_s = 0.05;  // ... for more than 50 ms
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-TraceRow MakeRow(const PlantState& s, double slip_ref, const ControllerDiagnostics& d,
+TraceRow MakeRow(const PlantState& s, double slip_ref, double v_est, const ControllerDiagnostics& d,
                  double d_actual) {
   const bool model = d.valid && d.g != 0.0;
   TraceRow r;
   r.t_s = s.t_s;
   r.x_m = s.x_m;
   r.v_mps = s.v_mps;
+  r.v_est_mps = v_est;
   r.omega_radps = s.omega_radps;
   r.slip = s.slip;
   r.slip_ref = slip_ref;
+  r.slip_opt_true = s.optimal_slip;
   r.mu = s.mu;
   r.fx_n = s.fx_n;
   r.fz_n = s.fz_n;
@@ -85,6 +90,7 @@ void ValidateRunDef(const RunDef& def, double physics_step_s) {
   RequirePositive(def.max_time_s, "sim.max_time_s");
   RequirePositive(def.output_period_s, "sim.output_period_s");
   ValidateSlipReferenceDef(def.reference);
+  ValidateSensorDef(def.sensors);
   RequireNonNegative(def.metrics_end_speed_mps, "sim.metrics_end_speed_mps");
   RequirePositive(def.gravity_mps2, "sim.gravity_mps2");
   // Both counts below become integers in RunBraking; the bounds keep those conversions
@@ -137,8 +143,24 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
   sum.ideal_distance_m =
       road.IdealStoppingDistance(x0, s.v_mps, def.stop_speed_mps, def.gravity_mps2);
   result.trace.reserve(static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)));
-  SlipReferenceValue ref = EvaluateSlipReference(def.reference, s.t_s, s.optimal_slip);
-  TraceRow prev = MakeRow(s, ref.value, {}, kNaN);
+  // The ECU's inputs (docs/design.md §10): the true ω and v under sensors.oracle, else the wheel
+  // sensor's ω and the estimator's v̂; the identifier's λ* under reference.type = "identified".
+  std::optional<EcuSensors> ecu;
+  if (!def.sensors.oracle) {
+    ecu.emplace(def.sensors, 1, def.sensors.wheel_radius_m);
+    ecu->Reset(s.t_s, std::span<const double>(&s.omega_radps, 1));
+  }
+  std::optional<SurfaceIdentifier> identifier;
+  if (def.reference.type == SlipReferenceType::kIdentified) {
+    identifier.emplace(def.reference.identifier, 0, def.reference.slip);
+  }
+  auto reference_slip = [&](const PlantState& st) {
+    return identifier ? identifier->optimal_slip() : st.optimal_slip;
+  };
+  double v_used = s.v_mps, omega_used = s.omega_radps;
+  double v_at_tick = s.v_mps;  // true v at the last control instant (the accelerometer's mean)
+  SlipReferenceValue ref = EvaluateSlipReference(def.reference, s.t_s, reference_slip(s));
+  TraceRow prev = MakeRow(s, ref.value, v_used, {}, kNaN);
   result.trace.push_back(prev);
   double locked_for_s = 0.0;
   SlipMetrics metrics;
@@ -154,14 +176,27 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
   const bool already_stopped = s.v_mps <= def.stop_speed_mps;
   long step = 0;
   while (!already_stopped && step < max_steps) {
+    const bool control_tick = step % control_every == 0;
+    if (control_tick && ecu) {
+      ecu->Sample(s.t_s, (s.v_mps - v_at_tick) / ts, ts);
+      v_at_tick = s.v_mps;
+      omega_used = ecu->omega_radps(0);
+      v_used = ecu->v_mps();
+    } else if (!ecu) {
+      omega_used = s.omega_radps;
+      v_used = s.v_mps;
+    }
+    if (control_tick && identifier) {
+      identifier->Update(loop.torque_nm(), omega_used, v_used, ts);
+      ref = EvaluateSlipReference(def.reference, s.t_s, reference_slip(s));
+    }
     BrakeMeasurement m;
     m.t_s = s.t_s;
-    m.omega_radps = s.omega_radps;
-    m.v_mps = s.v_mps;
+    m.omega_radps = omega_used;
+    m.v_mps = v_used;
     m.slip_ref = ref.value;
     m.slip_ref_rate = ref.rate;
     m.slip_ref_accel = ref.accel;
-    const bool control_tick = step % control_every == 0;
     const double tb = loop.Advance(m);
     const ControllerDiagnostics diag = loop.controller().Diagnostics();
     if (control_tick) {
@@ -177,6 +212,7 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
     ++step;
     s = plant.State();
     RequireFiniteState(s, sum.plant);
+    if (ecu) ecu->Observe(s.t_s, std::span<const double>(&s.omega_radps, 1));
     if (s.omega_radps < -kBackwardsSpinRadps) {
       FailGuard(
           sum.plant, s.t_s,
@@ -190,8 +226,8 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
                       std::to_string(e) + " J with no source");
       }
     }
-    ref = EvaluateSlipReference(def.reference, s.t_s, s.optimal_slip);
-    TraceRow row = MakeRow(s, ref.value, diag, d_actual);
+    ref = EvaluateSlipReference(def.reference, s.t_s, reference_slip(s));
+    TraceRow row = MakeRow(s, ref.value, ecu ? v_used : s.v_mps, diag, d_actual);
     sum.peak_brake_torque_nm = std::max(sum.peak_brake_torque_nm, s.brake_torque_nm);
 
     if (in_window && s.v_mps >= def.metrics_end_speed_mps) {

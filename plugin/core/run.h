@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "brakelab/controller/control_loop.h"
+#include "brakelab/controller/sensors.h"
 #include "brakelab/controller/slip_reference.h"
 #include "brakelab/plugin/core/plant.h"
 #include "brakelab/plugin/tire/road.h"
@@ -20,6 +21,7 @@ struct RunDef {
   double max_time_s = 30.0;       // sim.max_time_s: hard stop
   double output_period_s = 1e-3;  // sim.output_period_s: trace row spacing (whole physics steps)
   SlipReferenceDef reference;     // [reference]: λd(t) given to the controller, slip metrics
+  SensorDef sensors;              // [sensors]: oracle, or the ECU's sensor models and v estimate
   double metrics_end_speed_mps = 2.0;  // sim.metrics_end_speed_mps: end of the slip-metric window
   double gravity_mps2 = 9.8;           // for the ideal distance
 };
@@ -39,13 +41,15 @@ inline constexpr double kExplicitStabilityLimit = 2.78;
 void ValidateStepStability(double normal_load_n, double wheel_inertia_kgm2, double radius_m,
                            double slip_speed_floor_mps, const Road& road, double physics_step_s);
 
-// One trace row. The last four columns are the controller's internal signals (NaN for a
-// controller without them) and the actual lumped uncertainty (docs/design.md §3, Fig. 4):
+// One trace row. v_est_mps is the speed the controller was given (the true v under
+// sensors.oracle), slip_opt_true the true λ* under the wheel (slip_ref is the identified λ* under
+// reference.type = "identified"). The last four columns are the controller's internal signals (NaN
+// for a controller without them) and the actual lumped uncertainty (docs/design.md §3, Fig. 4):
 //   d_actual = λ''_true − (F θ_true + G u), λ''_true by a central difference of the plant's slip
 //   over the control period, F, G and u from the controller's nominal model.
 struct TraceRow {
-  double t_s = 0, x_m = 0, v_mps = 0, omega_radps = 0, slip = 0, slip_ref = 0, mu = 0, fx_n = 0,
-         fz_n = 0, brake_torque_nm = 0;
+  double t_s = 0, x_m = 0, v_mps = 0, v_est_mps = 0, omega_radps = 0, slip = 0, slip_ref = 0,
+         slip_opt_true = 0, mu = 0, fx_n = 0, fz_n = 0, brake_torque_nm = 0;
   double slip_rate_est = 0, theta_hat = 0, d_hat = 0, d_actual = 0;
 };
 
@@ -58,9 +62,11 @@ inline constexpr TraceColumn kTraceColumns[] = {
     {"t_s", &TraceRow::t_s},
     {"x_m", &TraceRow::x_m},
     {"v_mps", &TraceRow::v_mps},
+    {"v_est_mps", &TraceRow::v_est_mps},
     {"omega_radps", &TraceRow::omega_radps},
     {"slip", &TraceRow::slip},
     {"slip_ref", &TraceRow::slip_ref},
+    {"slip_opt_true", &TraceRow::slip_opt_true},
     {"mu", &TraceRow::mu},
     {"fx_n", &TraceRow::fx_n},
     {"fz_n", &TraceRow::fz_n},

@@ -47,13 +47,13 @@ TEST(RunCommand, WritesTraceAndSummaryForTheDefaultScene) {
   ASSERT_EQ(RunCommand(o, so, se), kExitOk) << se.str();
   const std::string csv = Read(out / "trace.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "t_s,x_m,v_mps,omega_radps,slip,slip_ref,mu,fx_n,fz_n,brake_torque_nm,slip_rate_est,"
-            "theta_hat,d_hat,d_actual");
+            "t_s,x_m,v_mps,v_est_mps,omega_radps,slip,slip_ref,slip_opt_true,mu,fx_n,fz_n,"
+            "brake_torque_nm,slip_rate_est,theta_hat,d_hat,d_actual");
   // Every row has as many fields as the header.
   std::istringstream lines(csv);
   std::string line;
   while (std::getline(lines, line))
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 13) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 15) << line;
   const std::string json = Read(out / "summary.json");
   // Every metric of the table the quarter car reports (none of the car's), and the version of
   // the code that made them.

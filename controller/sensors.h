@@ -1,0 +1,97 @@
+// The ECU's sensor models (docs/design.md §10; controller/README.md, "Sensors"): what a wheel-speed
+// sensor and a longitudinal accelerometer report at the control instants, from the plant's true
+// signals. Deterministic: the noise comes from a seeded generator, so a run is bit-reproducible.
+#ifndef BRAKELAB_CONTROLLER_SENSORS_H_
+#define BRAKELAB_CONTROLLER_SENSORS_H_
+
+#include <cstdint>
+#include <random>
+
+namespace brakelab {
+
+// Scene [sensors]. With oracle = true (the default) the controller gets the true ω and v, as in
+// the paper, and every other key is ignored.
+struct SensorDef {
+  bool oracle = true;                   // sensors.oracle
+  int wheel_teeth = 48;                 // sensors.wheel_teeth: tone-wheel teeth per revolution
+  double wheel_noise_radps = 0.0;       // sensors.wheel_noise_radps: white noise σ on ω
+  double wheel_resolution_radps = 0.0;  // sensors.wheel_resolution_radps: ω quantum (0: none)
+  bool accelerometer = false;           // sensors.accelerometer: a longitudinal a_x sensor fitted
+  double accel_noise_mps2 = 0.0;        // sensors.accel_noise_mps2: white noise σ on a_x
+  double accel_bias_mps2 = 0.0;         // sensors.accel_bias_mps2: constant offset on a_x
+  double accel_resolution_mps2 = 0.0;   // sensors.accel_resolution_mps2: a_x quantum (0: none)
+  double accel_margin_mps2 = 0.1;       // sensors.accel_margin_mps2: slope band δ around a_x
+  double max_decel_mps2 = 12.0;         // sensors.max_decel_mps2: slope limit without a_x
+  double max_accel_mps2 = 2.0;          // sensors.max_accel_mps2: upward slope limit without a_x
+  std::int64_t seed = 1;                // sensors.seed: noise generator seed
+  double wheel_radius_m = 0.33;         // not a key: the ECU's nominal radius (the scene fills it)
+};
+
+void ValidateSensorDef(const SensorDef& def);  // throws ConfigError naming sensors.<key>
+
+// A standard normal deviate from a 64-bit Mersenne Twister by Box–Muller: the engine's sequence
+// is fixed by the C++ standard, std::normal_distribution's is not, so traces agree across
+// standard libraries.
+class GaussianNoise {
+ public:
+  explicit GaussianNoise(std::uint64_t seed) : seed_(seed), engine_(seed) {}
+  void Reset() {
+    engine_.seed(seed_);
+    has_spare_ = false;
+  }
+  double Next();
+
+ private:
+  std::uint64_t seed_;
+  std::mt19937_64 engine_;
+  bool has_spare_ = false;
+  double spare_ = 0.0;
+};
+
+// Rounds x to the nearest multiple of `quantum` (quantum ≤ 0: x unchanged).
+double Quantize(double x, double quantum);
+
+// A tone-wheel sensor with N teeth: an edge every Δ = 2π/N of wheel angle. The ECU times the
+// edges (period measurement) and at each control instant t reports
+//   ω = Δ (n − 1) / (t_e,last − t_e,first)
+// over the n edges since the previous report plus the last edge before it (n ≥ 2), else the
+// latest edge interval's Δ / (t_e,last − t_e,prev); and never more than Δ / (t − t_e,last): a
+// wheel that has shown no edge for that long turns slower (so a locking wheel reads → 0). Then
+// noise and quantisation. The edge times are exact within the physics step (ω linear over it).
+class WheelSpeedSensor {
+ public:
+  WheelSpeedSensor(const SensorDef& def, std::uint64_t stream);
+
+  // The sensor has run at ω0 before t0 (the wheel rolled up to brake onset): an edge at t0 and
+  // its predecessor Δ/ω0 before.
+  void Reset(double t0_s, double omega0_radps);
+  void Observe(double t_s, double omega_radps);  // every physics step, after the plant advanced
+  double Read(double t_s);                       // at a control instant
+
+ private:
+  void AddEdge(double t_s);
+  double delta_rad_;
+  double noise_radps_, resolution_radps_;
+  GaussianNoise noise_;
+  double t_prev_s_ = 0.0, omega_prev_radps_ = 0.0, phase_rad_ = 0.0;  // angle since last edge
+  double edge_last_s_ = 0.0, edge_prev_s_ = 0.0;  // the two most recent edges
+  double window_first_s_ = 0.0;                   // the last edge before the previous report
+  int window_edges_ = 0;                          // edges in the window, that one included
+};
+
+// A longitudinal accelerometer: a_meas = a_true + bias + σ n, quantised. `a_true` is the mean
+// acceleration over the control period (an anti-aliased sensor read once per period).
+class Accelerometer {
+ public:
+  Accelerometer(const SensorDef& def, std::uint64_t stream);
+  void Reset() { noise_.Reset(); }
+  double Read(double true_accel_mps2);
+
+ private:
+  double bias_, sigma_, resolution_;
+  GaussianNoise noise_;
+};
+
+}  // namespace brakelab
+
+#endif  // BRAKELAB_CONTROLLER_SENSORS_H_
