@@ -5,8 +5,9 @@
 //   with a_x:    v[k] = clamp(v_c[k], v[k−1] + Ts (a_x − δ), v[k−1] + Ts (a_x + δ))
 //   without:     v[k] = clamp(v_c[k], v[k−1] − Ts a_dec,     v[k−1] + Ts a_acc)
 //   v[0] = v_c[0], v ≥ 0.
-// A braked wheel turns slower than the car, so v_c ≤ v and the lower slope carries the estimate;
-// with an a_x bias |b| ≤ δ (and exact wheel speeds) it stays in max(v_c, v − (δ + |b|) t) ≤ v̂ ≤ v.
+// A braked wheel turns slower than the car, so v_c ≤ v and the lower slope carries the estimate:
+// with an a_x bias b, |b| ≤ δ, and exact wheel speeds, v − (δ − b) t ≤ v̂ ≤ v. The wheels pull the
+// estimate up (at a_x + δ) only once it has fallen below the fastest of them.
 #ifndef BRAKELAB_CONTROLLER_SPEED_ESTIMATOR_H_
 #define BRAKELAB_CONTROLLER_SPEED_ESTIMATOR_H_
 
