@@ -8,10 +8,13 @@
 //   ω_f' = (ω − ω_f)/τ                       (the exact derivative of the filtered signal)
 //   F̂x = (Tb_f − J ω_f') / R                 (wheel spin equation J ω' = R Fx − Tb)
 //   μ̂ = F̂x / F̂z,   λ̂ = (v̂_f − ω_f R) / max(v̂_f, v_floor)
-// Each candidate p keeps an exponentially forgotten squared residual
-//   S_p[k] = ρ S_p[k−1] + (μ̂ − μ_p(λ̂))²,   ρ = e^(−Ts/T_mem),
+// Each candidate p is fitted with its own friction scale s (the road's θ, unknown as well), pulled
+// toward s = 1 by a prior of weight P = scale_prior · Σ ρ^j, over exponentially forgotten data:
+//   J_p = min_s Σ_j ρ^j (μ̂_j − s μ_p(λ̂_j))² + P (s − 1)²  =  A + P − (B_p + P)² / (C_p + P)
+//   A = Σ ρ^j μ̂²,  B_p = Σ ρ^j μ̂ μ_p,  C_p = Σ ρ^j μ_p²,  ρ = e^(−Ts/T_mem),
 // updated only while the wheel brakes (Tb_f > 0, v̂ above the gate speed). The reference is λ* of
-// argmin_p S_p, and λd = reference.slip until the first update.
+// the match (θ scales μ, not λ*), and λd = reference.slip until the first update. The match is
+// argmin_p J_p, with hysteresis: a challenger replaces it only when J_new < switch_ratio · J_match.
 #ifndef BRAKELAB_CONTROLLER_SURFACE_IDENTIFIER_H_
 #define BRAKELAB_CONTROLLER_SURFACE_IDENTIFIER_H_
 
@@ -29,9 +32,11 @@ struct SurfaceCandidate {
 
 struct SurfaceIdentifierDef {
   std::vector<SurfaceCandidate> candidates;  // the scene fills the presets; none: λd stays `slip`
-  double memory_s = 0.05;                    // reference.memory_s: T_mem
-  double filter_s = 0.01;                    // reference.filter_s: τ
+  double memory_s = 0.03;                    // reference.memory_s: T_mem
+  double filter_s = 0.02;                    // reference.filter_s: τ
   double min_speed_mps = 2.0;                // reference.min_speed_mps: gate
+  double scale_prior = 1.0;   // reference.scale_prior: P / Σ ρ^j, the pull to s = 1
+  double switch_ratio = 0.5;  // reference.switch_ratio: hysteresis, J_new < ratio · J_current
   // The ECU's nominal wheel (the scene fills them from controller.model_* or the vehicle).
   double wheel_inertia_kgm2 = 0.65;
   double wheel_radius_m = 0.33;
@@ -61,7 +66,8 @@ class SurfaceIdentifier {
   bool primed_ = false;
   double tb_f_ = 0.0, omega_f_ = 0.0, v_f_ = 0.0;
   double mu_hat_ = 0.0, slip_hat_ = 0.0;
-  std::vector<double> residual_;
+  double weight_ = 0.0, mu_sq_ = 0.0;     // Σ ρ^j, Σ ρ^j μ̂²
+  std::vector<double> cross_, model_sq_;  // Σ ρ^j μ̂ μ_p, Σ ρ^j μ_p²
   int best_ = -1;
   double slip_ = 0.0;
 };

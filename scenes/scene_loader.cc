@@ -375,6 +375,8 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("memory_s", id.memory_s);
     r.Number("filter_s", id.filter_s);
     r.Number("min_speed_mps", id.min_speed_mps);
+    r.Number("scale_prior", id.scale_prior);
+    r.Number("switch_ratio", id.switch_ratio);
     r.Finish();
   }
   if (const toml::table* t = top.Table("sensors")) {

@@ -51,6 +51,7 @@ TraceRow Lerp(const TraceRow& a, const TraceRow& b, double w) {
   r.t_s = l(a.t_s, b.t_s);
   r.x_m = l(a.x_m, b.x_m);
   r.v_mps = l(a.v_mps, b.v_mps);
+  r.v_est_mps = l(a.v_est_mps, b.v_est_mps);
   r.omega_radps = l(a.omega_radps, b.omega_radps);
   r.slip = l(a.slip, b.slip);
   r.mu = l(a.mu, b.mu);

@@ -232,9 +232,9 @@ TEST(SurfaceIdentifier, FindsEachSurfaceAndItsOptimalSlip) {
 }
 
 TEST(SurfaceIdentifier, ConvergesWithinAFewMemoryTimesAfterAMuJump) {
-  // High μ, then a jump to low μ: the low curve wins once the forgotten residual of the old
-  // data, ρ^n S, falls below the new one's. With T_mem = 0.05 s and τ = 0.01 s this takes
-  // less than 0.15 s (3 T_mem).
+  // High μ, then a jump to low μ: the filtered μ̂ reaches the new level within a few τ, and the
+  // low curve wins once the old data's weight ρ^n has fallen below switch_ratio's margin: under
+  // τ + 3 T_mem (0.11 s at the defaults).
   const SurfaceIdentifierDef def = TwoSurfaces();
   SurfaceIdentifier id(def, 0, 0.1);
   double v;
@@ -253,7 +253,7 @@ TEST(SurfaceIdentifier, ConvergesWithinAFewMemoryTimesAfterAMuJump) {
     }
   }
   ASSERT_GT(t_switch, 0.0);
-  EXPECT_LT(t_switch, 3.0 * def.memory_s);
+  EXPECT_LT(t_switch, def.filter_s + 3.0 * def.memory_s);
 }
 
 TEST(SurfaceIdentifier, KeepsTheInitialSlipUntilTheWheelBrakes) {

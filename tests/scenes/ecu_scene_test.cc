@@ -1,0 +1,112 @@
+// The ECU's scene keys ([sensors], reference.type = "identified") and their runs end to end
+// (docs/design.md §10).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "brakelab/plugin/core/run.h"
+#include "brakelab/scenes/scene_loader.h"
+
+namespace brakelab {
+namespace {
+
+RunResult RunScene(const Scene& scene) {
+  auto plant = BuildPlant(scene);
+  auto loop = BuildControlLoop(scene);
+  return RunBraking(*plant, *loop, BuildRoad(scene), scene.run);
+}
+
+Scene Load(const std::string& file, std::vector<std::string> sets = {}) {
+  sets.push_back("sim.plant=\"analytic\"");
+  return LoadScene(std::string(BRAKELAB_SOURCE_DIR) + "/scenes/" + file, sets);
+}
+
+TEST(EcuScene, KeepsTheOracleByDefault) {
+  const Scene s = LoadSceneFromString("", "empty.toml");
+  EXPECT_TRUE(s.run.sensors.oracle);
+  EXPECT_EQ(s.run.sensors.wheel_teeth, 48);
+}
+
+TEST(EcuScene, RefusesTooFewTeethAtTheKey) {
+  try {
+    LoadSceneFromString("[sensors]\noracle = false\nwheel_teeth = 2\n", "bad.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "bad.toml:3:15: sensors.wheel_teeth: expected an integer in [4, 1000]");
+  }
+}
+
+TEST(EcuScene, RefusesANonBooleanOracle) {
+  try {
+    LoadSceneFromString("[sensors]\noracle = 1\n", "bad.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "bad.toml:2:10: sensors.oracle: expected a boolean, got an integer");
+  }
+}
+
+TEST(EcuScene, RefusesANegativeMemoryAtTheKey) {
+  try {
+    LoadSceneFromString("[reference]\ntype = \"identified\"\nmemory_s = -1.0\n", "bad.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key(), "reference.memory_s");
+    EXPECT_EQ(e.line(), 3);
+  }
+}
+
+TEST(EcuScene, FillsTheIdentifierWithTheSevenPresetsAndTheNominalWheel) {
+  const Scene s = Load("ecu_identified_cobblestone_dry_20.toml");
+  const SurfaceIdentifierDef& id = s.run.reference.identifier;
+  EXPECT_EQ(id.candidates.size(), 7u);
+  EXPECT_DOUBLE_EQ(id.wheel_inertia_kgm2, 0.715);  // controller.model_wheel_inertia_kgm2
+  ASSERT_EQ(id.normal_load_n.size(), 1u);
+  EXPECT_DOUBLE_EQ(id.normal_load_n[0], 342.0 * 9.8);
+}
+
+TEST(EcuScene, OracleSensorsGiveTheTrueSpeedInTheTrace) {
+  const RunResult r = RunScene(Load("ndo_dry_asphalt_20.toml"));
+  for (const TraceRow& row : r.trace) EXPECT_EQ(row.v_est_mps, row.v_mps) << row.t_s;
+}
+
+TEST(EcuScene, TheEstimateOnIceStaysInItsBandAndNeverReadsTheCarStopped) {
+  // v − (δ + |b|) t − ε ≤ v̂ ≤ v + ε, ε = the tone wheel's error at brake onset; and v̂ > 0 while
+  // the car moves above that band (docs/design.md §10).
+  const Scene s = Load("ecu_sensors_ice_20.toml");
+  const RunResult r = RunScene(s);
+  const double rate = s.run.sensors.accel_margin_mps2 + std::abs(s.run.sensors.accel_bias_mps2);
+  const double eps = 0.05;  // m/s, plus the noise's random walk σ √(Ts t) < 0.001 m/s
+  for (const TraceRow& row : r.trace) {
+    EXPECT_GE(row.v_est_mps, row.v_mps - rate * row.t_s - eps) << row.t_s;
+    EXPECT_LE(row.v_est_mps, row.v_mps + eps) << row.t_s;
+    if (row.v_mps > rate * row.t_s + eps) {
+      EXPECT_GT(row.v_est_mps, 0.0) << row.t_s;
+    }
+  }
+}
+
+TEST(EcuScene, TheTraceCarriesTheTrueOptimalSlip) {
+  const RunResult r = RunScene(Load("ecu_identified_mu_jump_dry_to_ice.toml"));
+  EXPECT_NEAR(r.trace.front().slip_opt_true, std::log(1.2801 * 23.99 / 0.52) / 23.99, 1e-12);
+  EXPECT_NEAR(r.trace.back().slip_opt_true, std::log(0.05 * 306.39 / 0.001) / 306.39, 1e-12);
+}
+
+TEST(EcuScene, TheIdentifiedReferenceFindsIceAfterTheMuJump) {
+  // λd ends at ice's λ* (0.0315), never told the surface, within 0.3 s of reaching ice.
+  const RunResult r = RunScene(Load("ecu_identified_mu_jump_dry_to_ice.toml"));
+  const double ice = std::log(0.05 * 306.39 / 0.001) / 306.39;
+  double t_ice = -1.0;
+  for (const TraceRow& row : r.trace) {
+    if (t_ice < 0.0 && row.x_m >= 8.0) t_ice = row.t_s;
+    if (t_ice >= 0.0 && row.t_s > t_ice + 0.3 && row.v_mps > 2.5) {
+      EXPECT_DOUBLE_EQ(row.slip_ref, ice) << row.t_s;
+    }
+  }
+  EXPECT_LT(r.summary.distance_ratio, 1.06);
+}
+
+}  // namespace
+}  // namespace brakelab
