@@ -85,7 +85,7 @@ void WheelSpeedSensor::Observe(double t_s, double omega_radps) {
   // phase + ω0 τ + (ω1 − ω0) τ²/(2h) = Δ.
   const double w0 = std::max(omega_prev_radps_, 0.0), w1 = std::max(omega_radps, 0.0);
   const double slope = h > 0.0 ? (w1 - w0) / h : 0.0;  // dω/dt over the step
-  double covered = 0.0;  // time into the step already accounted for
+  double covered = 0.0;                                // time into the step already accounted for
   while (h > 0.0) {
     const double rest = h - covered;
     const double w_start = w0 + slope * covered;

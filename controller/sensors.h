@@ -74,9 +74,9 @@ class WheelSpeedSensor {
   double noise_radps_, resolution_radps_;
   GaussianNoise noise_;
   double t_prev_s_ = 0.0, omega_prev_radps_ = 0.0, phase_rad_ = 0.0;  // angle since last edge
-  double edge_last_s_ = 0.0, edge_prev_s_ = 0.0;  // the two most recent edges
-  double window_first_s_ = 0.0;                   // the last edge before the previous report
-  int window_edges_ = 0;                          // edges in the window, that one included
+  double edge_last_s_ = 0.0, edge_prev_s_ = 0.0;                      // the two most recent edges
+  double window_first_s_ = 0.0;  // the last edge before the previous report
+  int window_edges_ = 0;         // edges in the window, that one included
 };
 
 // A longitudinal accelerometer: a_meas = a_true + bias + σ n, quantised. `a_true` is the mean

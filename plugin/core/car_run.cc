@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -23,11 +24,11 @@ constexpr double kLockMinDuration_s = 0.05;  // ... for more than 50 ms
 // constraint solved in 6 iterations, holds a sliding wheel at ω = 0 to a few mm/s of rim speed.
 constexpr double kBackwardsRimSpeedMps = 0.01;
 
-// One list each for the body's and a wheel's columns: the header and the rows both read it.
 struct BodyInputs {
   double steer_rad = 0.0;
   double v_est_mps = 0.0;  // the speed the ECU used (the CG's true speed under sensors.oracle)
 };
+// One list each for the body's and a wheel's columns: the header and the rows both read it.
 struct CarColumn {
   const char* name;
   double (*value)(const CarState& s, const BodyInputs& in);
@@ -231,7 +232,8 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
       // The oracle: the wheel centre's true speed along its heading.
       const double v_used = ecu ? ecu->v_mps() : w.hub_speed_mps;
       if (control_tick && !identifiers.empty()) {
-        identifiers[i].Update(loops[i]->torque_nm(), omega_used[i], v_used, ts);
+        // The torque the ECU's brake delivered over the last step, after the axle strategy.
+        identifiers[i].Update(w.brake_torque_nm, omega_used[i], v_used, ts);
       }
       const SlipReferenceValue ref =
           EvaluateSlipReference(def.reference, s.t_s, reference_slip(i, w));

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "brakelab/plugin/core/car_run.h"
 #include "brakelab/plugin/core/run.h"
 #include "brakelab/scenes/scene_loader.h"
 
@@ -106,6 +107,30 @@ TEST(EcuScene, TheIdentifiedReferenceFindsIceAfterTheMuJump) {
     }
   }
   EXPECT_LT(r.summary.distance_ratio, 1.06);
+}
+
+TEST(EcuScene, TheCarsEstimateFromFourWheelSensorsStaysInItsBand) {
+  // The fastest of four 48-tooth wheels, slope-limited by a_x ± δ (δ = 0.1 m/s², no bias):
+  // v − δ t − ε ≤ v̂ ≤ v + ε against the CG's speed, ε = 0.02 m/s for the wheels' own hub speeds.
+  const Scene s =
+      Load("car_dry_100kmh.toml", {"sensors.oracle=false", "sensors.accelerometer=true"});
+  auto plant = BuildCarPlant(s);
+  std::array<std::unique_ptr<ControlLoop>, kCarWheels> owned;
+  std::array<ControlLoop*, kCarWheels> loops{};
+  for (int i = 0; i < kCarWheels; ++i) {
+    owned[i] = BuildControlLoop(s, i);
+    loops[i] = owned[i].get();
+  }
+  const RunResult r =
+      RunCarBraking(*plant, loops, {s.steering, s.driver, s.strategy}, s.car, BuildRoad(s), s.run);
+  const std::vector<double> t = r.table.ColumnValues("t_s"), v = r.table.ColumnValues("v_mps"),
+                            v_hat = r.table.ColumnValues("v_est_mps");
+  ASSERT_GT(t.size(), 100u);
+  for (size_t k = 0; k < t.size(); ++k) {
+    EXPECT_GE(v_hat[k], v[k] - s.run.sensors.accel_margin_mps2 * t[k] - 0.02) << t[k];
+    EXPECT_LE(v_hat[k], v[k] + 0.02) << t[k];
+  }
+  EXPECT_NO_THROW(r.table.Column("fl_slip_opt_true"));
 }
 
 }  // namespace
