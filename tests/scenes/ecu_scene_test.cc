@@ -89,6 +89,16 @@ TEST(EcuScene, TheEstimateOnIceStaysInItsBandAndNeverReadsTheCarStopped) {
   }
 }
 
+TEST(EcuScene, NoisySensorsRepeatBitForBitAndDependOnTheSeed) {
+  const std::vector<std::string> noisy = {"sim.max_time_s=2.0", "sensors.wheel_noise_radps=0.05"};
+  std::vector<std::string> other = noisy;
+  other.push_back("sensors.seed=2");
+  const Scene a = Load("ecu_sensors_ice_20.toml", noisy),
+              c = Load("ecu_sensors_ice_20.toml", other);
+  EXPECT_EQ(HashTrace(RunScene(a).trace), HashTrace(RunScene(a).trace));
+  EXPECT_NE(HashTrace(RunScene(a).trace), HashTrace(RunScene(c).trace));
+}
+
 TEST(EcuScene, TheTraceCarriesTheTrueOptimalSlip) {
   const RunResult r = RunScene(Load("ecu_identified_mu_jump_dry_to_ice.toml"));
   EXPECT_NEAR(r.trace.front().slip_opt_true, std::log(1.2801 * 23.99 / 0.52) / 23.99, 1e-12);
