@@ -34,8 +34,8 @@ def test_car_columns_are_strided_views_of_one_row_major_block(brakelab):
 def test_quarter_car_columns_view_the_trace_rows_in_place(brakelab):
     r = brakelab.run(QUARTER, plant="analytic")
     block = r.trace_block
-    assert block.shape[1] == len(r.columns) == 14
-    assert block.strides == (14 * 8, 8)  # one TraceRow of 14 doubles per row
+    assert block.shape[1] == len(r.columns) == 16
+    assert block.strides == (16 * 8, 8)  # one TraceRow of 16 doubles per row
     assert not block.flags.owndata and block.base is not None
     for j, name in enumerate(r.columns):
         assert_is_column_j_of(r.trace[name], block, j)
