@@ -43,36 +43,59 @@ TEST_P(ConstantTorque, BulletAgreesWithAnalyticOnDistanceTimeAndSlip) {
 
 INSTANTIATE_TEST_SUITE_P(PaperVehicleDryAsphalt, ConstantTorque, ::testing::Values(500.0, 1000.0));
 
-// The quarter car's coarse scheme (plugin/README.md, "Wheel substeps"): Bullet at 1e-3 s with the
-// wheel loop in 10 substeps, the analytic plant at 1e-4 s seen every 1e-3 s. Measured: distance
-// 1.5e-5 (500 N·m) and 4.5e-5 (1000 N·m) relative, time 1e-12. The distance gap is the contact's
-// Fz, which 4 solver iterations leave scattered at 1e-3 s (plugin/README.md); hence 1e-4, not the
-// fine scheme's 1e-6.
+// The quarter car's coarse scheme (plugin/README.md, "Wheel substeps"), the one
+// scenes/paper_dry_asphalt_constant.toml runs: Bullet at 5e-4 s with the wheel loop in 5 substeps
+// and 10 solver iterations, the analytic plant at 1e-4 s seen every 5e-4 s. Measured: distance
+// 8.6e-9 (500 N·m) and 4.4e-8 (1000 N·m) relative, as close as the fine scheme. At 1e-3 s the
+// contact does not converge in 4 (or even 20) iterations: Fz scatters by σ = 894 N (407 N) around
+// m g, which averages out in the distance (4.5e-5) but not in the trace; hence this scheme.
+struct CoarseScheme {
+  double step_s = 5e-4;
+  int wheel_substeps = 5;
+  int solver_iterations = 10;
+};
+
+RunResult RunCoarse(bool bullet, double torque_nm) {
+  const Road road = PresetRoad();
+  const CoarseScheme c;
+  ControlLoopDef loop_def;
+  loop_def.physics_step_s = c.step_s;
+  loop_def.control_period_s = c.step_s;
+  std::unique_ptr<Plant> plant;
+  if (!bullet) {
+    plant = std::make_unique<SubsteppedPlant>(
+        std::make_unique<AnalyticPlant>(QuarterCarDef{}, road, c.step_s / c.wheel_substeps),
+        c.wheel_substeps);
+  } else {
+    BulletWorldDef w;
+    w.physics_step_s = c.step_s;
+    w.wheel_substeps = c.wheel_substeps;
+    w.solver_iterations = c.solver_iterations;
+    plant = std::make_unique<BulletPlant>(QuarterCarDef{}, road, w);
+  }
+  ControlLoop loop(MakeConstantBrake({torque_nm}), loop_def);
+  return RunBraking(*plant, loop, road, RunDef{});
+}
+
 class WheelSubsteps : public ::testing::TestWithParam<double> {};
 
-TEST_P(WheelSubsteps, BulletAtAMillisecondAgreesWithAnalyticOnDistanceAndTime) {
-  const Road road = PresetRoad();
-  ControlLoopDef loop_def;
-  loop_def.physics_step_s = 1e-3;
-  loop_def.control_period_s = 1e-3;
-  RunSummary sum[2];
-  for (int i = 0; i < 2; ++i) {
-    std::unique_ptr<Plant> plant;
-    if (i == 0) {
-      plant = std::make_unique<SubsteppedPlant>(
-          std::make_unique<AnalyticPlant>(QuarterCarDef{}, road, 1e-4), 10);
-    } else {
-      BulletWorldDef w;
-      w.physics_step_s = 1e-3;
-      w.wheel_substeps = 10;
-      plant = std::make_unique<BulletPlant>(QuarterCarDef{}, road, w);
-    }
-    ControlLoop loop(MakeConstantBrake({GetParam()}), loop_def);
-    sum[i] = RunBraking(*plant, loop, road, RunDef{}).summary;
-    ASSERT_TRUE(sum[i].stopped);
+TEST_P(WheelSubsteps, BulletAtTheCoarseSchemeAgreesWithAnalyticOnDistanceAndTime) {
+  const RunSummary analytic = RunCoarse(false, GetParam()).summary;
+  const RunSummary bullet = RunCoarse(true, GetParam()).summary;
+  ASSERT_TRUE(analytic.stopped);
+  ASSERT_TRUE(bullet.stopped);
+  EXPECT_LT(RelErr(bullet.stopping_distance_m, analytic.stopping_distance_m), 1e-6);
+  EXPECT_LT(RelErr(bullet.stopping_time_s, analytic.stopping_time_s), 1e-6);
+}
+
+TEST_P(WheelSubsteps, BulletAtTheCoarseSchemeHoldsTheNormalLoadSteady) {
+  // Measured: Fz in [3351.559, 3351.608] N after the first 20 ms (σ = 0.0009 N), m g = 3351.6 N.
+  const QuarterCarDef car;
+  const double weight_n = car.mass_kg * 9.8;
+  for (const TraceRow& r : RunCoarse(true, GetParam()).trace) {
+    if (r.t_s < 0.02) continue;
+    ASSERT_NEAR(r.fz_n, weight_n, 1.0) << "at t = " << r.t_s << " s";
   }
-  EXPECT_LT(RelErr(sum[1].stopping_distance_m, sum[0].stopping_distance_m), 1e-4);
-  EXPECT_LT(RelErr(sum[1].stopping_time_s, sum[0].stopping_time_s), 1e-6);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperVehicleDryAsphalt, WheelSubsteps, ::testing::Values(500.0, 1000.0));
