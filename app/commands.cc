@@ -187,16 +187,22 @@ int RunCommand(const RunOptions& opts, std::ostream& out, std::ostream& err) {
   const auto lock = ClaimOutDir(opts.out_dir, err);
   if (!lock) return kExitBadInput;
 
+  // The trace streams into its temporary file as the run goes (bounded memory, docs/design.md
+  // §6 "Trace"); trace.csv and summary.json are then published as one unit (app/publish.h). A
+  // failed or interrupted run leaves the folder as it was.
   RunResult result;
   try {
-    result = RunScene(*scene);
-  } catch (const std::exception& e) {
-    err << "error: run failed: " << e.what() << "\n";
-    return kExitRunFailed;
-  }
-
-  try {
-    WriteRunOutputs(opts.out_dir, result, *scene);
+    Publication pub(opts.out_dir, "summary.json");
+    CsvTraceWriter trace(pub.TempPath("trace.csv"));
+    try {
+      result = RunScene(*scene, &trace);
+    } catch (const std::exception& e) {
+      err << "error: run failed: " << e.what() << "\n";
+      return kExitRunFailed;
+    }
+    trace.Close();
+    pub.Write("summary.json", SummaryJson(result, *scene));
+    pub.Commit();
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitRunFailed;

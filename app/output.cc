@@ -1,17 +1,21 @@
 #include "brakelab/app/output.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
 
+#include "brakelab/app/fd_io.h"
 #include "brakelab/app/publish.h"
 #include "brakelab/app/version.h"
 #include "brakelab/scenes/registry.h"
@@ -44,40 +48,88 @@ void AppendDouble(std::string& out, double x) {
 // A value takes at most 24 characters (shortest round-trip form) plus its separator.
 constexpr size_t kCsvCharsPerValue = 25;
 
+// The CSV's header and rows: the one formatting both the in-memory and the streamed trace use.
+template <typename Names>
+void AppendCsvHeader(std::string& out, const Names& names) {
+  bool first = true;
+  for (const auto& name : names) {
+    if (!first) out += ',';
+    first = false;
+    out += name;
+  }
+  out += '\n';
+}
+
+void AppendCsvRow(std::string& out, std::span<const double> values) {
+  for (size_t i = 0; i < values.size(); ++i) {
+    if (i) out += ',';
+    AppendDouble(out, values[i]);
+  }
+  out += '\n';
+}
+
 }  // namespace
+
+CsvTraceWriter::CsvTraceWriter(std::filesystem::path path) : path_(std::move(path)) {
+  fd_ = open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(errno));
+  }
+  buf_.reserve(kBufferBytes + 64 * kCsvCharsPerValue);
+}
+
+CsvTraceWriter::~CsvTraceWriter() {
+  if (fd_ >= 0) close(fd_);
+}
+
+void CsvTraceWriter::Columns(const std::vector<std::string>& names) {
+  AppendCsvHeader(buf_, names);
+}
+
+void CsvTraceWriter::Row(std::span<const double> values) {
+  AppendCsvRow(buf_, values);
+  if (buf_.size() >= kBufferBytes) Flush();
+}
+
+void CsvTraceWriter::Flush() {
+  if (fd_ < 0) throw std::runtime_error("write to a closed trace: " + path_.string());
+  if (!WriteAll(fd_, buf_.data(), buf_.size())) {
+    throw std::runtime_error("write failed: " + path_.string() + ": " + std::strerror(errno));
+  }
+  buf_.clear();
+}
+
+void CsvTraceWriter::Close() {
+  Flush();
+  const int fd = fd_;
+  fd_ = -1;
+  if (close(fd) != 0) {
+    throw std::runtime_error("write failed: " + path_.string() + ": " + std::strerror(errno));
+  }
+}
 
 std::string TraceCsv(const std::vector<TraceRow>& trace) {
   std::string out;
-  for (const TraceColumn& c : kTraceColumns) {
-    if (!out.empty()) out += ',';
-    out += c.name;
-  }
-  out += '\n';
+  std::vector<const char*> names;
+  for (const TraceColumn& c : kTraceColumns) names.push_back(c.name);
+  AppendCsvHeader(out, names);
   out.reserve(out.size() + trace.size() * std::size(kTraceColumns) * kCsvCharsPerValue);
+  double values[std::size(kTraceColumns)];
   for (const TraceRow& r : trace) {
-    bool first = true;
-    for (const TraceColumn& c : kTraceColumns) {
-      if (!first) out += ',';
-      first = false;
-      AppendDouble(out, r.*c.member);
-    }
-    out += '\n';
+    for (size_t i = 0; i < std::size(kTraceColumns); ++i) values[i] = r.*kTraceColumns[i].member;
+    AppendCsvRow(out, values);
   }
   return out;
 }
 
 std::string TraceCsv(const TraceTable& table) {
   std::string out;
-  for (const std::string& c : table.columns) {
-    if (!out.empty()) out += ',';
-    out += c;
-  }
-  out += '\n';
+  AppendCsvHeader(out, table.columns);
   out.reserve(out.size() + table.values.size() * kCsvCharsPerValue);
   const size_t n = table.columns.size();
-  for (size_t i = 0; i < table.values.size(); ++i) {
-    AppendDouble(out, table.values[i]);
-    out += (i + 1) % n == 0 ? '\n' : ',';
+  if (n == 0) return out;
+  for (size_t i = 0; i + n <= table.values.size(); i += n) {
+    AppendCsvRow(out, std::span<const double>(table.values).subspan(i, n));
   }
   return out;
 }

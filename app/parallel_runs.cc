@@ -186,7 +186,7 @@ std::optional<std::string> Finish(Child& c, RunResult& result) {
 
 }  // namespace
 
-RunResult RunScene(const Scene& scene) {
+RunResult RunScene(const Scene& scene, TraceSink* sink) {
   if (scene.is_car()) {
     auto plant = BuildCarPlant(scene);
     std::array<std::unique_ptr<ControlLoop>, kCarWheels> owned;
@@ -196,11 +196,11 @@ RunResult RunScene(const Scene& scene) {
       loops[i] = owned[i].get();
     }
     return RunCarBraking(*plant, loops, {scene.steering, scene.driver, scene.strategy}, scene.car,
-                         BuildRoad(scene), scene.run);
+                         BuildRoad(scene), scene.run, sink);
   }
   auto plant = BuildPlant(scene);
   auto loop = BuildControlLoop(scene);
-  return RunBraking(*plant, *loop, BuildRoad(scene), scene.run);
+  return RunBraking(*plant, *loop, BuildRoad(scene), scene.run, sink);
 }
 
 std::vector<RunResult> RunScenes(const std::vector<Scene>& scenes, int jobs) {

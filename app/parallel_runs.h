@@ -25,7 +25,8 @@ class RunFailure : public std::runtime_error {
 };
 
 // Builds the scene's plant, control loop and road, and runs it (throws what RunBraking throws).
-RunResult RunScene(const Scene& scene);
+// The trace goes to `sink` if given, else into the result (RunBraking, plugin/core/run.h).
+RunResult RunScene(const Scene& scene, TraceSink* sink = nullptr);
 
 // Builds and runs every scene; `jobs` ≤ 0 means one per core, 1 runs them in this process.
 // Throws RunFailure for the first (lowest-index) run that failed.

@@ -81,6 +81,28 @@ void AppendRow(const CarState& s, double steer, const std::array<WheelInputs, kC
   }
 }
 
+// The run's trace rows: appended to the result's table, or handed to the caller's sink.
+class CarTrace {
+ public:
+  CarTrace(TraceTable& kept, TraceSink* sink) : kept_(kept), sink_(sink) {
+    if (sink_) sink_->Columns(kept_.columns);
+  }
+  void Add(const std::vector<double>& row) {
+    last_t_s_ = row[0];  // kBodyColumns: t_s
+    if (sink_) {
+      sink_->Row(row);
+    } else {
+      kept_.values.insert(kept_.values.end(), row.begin(), row.end());
+    }
+  }
+  double last_t_s() const { return last_t_s_; }
+
+ private:
+  TraceTable& kept_;
+  TraceSink* sink_;
+  double last_t_s_ = kNaN;
+};
+
 void RequireFinite(const CarState& s, const std::string& plant) {
   bool ok = std::isfinite(s.x_m) && std::isfinite(s.y_m) && std::isfinite(s.speed_mps) &&
             std::isfinite(s.yaw_rad) && std::isfinite(s.yaw_rate_radps);
@@ -133,7 +155,7 @@ double CarIdealStoppingDistance(const CarDef& car, const Road& road, double v0_m
 
 RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWheels>& loops,
                         const CarRunDef& car_run, const CarDef& car, const Road& road,
-                        const RunDef& def) {
+                        const RunDef& def, TraceSink* sink) {
   ValidateAxleStrategyDef(car_run.strategy);
   Driver driver(car_run.driver, car_run.steering);
   const double h = plant.step_s();
@@ -149,8 +171,11 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
   TraceTable& table = result.table;
   table.columns = CarTraceColumns();
   // Reserve (address space only, touched as rows arrive) so the trace never moves while growing.
-  table.values.reserve(table.columns.size() *
-                       static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)));
+  if (!sink) {
+    table.values.reserve(table.columns.size() * static_cast<size_t>(std::min<long>(
+                                                    max_steps / output_every + 2, 1 << 20)));
+  }
+  CarTrace trace(table, sink);
   for (ControlLoop* l : loops) l->Reset();
 
   CarState s = plant.State();
@@ -165,7 +190,7 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
       car_run.driver.type == DriverType::kOpenLoop ? SteeringAngleAt(car_run.steering, s.t_s) : 0.0;
   std::vector<double> prev_row, row;
   AppendRow(s, steer, in, prev_row);
-  table.values.insert(table.values.end(), prev_row.begin(), prev_row.end());
+  trace.Add(prev_row);
 
   std::array<SlipMetrics, kCarWheels> metrics;
   std::array<double, kCarWheels> locked_for{}, fz_sum{};
@@ -230,7 +255,7 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
       const double pv = prev_row[v_col], v = row[v_col];
       const double wgt = (pv - def.stop_speed_mps) / (pv - v);
       for (size_t c = 0; c < row.size(); ++c) row[c] = prev_row[c] + wgt * (row[c] - prev_row[c]);
-      table.values.insert(table.values.end(), row.begin(), row.end());
+      trace.Add(row);
       sum.stopped = true;
       sum.stopping_time_s = row[t_col];
       sum.stopping_distance_m = distance - (1.0 - wgt) * 0.5 * (pv + v) * h;
@@ -246,14 +271,12 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
       }
     }
     prev_row = row;
-    if (step % output_every == 0) table.values.insert(table.values.end(), row.begin(), row.end());
+    if (step % output_every == 0) trace.Add(row);
   }
   if (!sum.stopped) {
     sum.stopping_time_s = s.t_s;
     sum.stopping_distance_m = distance;
-    if (table.at(table.rows() - 1, t_col) != s.t_s) {
-      table.values.insert(table.values.end(), prev_row.begin(), prev_row.end());
-    }
+    if (trace.last_t_s() != s.t_s) trace.Add(prev_row);
   }
   // The car's slip metrics pool its wheels: RMS over all four, the worst overshoot, the last
   // wheel to settle.
@@ -276,9 +299,9 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
   sum.slip_rms_error = window > 0.0 ? std::sqrt(sum_sq / window) : 0.0;
   sum.heading_change_deg = (s.yaw_rad - yaw0) * kDeg;
   sum.lateral_offset_m = s.y_m;
-  if (sum.stopped) {
-    sum.lateral_offset_m = table.at(table.rows() - 1, table.Column("y_m"));
-    sum.heading_change_deg = table.at(table.rows() - 1, table.Column("yaw_deg")) - yaw0 * kDeg;
+  if (sum.stopped) {  // at the interpolated stop row, the trace's last
+    sum.lateral_offset_m = row[table.Column("y_m")];
+    sum.heading_change_deg = row[table.Column("yaw_deg")] - yaw0 * kDeg;
   }
   sum.physics_steps = step;
   sum.distance_ratio =

@@ -38,11 +38,12 @@ struct CarRunDef {
 
 // Runs to the stop rule (the CG's speed at def.stop_speed_mps, interpolated). `loops[i]` brakes
 // wheel i; every loop's physics_step_s must be the plant's step; the strategy combines their
-// torques before the brakes. Throws std::runtime_error on a non-finite state or a braked wheel
-// spinning backwards.
+// torques before the brakes. The rows go to RunResult.table, or to `sink` if given (RunBraking's
+// contract). Throws std::runtime_error on a non-finite state or a braked wheel spinning
+// backwards.
 RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWheels>& loops,
                         const CarRunDef& car_run, const CarDef& car, const Road& road,
-                        const RunDef& def);
+                        const RunDef& def, TraceSink* sink = nullptr);
 
 }  // namespace brakelab
 

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -72,6 +73,34 @@ void RequireFiniteState(const PlantState& s, const std::string& plant) {
 constexpr double kBackwardsSpinRadps = 1e-3;  // a braked wheel never turns backwards
 constexpr double kEnergyRiseFraction = 1e-3;  // braking only removes energy: E ≤ E0 (1 + this)
 
+// The run's trace rows: kept in the result, or handed to the caller's sink as they come.
+class QuarterTrace {
+ public:
+  QuarterTrace(std::vector<TraceRow>& kept, TraceSink* sink) : kept_(kept), sink_(sink) {
+    if (sink_) {
+      std::vector<std::string> names;
+      for (const TraceColumn& c : kTraceColumns) names.emplace_back(c.name);
+      sink_->Columns(names);
+    }
+  }
+  void Add(const TraceRow& r) {
+    last_t_s_ = r.t_s;
+    if (!sink_) {
+      kept_.push_back(r);
+      return;
+    }
+    double values[std::size(kTraceColumns)];
+    for (size_t i = 0; i < std::size(kTraceColumns); ++i) values[i] = r.*kTraceColumns[i].member;
+    sink_->Row(values);
+  }
+  double last_t_s() const { return last_t_s_; }
+
+ private:
+  std::vector<TraceRow>& kept_;
+  TraceSink* sink_;
+  double last_t_s_ = kNaN;
+};
+
 [[noreturn]] void FailGuard(const std::string& plant, double t_s, const std::string& what) {
   std::ostringstream os;
   os << plant << " plant: " << what << " at t = " << t_s << " s; the result would be wrong";
@@ -117,7 +146,8 @@ void ValidateStepStability(double normal_load_n, double wheel_inertia_kgm2, doub
   }
 }
 
-RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def) {
+RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def,
+                     TraceSink* sink) {
   const double h = plant.step_s();
   ValidateRunDef(def, h);
   const auto wall_start = std::chrono::steady_clock::now();
@@ -136,10 +166,14 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
   const double x0 = s.x_m;
   sum.ideal_distance_m =
       road.IdealStoppingDistance(x0, s.v_mps, def.stop_speed_mps, def.gravity_mps2);
-  result.trace.reserve(static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)));
+  if (!sink) {
+    result.trace.reserve(
+        static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)));
+  }
+  QuarterTrace trace(result.trace, sink);
   SlipReferenceValue ref = EvaluateSlipReference(def.reference, s.t_s, s.optimal_slip);
   TraceRow prev = MakeRow(s, ref.value, {}, kNaN);
-  result.trace.push_back(prev);
+  trace.Add(prev);
   double locked_for_s = 0.0;
   SlipMetrics metrics;
   bool in_window = true;
@@ -204,7 +238,7 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
       // Interpolate the crossing of the stop speed within this step.
       const double w = (prev.v_mps - def.stop_speed_mps) / (prev.v_mps - s.v_mps);
       const TraceRow stop_row = Lerp(prev, row, w);
-      result.trace.push_back(stop_row);
+      trace.Add(stop_row);
       sum.stopped = true;
       sum.stopping_time_s = stop_row.t_s;
       sum.stopping_distance_m = stop_row.x_m - x0;
@@ -218,12 +252,12 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
       locked_for_s = 0.0;
     }
     prev = row;
-    if (step % output_every == 0) result.trace.push_back(row);
+    if (step % output_every == 0) trace.Add(row);
   }
   if (!sum.stopped) {
     sum.stopping_time_s = s.t_s;
     sum.stopping_distance_m = s.x_m - x0;
-    if (result.trace.back().t_s != s.t_s) result.trace.push_back(prev);
+    if (trace.last_t_s() != s.t_s) trace.Add(prev);
   }
   metrics.Finish(sum);
   sum.physics_steps = step;

@@ -5,6 +5,7 @@
 #define BRAKELAB_PLUGIN_CORE_RUN_H_
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -116,15 +117,32 @@ struct TraceTable {
   std::vector<double> ColumnValues(const std::string& name) const;
 };
 
+// Where a run's trace rows go as it produces them, for a trace too long to hold (docs/design.md
+// §7): plugin/core does no I/O, so the caller supplies the sink (app/output.h writes trace.csv
+// through one). Rows arrive in time order, each exactly as the in-memory trace would hold it.
+class TraceSink {
+ public:
+  virtual ~TraceSink() = default;
+  // Once, before the first row: the column names in file order (kTraceColumns for the quarter
+  // car, CarTraceColumns() for the car).
+  virtual void Columns(const std::vector<std::string>& names) = 0;
+  // Every row, its values in the columns' order. May throw: the run then fails with that error.
+  virtual void Row(std::span<const double> values) = 0;
+};
+
 struct RunResult {
-  std::vector<TraceRow> trace;  // the quarter car's
-  TraceTable table;             // the car's
+  std::vector<TraceRow> trace;  // the quarter car's (empty if the rows went to a TraceSink)
+  TraceTable table;             // the car's (columns only if the rows went to a TraceSink)
   RunSummary summary;
   PlantLedger ledger;  // at the end of the run (not interpolated)
 };
 
-// Runs to the stop rule. Throws std::runtime_error if the plant state turns non-finite.
-RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def);
+// Runs to the stop rule. The trace rows are kept in RunResult.trace, or, given a sink, handed to
+// it and not kept (memory then stays bounded however long the run); the summary is the same
+// either way, its metrics being computed from every physics step. Throws std::runtime_error if
+// the plant state turns non-finite or a run-time guard fails.
+RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def,
+                     TraceSink* sink = nullptr);
 
 // FNV-1a hash of the trace's bytes: equal hashes for bit-identical traces (determinism tests).
 std::uint64_t HashTrace(const std::vector<TraceRow>& trace);
