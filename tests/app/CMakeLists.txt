@@ -5,7 +5,7 @@ if(NOT BRAKELAB_RENDER)
   set(app_filter TEST_FILTER "-BrakelabBinary.HandsRenderToBrakelabRenderWithTheSameArguments")
 endif()
 brakelab_test(app_test SOURCES run_command_test.cc sweep_command_test.cc parallel_runs_test.cc
-  out_dir_test.cc car_runs_test.cc controller_plugin_runs_test.cc
+  out_dir_test.cc car_runs_test.cc controller_plugin_runs_test.cc trace_stream_test.cc
   LIBS brakelab_app ${app_filter})
 add_dependencies(app_test brakelab pid_plugin test_crash_plugin)
 if(BRAKELAB_RENDER)

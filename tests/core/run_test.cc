@@ -2,8 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <iterator>
+#include <span>
+
 #include "brakelab/controller/validate.h"
 #include "brakelab/plugin/core/analytic_plant.h"
+#include "brakelab/plugin/core/metrics.h"
 #include "brakelab/tests/support/braking_fixture.h"
 
 namespace brakelab {
@@ -48,6 +53,68 @@ TEST(RunBraking, HashesIdenticalTracesEquallyAndDifferentTracesDifferently) {
   const auto c = Brake(Which::kAnalytic, MakeConstantBrake({1000.000001}));
   EXPECT_EQ(HashTrace(a.result.trace), HashTrace(b.result.trace));
   EXPECT_NE(HashTrace(a.result.trace), HashTrace(c.result.trace));
+}
+
+// A TraceSink that records what it is given.
+class RecordingSink final : public TraceSink {
+ public:
+  void Columns(const std::vector<std::string>& names) override { columns = names; }
+  void Row(std::span<const double> values) override {
+    rows.emplace_back(values.begin(), values.end());
+  }
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+};
+
+// The same run twice, on fresh plants: rows kept in the result, then handed to a sink.
+struct KeptAndStreamed {
+  RunResult kept, streamed;
+  RecordingSink sink;
+};
+void RunBoth(const RunDef& run, KeptAndStreamed& out) {
+  for (RunResult* r : {&out.kept, &out.streamed}) {
+    AnalyticPlant plant({}, testing::PresetRoad(), 1e-4);
+    ControlLoopDef cd;
+    cd.physics_step_s = 1e-4;
+    cd.control_period_s = 1e-3;
+    ControlLoop loop(MakeConstantBrake({1000.0}), cd);
+    *r = RunBraking(plant, loop, testing::PresetRoad(), run,
+                    r == &out.streamed ? &out.sink : nullptr);
+  }
+}
+
+void ExpectSinkGotTheKeptTrace(const KeptAndStreamed& o) {
+  ASSERT_EQ(o.sink.columns.size(), std::size(kTraceColumns));
+  for (size_t c = 0; c < o.sink.columns.size(); ++c)
+    EXPECT_EQ(o.sink.columns[c], kTraceColumns[c].name);
+  EXPECT_TRUE(o.streamed.trace.empty());  // nothing kept
+  ASSERT_EQ(o.sink.rows.size(), o.kept.trace.size());
+  for (size_t r = 0; r < o.kept.trace.size(); ++r) {
+    for (size_t c = 0; c < std::size(kTraceColumns); ++c) {
+      const double a = o.kept.trace[r].*kTraceColumns[c].member, b = o.sink.rows[r][c];
+      ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "row " << r << " " << kTraceColumns[c].name;
+    }
+  }
+  std::string which;
+  EXPECT_TRUE(SameMetrics(o.kept.summary, o.streamed.summary, &which)) << which;
+}
+
+TEST(RunBraking, HandsASinkEveryRowItWouldKeepBitForBitAndKeepsNone) {
+  KeptAndStreamed o;
+  RunBoth(RunDef{}, o);
+  ASSERT_TRUE(o.kept.summary.stopped);  // the last row is the interpolated stop
+  ExpectSinkGotTheKeptTrace(o);
+}
+
+TEST(RunBraking, HandsASinkTheLastStepOfARunEndedByMaxTime) {
+  RunDef run;
+  run.max_time_s = 0.25;       // does not stop: the last step's row is added after the loop ...
+  run.output_period_s = 3e-4;  // ... off the output grid
+  KeptAndStreamed o;
+  RunBoth(run, o);
+  ASSERT_FALSE(o.kept.summary.stopped);
+  ExpectSinkGotTheKeptTrace(o);
+  EXPECT_NEAR(o.sink.rows.back()[0], 0.25, 1e-9);
 }
 
 // A plant that reports a state no braking run can reach once t passes 0.1 s: the guards must
