@@ -107,7 +107,8 @@ std::string RunOne(const Sweep& sw, const SweepRun& r, bool car) {
     if (scene.is_car() != car) {
       throw std::runtime_error("vehicle.type differs from the base scene's (it cannot be swept)");
     }
-    const RunResult res = RunScene(scene);
+    DiscardTrace no_trace;  // a results row needs only the summary
+    const RunResult res = RunScene(scene, &no_trace);
     const RunSummary& s = res.summary;
     std::string row = RowPrefix(r) + ",ok,";
     for (const MetricDef& m : Metrics()) {

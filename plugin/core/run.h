@@ -130,6 +130,14 @@ class TraceSink {
   virtual void Row(std::span<const double> values) = 0;
 };
 
+// A TraceSink that drops every row, for a caller that needs only the summary (a sweep's results
+// row): its memory then does not grow with the trace either.
+class DiscardTrace final : public TraceSink {
+ public:
+  void Columns(const std::vector<std::string>&) override {}
+  void Row(std::span<const double>) override {}
+};
+
 struct RunResult {
   std::vector<TraceRow> trace;  // the quarter car's (empty if the rows went to a TraceSink)
   TraceTable table;             // the car's (columns only if the rows went to a TraceSink)
