@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -124,11 +125,13 @@ std::string WideBase() {
     const size_t at = text.find(road);
     if (at == std::string::npos) throw std::runtime_error("ecu_1khz.toml's [road] changed");
     text.erase(at, road.size());
-    const std::filesystem::path p =
-        std::filesystem::temp_directory_path() /
-        ("brakelab_robustness_base_" + std::to_string(getpid()) + ".toml");
-    std::ofstream(p) << text;
-    return p.string();
+    static std::string written =
+        (std::filesystem::temp_directory_path() /
+         ("brakelab_robustness_base_" + std::to_string(getpid()) + ".toml"))
+            .string();
+    std::ofstream(written) << text;
+    std::atexit([] { std::remove(written.c_str()); });
+    return written;
   }();
   return path;
 }
