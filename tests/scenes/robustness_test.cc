@@ -148,12 +148,15 @@ std::string Num(double x) {
   return buf;
 }
 
-// The lowest stop speed drawn for Bullet. Below about 0.05 m/s its brake motor (a velocity
-// constraint) holds a sliding wheel at ω = 0 only to a few mm/s of rim speed, and the quarter
-// car's guard (1e-3 rad/s, plugin/core/run.cc) fails such runs ("spins backwards", exit 1): no
-// wrong answer, but no result either, e.g. v0 = 0.3 m/s to a stop speed of 0.0106 m/s on dry
-// concrete. The analytic plant is drawn down to kMinStopSpeedMps.
-constexpr double kBulletMinStopSpeedMps = 0.05;
+// Where the Bullet plant is drawn short of the bounds. Below about 0.2 m/s, and with a chassis
+// of several tonnes on its 20 kg wheel, Bullet's brake motor (a velocity constraint, 4 solver
+// iterations) lets a held wheel turn backwards by 0.002–0.1 rad/s, and the quarter car's guard
+// (1e-3 rad/s, plugin/core/run.cc) fails the run ("spins backwards", exit 1): no wrong answer,
+// but no result either. Found by this test, e.g. v0 = 0.3 m/s to a stop speed of 0.0106 m/s on
+// dry concrete (342 kg), or 10 000 kg at 1 m/s on dry cobblestone. The analytic plant is drawn
+// down to kMinStopSpeedMps and up to kMaxMassKg; past-the-bound draws are the same for both.
+constexpr double kBulletMinStopSpeedMps = 0.2;
+constexpr double kBulletMaxMassKg = 2000.0;
 
 WideScenario DrawWide(std::mt19937_64& rng, PlantKind plant, long step_budget) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -163,15 +166,19 @@ WideScenario DrawWide(std::mt19937_64& rng, PlantKind plant, long step_budget) {
   auto set = [&w](const std::string& key, const std::string& value) {
     w.overrides.push_back(key + "=" + value);
   };
-  // A magnitude up to its bound (exactly at it 1 time in 20) or, 1 time in 12, past it.
-  auto bounded = [&](const std::string& key, double lo, double bound, bool log_scale) {
+  // A magnitude up to its bound (exactly at it 1 time in 20) or, 1 time in 12, past it: up to
+  // 10 times the bound, or 1e300 (issue 11, row 6).
+  // Within the bound, values go up to `top` (the bound unless narrowed for Bullet).
+  auto bounded = [&](const std::string& key, double lo, double bound, bool log_scale,
+                     double top = 0.0) {
+    if (top == 0.0) top = bound;
     const double r = u(rng);
-    double x = log_scale ? log_u(lo, bound) : lo + (bound - lo) * u(rng);
+    double x = log_scale ? log_u(lo, top) : lo + (top - lo) * u(rng);
     if (r < 1.0 / 12) {
-      x = bound * log_u(1.0 + 1e-9, 10.0);
+      x = u(rng) < 0.2 ? 1e300 : bound * log_u(1.0 + 1e-9, 10.0);
       w.beyond.insert(key);
     } else if (r < 1.0 / 12 + 1.0 / 20) {
-      x = bound;
+      x = top;
     }
     set(key, Num(x));
     return x;
@@ -186,7 +193,8 @@ WideScenario DrawWide(std::mt19937_64& rng, PlantKind plant, long step_budget) {
   }
   const double g = bounded("sim.gravity_mps2", 1.0, kMaxGravityMps2, true);
   const double theta = bounded("tire.theta", 0.05, kMaxTheta, false);
-  const double mass = bounded("vehicle.mass_kg", 40.0, kMaxMassKg, true);  // wheel_mass_kg = 20
+  const double mass = bounded("vehicle.mass_kg", 40.0, kMaxMassKg, true,  // wheel_mass_kg = 20
+                              plant == PlantKind::kBullet ? kBulletMaxMassKg : kMaxMassKg);
   bounded("brake.max_torque_nm", 100.0, kMaxTorqueNm, true);
   bounded("controller.torque_nm", 10.0, kMaxTorqueNm, true);
   // Stop speeds near 0: the default, down to the floor, at it, or below it (0 included).
@@ -244,9 +252,10 @@ WideScenario DrawWide(std::mt19937_64& rng, PlantKind plant, long step_budget) {
   const double radius = 0.33, floor = 1.0;  // ecu_1khz.toml's wheel, the default floor
   const double k = mass * g * slope * radius * radius / (inertia * floor);
   const double f = u(rng) < 0.85 ? 0.3 + 0.67 * u(rng) : 1.03 + 1.97 * u(rng);
-  const double limit = kExplicitStabilityLimit / k;
+  const double limit = kExplicitStabilityLimit / k;  // 0 where a 1e300 makes k infinite
   double h = f * limit;
   if (h > 1e-3) h = std::min(1e-3, 0.97 * limit);  // at most 1 ms: stable then
+  if (!(h > 0.0)) h = 1e-4;                        // the scene's own step
   if (h > limit) w.beyond.insert("sim.physics_step_s");
   set("sim.physics_step_s", Num(h));
   // Control at about 1 kHz (the tuning's rate; at most 1e6 steps per period, ControlLoopDef's
