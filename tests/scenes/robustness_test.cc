@@ -302,7 +302,10 @@ void CheckSaneRun(const Scene& s, PlantKind kind) {
                      row.fz_n, row.brake_torque_nm}) {
       ASSERT_TRUE(std::isfinite(x)) << "t = " << row.t_s;
     }
-    ASSERT_GE(row.omega_radps, -1e-3) << "wheel spins backwards at t = " << row.t_s;
+    // ω ≥ 0 to 1e-6 rad/s on the analytic plant; Bullet's brake motor holds ω = 0 only to the
+    // guard's 1e-3 rad/s.
+    ASSERT_GE(row.omega_radps, kind == PlantKind::kBullet ? -1e-3 : -1e-6)
+        << "wheel spins backwards at t = " << row.t_s;
     ASSERT_LE(row.v_mps, v_prev + tol * v0 + 1e-12) << "v rose at t = " << row.t_s;
     // |Fx| ≤ θ μmax Fz. On the analytic plant, also Fx ≥ 0 (docs/design.md §2: Fx > 0 brakes):
     // the wheel spins up towards free rolling and never past it. Bullet's solved contact may
