@@ -307,11 +307,15 @@ void CheckSaneRun(const Scene& s, PlantKind kind) {
     ASSERT_GE(row.omega_radps, kind == PlantKind::kBullet ? -1e-3 : -1e-6)
         << "wheel spins backwards at t = " << row.t_s;
     ASSERT_LE(row.v_mps, v_prev + tol * v0 + 1e-12) << "v rose at t = " << row.t_s;
-    // |Fx| ≤ θ μmax Fz. On the analytic plant, also Fx ≥ 0 (docs/design.md §2: Fx > 0 brakes):
-    // the wheel spins up towards free rolling and never past it. Bullet's solved contact may
-    // overshoot free rolling for a step (λ < 0), so there only the bound on |Fx| holds.
+    // |Fx| ≤ θ μmax Fz. On the analytic plant, also Fx ≥ 0 (docs/design.md §2: Fx > 0 brakes)
+    // at or above the slip-speed floor: the wheel spins up towards free rolling and never past
+    // it. Below the floor the tire's relaxed slip lags (docs/design.md §9), and a light wheel
+    // can swing past free rolling for a moment (measured: −21.9 N at Fz 860 N, J = 0.015 kg·m²,
+    // v = 0.7 m/s); energy and v still never rise, checked here for every row. Bullet's solved
+    // contact may overshoot free rolling for a step (λ < 0), so there only the bound on |Fx|
+    // holds.
     ASSERT_LE(std::abs(row.fx_n), mu_max * row.fz_n * (1.0 + tol) + 1e-9) << "t = " << row.t_s;
-    if (kind == PlantKind::kAnalytic) {
+    if (kind == PlantKind::kAnalytic && row.v_mps >= s.vehicle.slip_speed_floor_mps) {
       ASSERT_GE(row.fx_n, -1e-9 * row.fz_n) << "the tire drives at t = " << row.t_s;
     }
     v_prev = row.v_mps;
