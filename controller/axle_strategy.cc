@@ -9,6 +9,15 @@ namespace brakelab {
 void ValidateAxleStrategyDef(const AxleStrategyDef& def) {
   RequireNonNegative(def.yaw_limit_initial_nm, "abs.yaw_limit_initial_nm");
   RequireNonNegative(def.yaw_limit_rate_nmps, "abs.yaw_limit_rate_nmps");
+  RequireNonNegative(def.yaw_limit_max_nm, "abs.yaw_limit_max_nm");
+  if (!(def.yaw_limit_max_nm >= def.yaw_limit_initial_nm)) {
+    throw ConfigError("abs.yaw_limit_max_nm", "a number >= abs.yaw_limit_initial_nm");
+  }
+}
+
+double FrontDifferenceLimitNm(const AxleStrategyDef& def, double t_s) {
+  return std::min(def.yaw_limit_initial_nm + def.yaw_limit_rate_nmps * std::max(t_s, 0.0),
+                  def.yaw_limit_max_nm);
 }
 
 const std::vector<std::string>& AxleStrategyNames() {
@@ -28,8 +37,9 @@ std::array<double, 4> ApplyAxleStrategy(const AxleStrategyDef& def, const std::a
   // Select-low on the rear axle (indices 2, 3).
   out[2] = out[3] = std::min(tb[2], tb[3]);
   if (def.type == AxleStrategyType::kModifiedIndividual) {
-    // The front axle's high side may lead the low side by at most ΔT0 + r t.
-    const double limit = def.yaw_limit_initial_nm + def.yaw_limit_rate_nmps * std::max(t_s, 0.0);
+    // The front axle's high side may lead the low side by at most min(ΔT0 + r t, ΔTmax): the
+    // cap keeps the yaw moment within the rear axle's side force (docs/design.md §10).
+    const double limit = FrontDifferenceLimitNm(def, t_s);
     const double low = std::min(tb[0], tb[1]);
     for (int i = 0; i < 2; ++i) out[i] = std::min(tb[i], low + limit);
   }

@@ -231,6 +231,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Enum("strategy", sc.strategy.type, AxleStrategyNames());
     r.Number("yaw_limit_initial_nm", sc.strategy.yaw_limit_initial_nm);
     r.Number("yaw_limit_rate_nmps", sc.strategy.yaw_limit_rate_nmps);
+    r.Number("yaw_limit_max_nm", sc.strategy.yaw_limit_max_nm);
     r.Finish();
   }
   SurfaceSpec tire_table;  // tire.slip / tire.mu: the tabulated curve for every segment

@@ -86,8 +86,24 @@ TEST_P(CarOnBothPlants, StaysInItsLaneOnSplitMuWithSelectLowAndTheLaneKeeper) {
   EXPECT_LE(std::abs(low.summary.lateral_offset_m), 1.75);
   EXPECT_LT(std::abs(low.summary.heading_change_deg), 10.0);
   EXPECT_FALSE(low.summary.wheel_locked);
+  const RunResult ind = RunScene(Car("car_split_mu.toml", GetParam(),
+                                     {"abs.strategy=\"individual\"", "driver.type=\"lane_keep\""}));
+  EXPECT_GT(std::abs(ind.summary.heading_change_deg), 90.0);
+}
+
+// Split-μ with the steering held straight and no driver (ISO 14512 open loop): the scene's own
+// production strategy (modified_individual, front difference capped at 300 N·m) keeps the heading
+// within 15°, individual control spins the car past 90°. Measured: 7.0° (Bullet), 6.3°
+// (analytic), against 311° and 275°. 15° is twice the measurement, and a car that turns less
+// than that in a 3 s stop has not left its heading's control: the spin threshold lies between caps
+// of 600 and 800 N·m (docs/design.md §10, "Why the car spins").
+TEST_P(CarOnBothPlants, KeepsItsHeadingOnSplitMuWithTheProductionStrategyButNotIndividually) {
+  const RunResult prod = RunScene(Car("car_split_mu.toml", GetParam()));
+  EXPECT_TRUE(prod.summary.stopped);
+  EXPECT_LT(std::abs(prod.summary.heading_change_deg), 15.0);
+  EXPECT_FALSE(prod.summary.wheel_locked);
   const RunResult ind =
-      RunScene(Car("car_split_mu.toml", GetParam(), {"driver.type=\"lane_keep\""}));
+      RunScene(Car("car_split_mu.toml", GetParam(), {"abs.strategy=\"individual\""}));
   EXPECT_GT(std::abs(ind.summary.heading_change_deg), 90.0);
 }
 

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "brakelab/controller/validate.h"
+
 namespace brakelab {
 namespace {
 
@@ -26,6 +30,7 @@ TEST(AxleStrategy, LimitsTheFrontDifferenceToARampUnderModifiedIndividualControl
   d.type = AxleStrategyType::kModifiedIndividual;
   d.yaw_limit_initial_nm = 200.0;
   d.yaw_limit_rate_nmps = 1500.0;
+  d.yaw_limit_max_nm = 1e9;  // no cap: the ramp alone
   for (double t : {0.0, 0.2, 0.5, 1.0, 2.0}) {
     const auto out = ApplyAxleStrategy(d, kSplitMu, t);
     EXPECT_LE(out[0] - out[1], 200.0 + 1500.0 * t + 1e-9) << t;
@@ -34,6 +39,48 @@ TEST(AxleStrategy, LimitsTheFrontDifferenceToARampUnderModifiedIndividualControl
   }
   // After (1800 − 120 − 200)/1500 = 0.99 s the front axle is individual again.
   EXPECT_EQ(ApplyAxleStrategy(d, kSplitMu, 1.0)[0], 1800.0);
+}
+
+// The defaults: ΔT(t) = min(200 + 1500 t, 300) N·m, so the cap holds from t = 1/15 s on, for as
+// long as the stop lasts.
+TEST(AxleStrategy, CapsTheFrontDifferenceAtYawLimitMaxForever) {
+  AxleStrategyDef d;
+  d.type = AxleStrategyType::kModifiedIndividual;
+  EXPECT_EQ(d.yaw_limit_max_nm, 300.0);
+  EXPECT_DOUBLE_EQ(FrontDifferenceLimitNm(d, 0.0), 200.0);
+  EXPECT_DOUBLE_EQ(FrontDifferenceLimitNm(d, 0.05), 275.0);
+  for (double t : {0.1, 1.0, 10.0, 1e6}) {
+    EXPECT_EQ(FrontDifferenceLimitNm(d, t), 300.0) << t;
+    EXPECT_EQ(ApplyAxleStrategy(d, kSplitMu, t)[0], 120.0 + 300.0) << t;
+  }
+}
+
+// The invariant at every t, on either side: |T_fl − T_fr| ≤ ΔT(t), the low side untouched.
+TEST(AxleStrategy, NeverLetsTheFrontDifferenceExceedTheLimitAtAnyTime) {
+  AxleStrategyDef d;
+  d.type = AxleStrategyType::kModifiedIndividual;
+  const std::array<double, 4> mirrored = {kSplitMu[1], kSplitMu[0], kSplitMu[3], kSplitMu[2]};
+  for (const auto& in : {kSplitMu, mirrored}) {
+    for (int k = 0; k <= 3000; ++k) {
+      const double t = -0.1 + 1e-3 * k;
+      const auto out = ApplyAxleStrategy(d, in, t);
+      EXPECT_LE(std::abs(out[0] - out[1]), FrontDifferenceLimitNm(d, t) + 1e-9) << t;
+      EXPECT_LE(FrontDifferenceLimitNm(d, t), d.yaw_limit_max_nm);
+      EXPECT_EQ(std::min(out[0], out[1]), 120.0) << t;
+    }
+  }
+}
+
+TEST(AxleStrategy, RejectsACapBelowTheInitialLimit) {
+  AxleStrategyDef d;
+  d.yaw_limit_initial_nm = 500.0;
+  d.yaw_limit_max_nm = 400.0;
+  try {
+    ValidateAxleStrategyDef(d);
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "abs.yaw_limit_max_nm: expected a number >= abs.yaw_limit_initial_nm");
+  }
 }
 
 TEST(AxleStrategy, NeverRaisesATorque) {

@@ -34,7 +34,7 @@ std::unique_ptr<GlContext> ContextOrNull(GlBackend b, int w, int h) {
 }
 
 // scenes/car_split_mu.toml on the analytic double-track plant (fast, deterministic), with
-// controller `name`.
+// controller `name`, and individual ABS control (the references show the ABS car yawing).
 struct CarRun {
   Scene scene;
   RunResult result;
@@ -44,9 +44,9 @@ const CarRun& SplitMu(const std::string& name) {
   auto it = runs.find(name);
   if (it == runs.end()) {
     CarRun r;
-    r.scene = WithController(
-        LoadScene(BRAKELAB_SOURCE_DIR "/scenes/car_split_mu.toml", {"sim.plant=\"analytic\""}),
-        name);
+    r.scene = WithController(LoadScene(BRAKELAB_SOURCE_DIR "/scenes/car_split_mu.toml",
+                                       {"sim.plant=\"analytic\"", "abs.strategy=\"individual\""}),
+                             name);
     r.result = RunScene(r.scene);
     it = runs.emplace(name, std::move(r)).first;
   }
