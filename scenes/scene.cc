@@ -158,6 +158,31 @@ BurckhardtCoefficients SurfaceCoefficients(const SurfaceSpec& s) {
 
 std::string SurfaceLabel(const SurfaceSpec& s) { return s.has_coefficients ? "custom" : s.preset; }
 
+void FillEcuModel(Scene& scene) {
+  const int wheels = scene.is_car() ? kCarWheels : 1;
+  SurfaceIdentifierDef& id = scene.run.reference.identifier;
+  id.normal_load_n.clear();
+  for (int i = 0; i < wheels; ++i) {
+    const NominalModel m = BuildNominalModel(scene, i);
+    if (i == 0) {
+      id.wheel_inertia_kgm2 = m.wheel_inertia_kgm2;
+      id.wheel_radius_m = m.wheel_radius_m;
+      id.slip_speed_floor_mps = m.slip_speed_floor_mps;
+      scene.run.sensors.wheel_radius_m = m.wheel_radius_m;
+    }
+    id.normal_load_n.push_back(m.normal_load_n);
+  }
+  id.candidates.clear();
+  for (const std::string& name : BurckhardtPresetNames()) {
+    BurckhardtDef def;
+    def.c = *BurckhardtPreset(name);
+    def.label = name;
+    auto tire = std::make_shared<BurckhardtTire>(def);
+    id.candidates.push_back(
+        {name, [tire](double slip) { return tire->Mu(slip); }, tire->OptimalSlip()});
+  }
+}
+
 double InitialSpeed(const Scene& scene) {
   return scene.is_car() ? scene.car.initial_speed_mps : scene.vehicle.initial_speed_mps;
 }
@@ -169,11 +194,16 @@ const char* VehicleTypeName(VehicleType type) {
 std::unique_ptr<Plant> BuildPlant(const Scene& scene) {
   QuarterCarDef car = scene.vehicle;
   if (scene.plant == PlantKind::kAnalytic) {
-    return std::make_unique<AnalyticPlant>(car, BuildRoad(scene), scene.physics_step_s);
+    // As the car's (BuildCarPlant): the reference integrates at the wheel substep.
+    auto plant = std::make_unique<AnalyticPlant>(car, BuildRoad(scene),
+                                                 scene.physics_step_s / scene.wheel_substeps);
+    if (scene.wheel_substeps == 1) return plant;
+    return std::make_unique<SubsteppedPlant>(std::move(plant), scene.wheel_substeps);
   }
   BulletWorldDef w;
   w.physics_step_s = scene.physics_step_s;
   w.solver_iterations = scene.solver_iterations;
+  w.wheel_substeps = scene.wheel_substeps;
   return std::make_unique<BulletPlant>(car, BuildRoad(scene), w);
 }
 
@@ -211,11 +241,10 @@ void ValidateScene(const Scene& scene) {
     ValidateBulletCarWorldDef(
         {scene.physics_step_s, scene.wheel_substeps, scene.solver_iterations});
   } else {
-    ValidateBulletWorldDef({scene.physics_step_s, scene.solver_iterations});
+    ValidateBulletWorldDef({scene.physics_step_s, scene.solver_iterations, scene.wheel_substeps});
   }
   RequirePositive(scene.run.max_time_s, "sim.max_time_s");
-  const double steps =
-      scene.run.max_time_s / scene.physics_step_s * (car ? scene.wheel_substeps : 1);
+  const double steps = scene.run.max_time_s / scene.physics_step_s * scene.wheel_substeps;
   if (!(steps <= kMaxPhysicsSteps)) {
     throw ConfigError(
         "sim.physics_step_s",
@@ -280,7 +309,8 @@ void ValidateScene(const Scene& scene) {
                           scene.physics_step_s / scene.wheel_substeps);
   } else {
     ValidateStepStability(v.mass_kg * v.gravity_mps2, v.wheel_inertia_kgm2, v.wheel_radius_m,
-                          v.slip_speed_floor_mps, road, scene.physics_step_s);
+                          v.slip_speed_floor_mps, road,
+                          scene.physics_step_s / scene.wheel_substeps);
   }
 }
 

@@ -93,7 +93,8 @@ struct Scene {
   double physics_step_s = 1e-4;
   double control_period_s = 1e-4;
   int solver_iterations = 4;  // see BulletWorldDef; the car's default is 6 (BulletCarWorldDef)
-  int wheel_substeps = 10;    // sim.wheel_substeps: the car's wheel loop at physics_step_s / this
+  // sim.wheel_substeps: the wheel loop at physics_step_s / this; the car's default is 10
+  int wheel_substeps = 1;
   RunDef run;
   bool is_car() const { return vehicle_type == VehicleType::kCar; }
 };
@@ -140,6 +141,12 @@ NominalModel BuildNominalModel(const Scene& scene, int wheel = 0);
 // road.surface for an unknown preset). Every tire model that reads surfaces uses it.
 BurckhardtCoefficients SurfaceCoefficients(const SurfaceSpec& surface);
 std::string SurfaceLabel(const SurfaceSpec& surface);  // the preset's name, or "custom"
+
+// Fills what the ECU knows of its own vehicle into scene.run (the loader calls it after reading
+// every key): the nominal wheel (controller.model_* or the vehicle's) for sensors.wheel_radius_m
+// and the identifier, the identifier's F̂z per wheel (the nominal model's, car_def.h order), and
+// its candidate surfaces: the seven Burckhardt presets at θ = 1 (docs/design.md §10).
+void FillEcuModel(Scene& scene);
 
 // The vehicle's initial speed and its name ("quarter_car" or "car").
 double InitialSpeed(const Scene& scene);

@@ -4,9 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
+#include "brakelab/controller/speed_estimator.h"
+#include "brakelab/controller/surface_identifier.h"
 #include "brakelab/plugin/core/slip_metrics.h"
 
 namespace brakelab {
@@ -20,23 +24,29 @@ constexpr double kLockMinDuration_s = 0.05;  // ... for more than 50 ms
 // constraint solved in 6 iterations, holds a sliding wheel at ω = 0 to a few mm/s of rim speed.
 constexpr double kBackwardsRimSpeedMps = 0.01;
 
+struct BodyInputs {
+  double steer_rad = 0.0;
+  double v_est_mps = 0.0;  // the speed the ECU used (the CG's true speed under sensors.oracle)
+};
 // One list each for the body's and a wheel's columns: the header and the rows both read it.
 struct CarColumn {
   const char* name;
-  double (*value)(const CarState& s, double steer_rad);
+  double (*value)(const CarState& s, const BodyInputs& in);
 };
 const CarColumn kBodyColumns[] = {
-    {"t_s", [](const CarState& s, double) { return s.t_s; }},
-    {"x_m", [](const CarState& s, double) { return s.x_m; }},
-    {"y_m", [](const CarState& s, double) { return s.y_m; }},
-    {"v_mps", [](const CarState& s, double) { return s.speed_mps; }},
-    {"vx_mps", [](const CarState& s, double) { return s.vx_mps; }},
-    {"vy_mps", [](const CarState& s, double) { return s.vy_mps; }},
-    {"yaw_deg", [](const CarState& s, double) { return s.yaw_rad * kDeg; }},
-    {"yaw_rate_degps", [](const CarState& s, double) { return s.yaw_rate_radps * kDeg; }},
-    {"pitch_deg", [](const CarState& s, double) { return s.pitch_rad * kDeg; }},
-    {"roll_deg", [](const CarState& s, double) { return s.roll_rad * kDeg; }},
-    {"steer_deg", [](const CarState&, double steer) { return steer * kDeg; }},
+    {"t_s", [](const CarState& s, const BodyInputs&) { return s.t_s; }},
+    {"x_m", [](const CarState& s, const BodyInputs&) { return s.x_m; }},
+    {"y_m", [](const CarState& s, const BodyInputs&) { return s.y_m; }},
+    {"v_mps", [](const CarState& s, const BodyInputs&) { return s.speed_mps; }},
+    {"vx_mps", [](const CarState& s, const BodyInputs&) { return s.vx_mps; }},
+    {"vy_mps", [](const CarState& s, const BodyInputs&) { return s.vy_mps; }},
+    {"yaw_deg", [](const CarState& s, const BodyInputs&) { return s.yaw_rad * kDeg; }},
+    {"yaw_rate_degps",
+     [](const CarState& s, const BodyInputs&) { return s.yaw_rate_radps * kDeg; }},
+    {"pitch_deg", [](const CarState& s, const BodyInputs&) { return s.pitch_rad * kDeg; }},
+    {"roll_deg", [](const CarState& s, const BodyInputs&) { return s.roll_rad * kDeg; }},
+    {"steer_deg", [](const CarState&, const BodyInputs& in) { return in.steer_rad * kDeg; }},
+    {"v_est_mps", [](const CarState&, const BodyInputs& in) { return in.v_est_mps; }},
 };
 
 struct WheelInputs {
@@ -51,6 +61,7 @@ const WheelColumn kWheelColumns[] = {
     {"omega_radps", [](const CarWheelState& w, const WheelInputs&) { return w.omega_radps; }},
     {"slip", [](const CarWheelState& w, const WheelInputs&) { return w.slip; }},
     {"slip_ref", [](const CarWheelState&, const WheelInputs& in) { return in.slip_ref; }},
+    {"slip_opt_true", [](const CarWheelState& w, const WheelInputs&) { return w.optimal_slip; }},
     {"slip_angle_deg",
      [](const CarWheelState& w, const WheelInputs&) { return w.slip_angle_rad * kDeg; }},
     {"mu", [](const CarWheelState& w, const WheelInputs&) { return w.mu; }},
@@ -73,13 +84,35 @@ const WheelColumn kWheelColumns[] = {
      }},
 };
 
-void AppendRow(const CarState& s, double steer, const std::array<WheelInputs, kCarWheels>& in,
-               std::vector<double>& out) {
-  for (const CarColumn& c : kBodyColumns) out.push_back(c.value(s, steer));
+void AppendRow(const CarState& s, const BodyInputs& body,
+               const std::array<WheelInputs, kCarWheels>& in, std::vector<double>& out) {
+  for (const CarColumn& c : kBodyColumns) out.push_back(c.value(s, body));
   for (int i = 0; i < kCarWheels; ++i) {
     for (const WheelColumn& c : kWheelColumns) out.push_back(c.value(s.wheels[i], in[i]));
   }
 }
+
+// The run's trace rows: appended to the result's table, or handed to the caller's sink.
+class CarTrace {
+ public:
+  CarTrace(TraceTable& kept, TraceSink* sink) : kept_(kept), sink_(sink) {
+    if (sink_) sink_->Columns(kept_.columns);
+  }
+  void Add(const std::vector<double>& row) {
+    last_t_s_ = row[0];  // kBodyColumns: t_s
+    if (sink_) {
+      sink_->Row(row);
+    } else {
+      kept_.values.insert(kept_.values.end(), row.begin(), row.end());
+    }
+  }
+  double last_t_s() const { return last_t_s_; }
+
+ private:
+  TraceTable& kept_;
+  TraceSink* sink_;
+  double last_t_s_ = kNaN;
+};
 
 void RequireFinite(const CarState& s, const std::string& plant) {
   bool ok = std::isfinite(s.x_m) && std::isfinite(s.y_m) && std::isfinite(s.speed_mps) &&
@@ -133,7 +166,7 @@ double CarIdealStoppingDistance(const CarDef& car, const Road& road, double v0_m
 
 RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWheels>& loops,
                         const CarRunDef& car_run, const CarDef& car, const Road& road,
-                        const RunDef& def) {
+                        const RunDef& def, TraceSink* sink) {
   ValidateAxleStrategyDef(car_run.strategy);
   Driver driver(car_run.driver, car_run.steering);
   const double h = plant.step_s();
@@ -149,23 +182,54 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
   TraceTable& table = result.table;
   table.columns = CarTraceColumns();
   // Reserve (address space only, touched as rows arrive) so the trace never moves while growing.
-  table.values.reserve(table.columns.size() *
-                       static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)));
+  if (!sink) {
+    table.values.reserve(table.columns.size() * static_cast<size_t>(std::min<long>(
+                                                    max_steps / output_every + 2, 1 << 20)));
+  }
+  CarTrace trace(table, sink);
   for (ControlLoop* l : loops) l->Reset();
 
   CarState s = plant.State();
   const double yaw0 = s.yaw_rad;
   sum.ideal_distance_m = CarIdealStoppingDistance(car, road, s.speed_mps, def.stop_speed_mps);
+  // The ECU's inputs (docs/design.md §10): under sensors.oracle each wheel's true ω and its hub's
+  // true speed; else the four wheel sensors' ω and one v̂ for every wheel (no yaw correction to the
+  // hubs). Under reference.type = "identified" each wheel its own identifier.
+  std::optional<EcuSensors> ecu;
+  std::array<double, kCarWheels> omega_true{};
+  auto true_omegas = [&](const CarState& st) {
+    for (int i = 0; i < kCarWheels; ++i) omega_true[i] = st.wheels[i].omega_radps;
+    return std::span<const double>(omega_true);
+  };
+  if (!def.sensors.oracle) {
+    ecu.emplace(def.sensors, kCarWheels, def.sensors.wheel_radius_m);
+    ecu->Reset(s.t_s, true_omegas(s));
+  }
+  std::vector<SurfaceIdentifier> identifiers;
+  if (def.reference.type == SlipReferenceType::kIdentified) {
+    for (int i = 0; i < kCarWheels; ++i) {
+      identifiers.emplace_back(def.reference.identifier, i, def.reference.slip);
+    }
+  }
+  auto reference_slip = [&](int i, const CarWheelState& w) {
+    return identifiers.empty() ? w.optimal_slip : identifiers[i].optimal_slip();
+  };
+  const double ts = loops[0]->steps_per_period() * h;  // the ECU samples at wheel 0's period
+  double v_at_tick = s.speed_mps;
+  std::array<double, kCarWheels> omega_used{};
+  BodyInputs body{0.0, s.speed_mps};
   std::array<WheelInputs, kCarWheels> in{};
   for (int i = 0; i < kCarWheels; ++i) {
-    in[i].slip_ref = EvaluateSlipReference(def.reference, s.t_s, s.wheels[i].optimal_slip).value;
+    in[i].slip_ref =
+        EvaluateSlipReference(def.reference, s.t_s, reference_slip(i, s.wheels[i])).value;
   }
   driver.Reset();
   double steer =
       car_run.driver.type == DriverType::kOpenLoop ? SteeringAngleAt(car_run.steering, s.t_s) : 0.0;
+  body.steer_rad = steer;
   std::vector<double> prev_row, row;
-  AppendRow(s, steer, in, prev_row);
-  table.values.insert(table.values.end(), prev_row.begin(), prev_row.end());
+  AppendRow(s, body, in, prev_row);
+  trace.Add(prev_row);
 
   std::array<SlipMetrics, kCarWheels> metrics;
   std::array<double, kCarWheels> locked_for{}, fz_sum{};
@@ -179,13 +243,29 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
   long step = 0;
   while (s.speed_mps > def.stop_speed_mps && step < max_steps) {
     std::array<double, kCarWheels> tb{};
+    const bool control_tick = step % loops[0]->steps_per_period() == 0;
+    if (control_tick && ecu) {
+      ecu->Sample(s.t_s, (s.speed_mps - v_at_tick) / ts, ts);
+      v_at_tick = s.speed_mps;
+      for (int i = 0; i < kCarWheels; ++i) omega_used[i] = ecu->omega_radps(i);
+      body.v_est_mps = ecu->v_mps();
+    } else if (!ecu) {
+      for (int i = 0; i < kCarWheels; ++i) omega_used[i] = s.wheels[i].omega_radps;
+    }
     for (int i = 0; i < kCarWheels; ++i) {
       const CarWheelState& w = s.wheels[i];
-      const SlipReferenceValue ref = EvaluateSlipReference(def.reference, s.t_s, w.optimal_slip);
+      // The oracle: the wheel centre's true speed along its heading.
+      const double v_used = ecu ? ecu->v_mps() : w.hub_speed_mps;
+      if (control_tick && !identifiers.empty()) {
+        // The torque the ECU's brake delivered over the last step, after the axle strategy.
+        identifiers[i].Update(w.brake_torque_nm, omega_used[i], v_used, ts);
+      }
+      const SlipReferenceValue ref =
+          EvaluateSlipReference(def.reference, s.t_s, reference_slip(i, w));
       BrakeMeasurement m;
       m.t_s = s.t_s;
-      m.omega_radps = w.omega_radps;
-      m.v_mps = w.hub_speed_mps;  // the oracle: the wheel centre's true speed along its heading
+      m.omega_radps = omega_used[i];
+      m.v_mps = v_used;
       m.slip_ref = ref.value;
       m.slip_ref_rate = ref.rate;
       m.slip_ref_accel = ref.accel;
@@ -197,6 +277,11 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
     ++step;
     s = plant.State();
     RequireFinite(s, sum.plant);
+    if (ecu) {
+      ecu->Observe(s.t_s, true_omegas(s));
+    } else {
+      body.v_est_mps = s.speed_mps;
+    }
     distance += 0.5 * (prev_speed + s.speed_mps) * h;
     prev_speed = s.speed_mps;
     const bool window = in_window && s.speed_mps >= def.metrics_end_speed_mps;
@@ -214,7 +299,7 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
            << " rad/s) at t = " << s.t_s << " s; the result would be wrong";
         throw std::runtime_error(os.str());
       }
-      in[i].slip_ref = EvaluateSlipReference(def.reference, s.t_s, w.optimal_slip).value;
+      in[i].slip_ref = EvaluateSlipReference(def.reference, s.t_s, reference_slip(i, w)).value;
       WheelSummary& ws = sum.wheels[i];
       ws.peak_brake_torque_nm = std::max(ws.peak_brake_torque_nm, w.brake_torque_nm);
       sum.peak_brake_torque_nm = std::max(sum.peak_brake_torque_nm, w.brake_torque_nm);
@@ -223,14 +308,15 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
     }
     sum.max_yaw_rate_degps = std::max(sum.max_yaw_rate_degps, std::abs(s.yaw_rate_radps) * kDeg);
     row.clear();
-    AppendRow(s, steer, in, row);
+    body.steer_rad = steer;
+    AppendRow(s, body, in, row);
 
     if (s.speed_mps <= def.stop_speed_mps) {
       // Interpolate every column at the crossing of the stop speed within this step.
       const double pv = prev_row[v_col], v = row[v_col];
       const double wgt = (pv - def.stop_speed_mps) / (pv - v);
       for (size_t c = 0; c < row.size(); ++c) row[c] = prev_row[c] + wgt * (row[c] - prev_row[c]);
-      table.values.insert(table.values.end(), row.begin(), row.end());
+      trace.Add(row);
       sum.stopped = true;
       sum.stopping_time_s = row[t_col];
       sum.stopping_distance_m = distance - (1.0 - wgt) * 0.5 * (pv + v) * h;
@@ -246,14 +332,12 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
       }
     }
     prev_row = row;
-    if (step % output_every == 0) table.values.insert(table.values.end(), row.begin(), row.end());
+    if (step % output_every == 0) trace.Add(row);
   }
   if (!sum.stopped) {
     sum.stopping_time_s = s.t_s;
     sum.stopping_distance_m = distance;
-    if (table.at(table.rows() - 1, t_col) != s.t_s) {
-      table.values.insert(table.values.end(), prev_row.begin(), prev_row.end());
-    }
+    if (trace.last_t_s() != s.t_s) trace.Add(prev_row);
   }
   // The car's slip metrics pool its wheels: RMS over all four, the worst overshoot, the last
   // wheel to settle.
@@ -276,9 +360,9 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
   sum.slip_rms_error = window > 0.0 ? std::sqrt(sum_sq / window) : 0.0;
   sum.heading_change_deg = (s.yaw_rad - yaw0) * kDeg;
   sum.lateral_offset_m = s.y_m;
-  if (sum.stopped) {
-    sum.lateral_offset_m = table.at(table.rows() - 1, table.Column("y_m"));
-    sum.heading_change_deg = table.at(table.rows() - 1, table.Column("yaw_deg")) - yaw0 * kDeg;
+  if (sum.stopped) {  // at the interpolated stop row, the trace's last
+    sum.lateral_offset_m = row[table.Column("y_m")];
+    sum.heading_change_deg = row[table.Column("yaw_deg")] - yaw0 * kDeg;
   }
   sum.physics_steps = step;
   sum.distance_ratio =

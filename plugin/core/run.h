@@ -5,10 +5,12 @@
 #define BRAKELAB_PLUGIN_CORE_RUN_H_
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "brakelab/controller/control_loop.h"
+#include "brakelab/controller/sensors.h"
 #include "brakelab/controller/slip_reference.h"
 #include "brakelab/plugin/core/plant.h"
 #include "brakelab/plugin/tire/road.h"
@@ -20,6 +22,7 @@ struct RunDef {
   double max_time_s = 30.0;       // sim.max_time_s: hard stop
   double output_period_s = 1e-3;  // sim.output_period_s: trace row spacing (whole physics steps)
   SlipReferenceDef reference;     // [reference]: λd(t) given to the controller, slip metrics
+  SensorDef sensors;              // [sensors]: oracle, or the ECU's sensor models and v estimate
   double metrics_end_speed_mps = 2.0;  // sim.metrics_end_speed_mps: end of the slip-metric window
   double gravity_mps2 = 9.8;           // for the ideal distance
 };
@@ -39,13 +42,15 @@ inline constexpr double kExplicitStabilityLimit = 2.78;
 void ValidateStepStability(double normal_load_n, double wheel_inertia_kgm2, double radius_m,
                            double slip_speed_floor_mps, const Road& road, double physics_step_s);
 
-// One trace row. The last four columns are the controller's internal signals (NaN for a
-// controller without them) and the actual lumped uncertainty (docs/design.md §3, Fig. 4):
+// One trace row. v_est_mps is the speed the controller was given (the true v under
+// sensors.oracle), slip_opt_true the true λ* under the wheel (slip_ref is the identified λ* under
+// reference.type = "identified"). The last four columns are the controller's internal signals (NaN
+// for a controller without them) and the actual lumped uncertainty (docs/design.md §3, Fig. 4):
 //   d_actual = λ''_true − (F θ_true + G u), λ''_true by a central difference of the plant's slip
 //   over the control period, F, G and u from the controller's nominal model.
 struct TraceRow {
-  double t_s = 0, x_m = 0, v_mps = 0, omega_radps = 0, slip = 0, slip_ref = 0, mu = 0, fx_n = 0,
-         fz_n = 0, brake_torque_nm = 0;
+  double t_s = 0, x_m = 0, v_mps = 0, v_est_mps = 0, omega_radps = 0, slip = 0, slip_ref = 0,
+         slip_opt_true = 0, mu = 0, fx_n = 0, fz_n = 0, brake_torque_nm = 0;
   double slip_rate_est = 0, theta_hat = 0, d_hat = 0, d_actual = 0;
 };
 
@@ -58,9 +63,11 @@ inline constexpr TraceColumn kTraceColumns[] = {
     {"t_s", &TraceRow::t_s},
     {"x_m", &TraceRow::x_m},
     {"v_mps", &TraceRow::v_mps},
+    {"v_est_mps", &TraceRow::v_est_mps},
     {"omega_radps", &TraceRow::omega_radps},
     {"slip", &TraceRow::slip},
     {"slip_ref", &TraceRow::slip_ref},
+    {"slip_opt_true", &TraceRow::slip_opt_true},
     {"mu", &TraceRow::mu},
     {"fx_n", &TraceRow::fx_n},
     {"fz_n", &TraceRow::fz_n},
@@ -116,15 +123,40 @@ struct TraceTable {
   std::vector<double> ColumnValues(const std::string& name) const;
 };
 
+// Where a run's trace rows go as it produces them, for a trace too long to hold (docs/design.md
+// §7): plugin/core does no I/O, so the caller supplies the sink (app/output.h writes trace.csv
+// through one). Rows arrive in time order, each exactly as the in-memory trace would hold it.
+class TraceSink {
+ public:
+  virtual ~TraceSink() = default;
+  // Once, before the first row: the column names in file order (kTraceColumns for the quarter
+  // car, CarTraceColumns() for the car).
+  virtual void Columns(const std::vector<std::string>& names) = 0;
+  // Every row, its values in the columns' order. May throw: the run then fails with that error.
+  virtual void Row(std::span<const double> values) = 0;
+};
+
+// A TraceSink that drops every row, for a caller that needs only the summary (a sweep's results
+// row): its memory then does not grow with the trace either.
+class DiscardTrace final : public TraceSink {
+ public:
+  void Columns(const std::vector<std::string>&) override {}
+  void Row(std::span<const double>) override {}
+};
+
 struct RunResult {
-  std::vector<TraceRow> trace;  // the quarter car's
-  TraceTable table;             // the car's
+  std::vector<TraceRow> trace;  // the quarter car's (empty if the rows went to a TraceSink)
+  TraceTable table;             // the car's (columns only if the rows went to a TraceSink)
   RunSummary summary;
   PlantLedger ledger;  // at the end of the run (not interpolated)
 };
 
-// Runs to the stop rule. Throws std::runtime_error if the plant state turns non-finite.
-RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def);
+// Runs to the stop rule. The trace rows are kept in RunResult.trace, or, given a sink, handed to
+// it and not kept (memory then stays bounded however long the run); the summary is the same
+// either way, its metrics being computed from every physics step. Throws std::runtime_error if
+// the plant state turns non-finite or a run-time guard fails.
+RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def,
+                     TraceSink* sink = nullptr);
 
 // FNV-1a hash of the trace's bytes: equal hashes for bit-identical traces (determinism tests).
 std::uint64_t HashTrace(const std::vector<TraceRow>& trace);
