@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "brakelab/controller/validate.h"
+#include "brakelab/plugin/core/friction_brake.h"
 
 namespace brakelab {
 namespace {
@@ -288,14 +289,7 @@ bool BulletCar::WheelSubsteps(int i, double step_s, btVector3& tire_impulse,
     }
     c.relax.Track(wv, h, floor, tire);
     const double omega_free = omega + h * lever * f.fx_n / j;
-    double brake_nm, omega_next;
-    if (std::abs(omega_free) * j <= tb * h) {
-      brake_nm = omega_free * j / h;  // the brake holds the wheel with what that takes
-      omega_next = 0.0;
-    } else {
-      brake_nm = std::copysign(tb, omega_free);
-      omega_next = omega_free - brake_nm * h / j;
-    }
+    const auto [brake_nm, omega_next] = StepFrictionBrake(omega_free, j, tb, h);
     brake_work_j_ += brake_nm * 0.5 * (omega + omega_next) * h;
     sum_fx += f.fx_n;
     sum_fy += f.fy_n;

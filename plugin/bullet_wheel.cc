@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "brakelab/controller/validate.h"
+#include "brakelab/plugin/core/friction_brake.h"
 
 namespace brakelab {
 namespace {
@@ -268,14 +269,7 @@ bool BulletWheel::WheelSubsteps(double step_s, double fz, double accel_mps2,
     // The brake's capacity under the ripple, C = max(0, Tb + T_d), at the wheel substep's middle.
     const double cap = def_.disturbance.BrakeCapacity(brake_torque_nm_, t + 0.5 * h);
     const double omega_free = omega + h * r * fx / j;
-    double brake_nm, omega_next;
-    if (std::abs(omega_free) * j <= cap * h) {
-      brake_nm = omega_free * j / h;  // the brake holds the wheel with what that takes
-      omega_next = 0.0;
-    } else {
-      brake_nm = std::copysign(cap, omega_free);
-      omega_next = omega_free - brake_nm * h / j;
-    }
+    const auto [brake_nm, omega_next] = StepFrictionBrake(omega_free, j, cap, h);
     sum_fx += fx;
     capacity_impulse += cap * h;
     delivered += std::abs(brake_nm) * h;
