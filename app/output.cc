@@ -75,32 +75,99 @@ CsvTraceWriter::CsvTraceWriter(std::filesystem::path path) : path_(std::move(pat
   if (fd_ < 0) {
     throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(errno));
   }
-  buf_.reserve(kBufferBytes + 64 * kCsvCharsPerValue);
+  filling_.reserve(kBlockValues);
+  worker_ = std::thread([this] { Work(); });
 }
 
 CsvTraceWriter::~CsvTraceWriter() {
+  Stop();
   if (fd_ >= 0) close(fd_);
 }
 
 void CsvTraceWriter::Columns(const std::vector<std::string>& names) {
-  AppendCsvHeader(buf_, names);
+  // Before any row, so the header is written here, ahead of everything the thread writes.
+  std::string text;
+  AppendCsvHeader(text, names);
+  Flush(text);
+  width_ = names.size();
 }
 
 void CsvTraceWriter::Row(std::span<const double> values) {
-  AppendCsvRow(buf_, values);
-  if (buf_.size() >= kBufferBytes) Flush();
+  if (width_ == 0) width_ = values.size();
+  if (values.size() != width_) throw std::runtime_error("trace row of another width");
+  filling_.insert(filling_.end(), values.begin(), values.end());
+  if (filling_.size() + width_ > kBlockValues) {
+    Hand(std::move(filling_));
+    filling_ = {};
+    filling_.reserve(kBlockValues);
+  }
 }
 
-void CsvTraceWriter::Flush() {
+void CsvTraceWriter::Hand(std::vector<double> block) {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return queue_.size() < kMaxQueuedBlocks || error_; });
+  if (error_) std::rethrow_exception(error_);
+  queue_.push_back(std::move(block));
+  changed_.notify_all();
+}
+
+void CsvTraceWriter::Work() {
+  std::string text;
+  text.reserve(kBufferBytes + kBlockValues * kCsvCharsPerValue);
+  for (;;) {
+    std::vector<double> block;
+    {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return !queue_.empty() || done_; });
+      if (queue_.empty()) break;  // done, and everything handed over is formatted
+      block = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    changed_.notify_all();
+    try {
+      const size_t width = std::max<size_t>(width_, 1);
+      for (size_t i = 0; i + width <= block.size(); i += width) {
+        AppendCsvRow(text, std::span<const double>(block.data() + i, width));
+        if (text.size() >= kBufferBytes) Flush(text);
+      }
+    } catch (...) {
+      const std::lock_guard lock(mutex_);
+      error_ = std::current_exception();
+      changed_.notify_all();
+      return;
+    }
+  }
+  try {
+    Flush(text);
+  } catch (...) {
+    const std::lock_guard lock(mutex_);
+    error_ = std::current_exception();
+  }
+}
+
+void CsvTraceWriter::Stop() {
+  if (!worker_.joinable()) return;
+  {
+    const std::lock_guard lock(mutex_);
+    done_ = true;
+  }
+  changed_.notify_all();
+  worker_.join();
+}
+
+void CsvTraceWriter::Flush(std::string& text) {
   if (fd_ < 0) throw std::runtime_error("write to a closed trace: " + path_.string());
-  if (!WriteAll(fd_, buf_.data(), buf_.size())) {
+  if (!WriteAll(fd_, text.data(), text.size())) {
     throw std::runtime_error("write failed: " + path_.string() + ": " + std::strerror(errno));
   }
-  buf_.clear();
+  text.clear();
 }
 
 void CsvTraceWriter::Close() {
-  Flush();
+  if (!filling_.empty()) Hand(std::move(filling_));
+  filling_ = {};
+  Stop();
+  if (error_) std::rethrow_exception(error_);
   const int fd = fd_;
   fd_ = -1;
   if (close(fd) != 0) {

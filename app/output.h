@@ -5,9 +5,14 @@
 #ifndef BRAKELAB_APP_OUTPUT_H_
 #define BRAKELAB_APP_OUTPUT_H_
 
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <filesystem>
+#include <mutex>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "brakelab/plugin/core/metrics.h"
@@ -24,26 +29,48 @@ void WriteFileAtomic(const std::filesystem::path& path, const std::string& conte
 // A trace streamed to `path` as the run produces it (TraceSink, plugin/core/run.h): each row is
 // formatted as TraceCsv formats it, so the file is byte for byte what TraceCsv would return, and
 // written out once kBufferBytes have gathered, so memory stays bounded however long the run.
+// The formatting (shortest round-trip text, a quarter of a car run's instructions) runs on its
+// own thread, beside the simulation: rows go over in blocks, in order, through a bounded queue.
 class CsvTraceWriter : public TraceSink {
  public:
+  // Text is written to the file in blocks of about kBufferBytes.
   static constexpr size_t kBufferBytes = 1 << 20;
+  // Rows are handed to the formatting thread in blocks of kBlockValues doubles, at most
+  // kMaxQueuedBlocks of them waiting (Row blocks while the queue is full).
+  static constexpr size_t kBlockValues = 1 << 15;
+  static constexpr size_t kMaxQueuedBlocks = 4;
+  // The most CSV text handed to the writer that may not be in the file yet, at any moment
+  // between calls: the text buffer (and the row that tips it over) plus the raw blocks (queued,
+  // being formatted, being filled) at the longest shortest-round-trip form, 25 characters a value.
+  static constexpr size_t kMaxHeldBytes = kBufferBytes + (kMaxQueuedBlocks + 3) * kBlockValues * 25;
 
-  // Creates (or truncates) `path`. Throws std::runtime_error.
+  // Creates (or truncates) `path` and starts the formatting thread. Throws std::runtime_error.
   explicit CsvTraceWriter(std::filesystem::path path);
   CsvTraceWriter(const CsvTraceWriter&) = delete;
   CsvTraceWriter& operator=(const CsvTraceWriter&) = delete;
-  ~CsvTraceWriter() override;  // closes the file (without reporting errors: call Close)
+  ~CsvTraceWriter() override;  // stops the thread, closes the file (errors unreported: Close)
 
   void Columns(const std::vector<std::string>& names) override;
   void Row(std::span<const double> values) override;  // throws std::runtime_error
-  // Writes what is buffered and closes the file. Throws std::runtime_error.
+  // Writes everything handed over and closes the file. Throws std::runtime_error, also for a
+  // write error the formatting thread met earlier.
   void Close();
 
  private:
-  void Flush();
+  void Hand(std::vector<double> block);  // to the formatting thread; rethrows its error
+  void Work();                           // the formatting thread
+  void Stop();                           // ends and joins the thread
+  void Flush(std::string& text);         // writes text to the file; throws
   std::filesystem::path path_;
   int fd_ = -1;
-  std::string buf_;
+  size_t width_ = 0;             // values per row
+  std::vector<double> filling_;  // rows not yet handed over
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::vector<double>> queue_;
+  bool done_ = false;
+  std::exception_ptr error_;
+  std::thread worker_;
 };
 
 std::string TraceCsv(const std::vector<TraceRow>& trace);  // the quarter car's

@@ -102,9 +102,9 @@ std::vector<double> Row(size_t i, size_t columns) {
   return r;
 }
 
-// Bounded memory: at any moment the writer holds at most one buffer of rows; the rest is in
-// the file already.
-TEST(CsvTraceWriter, HoldsAtMostOneBufferOfRowsAndWritesTheRestToTheFile) {
+// Bounded memory: at any moment the writer holds at most kMaxHeldBytes of text (its buffer and
+// its bounded queue of raw rows); the rest is in the file already.
+TEST(CsvTraceWriter, HoldsABoundedAmountOfRowsAndWritesTheRestToTheFile) {
   const fs::path d = FreshDir("writer");
   fs::create_directories(d);
   const fs::path file = d / "trace.csv";
@@ -114,16 +114,16 @@ TEST(CsvTraceWriter, HoldsAtMostOneBufferOfRowsAndWritesTheRestToTheFile) {
   w.Columns(table.columns);
   size_t produced = 0;  // bytes of CSV handed to the writer
   const size_t header = std::string("a,b,c,d\n").size();
-  for (size_t i = 0; i < 200000; ++i) {
+  for (size_t i = 0; i < 400000; ++i) {
     const std::vector<double> r = Row(i, table.columns.size());
     w.Row(r);
     table.values.insert(table.values.end(), r.begin(), r.end());
     produced += TraceCsv(TraceTable{table.columns, r}).size() - header;
-    // Everything but the header and less than one buffer is in the file.
-    ASSERT_LT(produced + header - fs::file_size(file), CsvTraceWriter::kBufferBytes)
+    // Everything but at most kMaxHeldBytes is in the file.
+    ASSERT_LE(produced + header - fs::file_size(file), CsvTraceWriter::kMaxHeldBytes)
         << "after row " << i;
   }
-  ASSERT_GT(produced, 5 * CsvTraceWriter::kBufferBytes);
+  ASSERT_GT(produced, 2 * CsvTraceWriter::kMaxHeldBytes);
   w.Close();
   EXPECT_TRUE(Slurp(file) == TraceCsv(table));
 }
