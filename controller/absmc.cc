@@ -32,6 +32,13 @@ class Absmc final : public BrakeController {
         BrakingSlip(m.v_mps, m.omega_radps, nm.wheel_radius_m, nm.slip_speed_floor_mps);
     const double x2 = rate_.Update(x1, ts);
     const SlipDynamics fg = EvaluateSlipDynamics(nm, x1, x2, m.v_mps);
+    if (m.v_mps < def_.hold_speed_mps && tb_ > 0.0) {
+      // Torque hold below the hold speed: a fixed torque on the rising side of μ(λ) is a stable
+      // slip equilibrium at any speed, where the sampled loop is not.
+      diag_ = {true, x1,   x2,  diag_.e1,   diag_.e2,   diag_.s,
+               fg.f, fg.g, 0.0, theta_hat_, delta_hat_, diag_.d_hat};
+      return tb_;
+    }
 
     // Backstepping errors (docs/design.md §3: φ = −k1 e1; the paper's eq. 25 drops the sign).
     const double e1 = x1 - m.slip_ref;
@@ -96,6 +103,7 @@ void ValidateAbsmcDef(const AbsmcDef& d) {
   RequireNonNegative(d.gamma1, "controller.gamma1");
   RequireNonNegative(d.gamma2, "controller.gamma2");
   RequirePositive(d.theta_min, "controller.theta_min");
+  RequireNonNegative(d.hold_speed_mps, "controller.hold_speed_mps");
   if (!(d.theta_max > d.theta_min))
     throw ConfigError("controller.theta_max", "a value above controller.theta_min");
   RequireInRange(d.theta0, d.theta_min, d.theta_max, "controller.theta0");

@@ -32,6 +32,11 @@ struct AbsmcDef {
   double theta_min = 0.05, theta_max = 2.0;  // controller.theta_min/max: projection of θ̂
   double delta_max = 1000.0;                 // controller.delta_max: projection of δ̂ [1/s²]
   double slip_rate_filter_s = 0.0;  // controller.slip_rate_filter_s (slip_rate_estimator.h)
+  // controller.hold_speed_mps: below this v̂ the ECU stops regulating and holds its last torque
+  // (u = 0, adaptation frozen); 0: never. A tone wheel's edges thin out as v falls (57 ms apart
+  // at 0.76 m/s on 48 teeth) while the slip dynamics' gain rises as 1/v (controller/README.md,
+  // "ECU tuning with the tone-wheel sensors").
+  double hold_speed_mps = 0.0;
   ObserverType observer = ObserverType::kNdo;
   NdoDef ndo;
   RbfDef rbf;

@@ -22,6 +22,8 @@ void ValidateSensorDef(const SensorDef& def) {
   RequirePositive(def.max_decel_mps2, "sensors.max_decel_mps2");
   RequireNonNegative(def.max_accel_mps2, "sensors.max_accel_mps2");
   if (def.seed < 0) throw ConfigError("sensors.seed", "an integer >= 0");
+  RequirePositive(def.observer_bandwidth_radps, "sensors.observer_bandwidth_radps");
+  RequirePositive(def.wheel_inertia_kgm2, "controller.model_wheel_inertia_kgm2");
   RequirePositive(def.wheel_radius_m, "controller.model_wheel_radius_m");
 }
 
@@ -71,15 +73,18 @@ void WheelSpeedSensor::Reset(double t0_s, double omega0_radps) {
   edge_prev_s_ = t0_s - period;
   window_first_s_ = edge_prev_s_;
   window_edges_ = 2;  // the edges at t0 − Δ/ω0 and t0
+  last_edges_.clear();
 }
 
 void WheelSpeedSensor::AddEdge(double t_s) {
   edge_prev_s_ = edge_last_s_;
   edge_last_s_ = t_s;
   ++window_edges_;
+  last_edges_.push_back(t_s);
 }
 
 void WheelSpeedSensor::Observe(double t_s, double omega_radps) {
+  last_edges_.clear();
   const double h = t_s - t_prev_s_;
   // ω is linear over the step, so the angle is quadratic: the edge time τ solves
   // phase + ω0 τ + (ω1 − ω0) τ²/(2h) = Δ.

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <random>
+#include <vector>
 
 namespace brakelab {
 
@@ -24,7 +25,12 @@ struct SensorDef {
   double max_decel_mps2 = 12.0;         // sensors.max_decel_mps2: slope limit without a_x
   double max_accel_mps2 = 2.0;          // sensors.max_accel_mps2: upward slope limit without a_x
   std::int64_t seed = 1;                // sensors.seed: noise generator seed
-  double wheel_radius_m = 0.33;         // not a key: the ECU's nominal radius (the scene fills it)
+  // sensors.observer: the ECU's ω is the tone-wheel angle observer's (wheel_observer.h) instead of
+  // the period reading; sensors.observer_bandwidth_radps: its error poles ωo.
+  bool observer = false;
+  double observer_bandwidth_radps = 300.0;
+  double wheel_radius_m = 0.33;      // not a key: the ECU's nominal radius (the scene fills it)
+  double wheel_inertia_kgm2 = 0.65;  // not a key: the ECU's nominal J (the scene fills it)
 };
 
 void ValidateSensorDef(const SensorDef& def);  // throws ConfigError naming sensors.<key>
@@ -67,6 +73,8 @@ class WheelSpeedSensor {
   void Reset(double t0_s, double omega0_radps);
   void Observe(double t_s, double omega_radps);  // every physics step, after the plant advanced
   double Read(double t_s);                       // at a control instant
+  // The edge times found by the last Observe, in order (for the angle observer).
+  const std::vector<double>& last_edges() const { return last_edges_; }
 
  private:
   void AddEdge(double t_s);
@@ -77,6 +85,7 @@ class WheelSpeedSensor {
   double edge_last_s_ = 0.0, edge_prev_s_ = 0.0;                      // the two most recent edges
   double window_first_s_ = 0.0;  // the last edge before the previous report
   int window_edges_ = 0;         // edges in the window, that one included
+  std::vector<double> last_edges_;
 };
 
 // A longitudinal accelerometer: a_meas = a_true + bias + σ n, quantised. `a_true` is the mean

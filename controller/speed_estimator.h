@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "brakelab/controller/sensors.h"
+#include "brakelab/controller/wheel_observer.h"
 
 namespace brakelab {
 
@@ -45,16 +46,25 @@ class EcuSensors {
   // The true wheel speeds at brake onset (the sensors ran before it; see WheelSpeedSensor).
   void Reset(double t0_s, std::span<const double> omega0_radps);
   void Observe(double t_s, std::span<const double> omega_radps);  // every physics step
+  // The same, with the brake torque each wheel's actuator held over the step: drives the angle
+  // observers under sensors.observer (without it they run with Tb = 0).
+  void Observe(double t_s, std::span<const double> omega_radps,
+               std::span<const double> brake_torque_nm);
   // At a control instant: reads every sensor and updates v̂. `true_accel_mps2` is the vehicle's
   // mean dv/dt over the last control period (what the accelerometer senses).
   void Sample(double t_s, double true_accel_mps2, double period_s);
   double omega_radps(int wheel) const { return omega_[wheel]; }
+  // ω̂' of the angle observer (sensors.observer), else 0.
+  double omega_rate_radps2(int wheel) const {
+    return observers_.empty() ? 0.0 : observers_[wheel].omega_rate_radps2();
+  }
   double v_mps() const { return estimator_.v_mps(); }
 
  private:
   SensorDef def_;
   double radius_m_;
   std::vector<WheelSpeedSensor> wheels_;
+  std::vector<WheelObserver> observers_;  // one per wheel under sensors.observer, else none
   Accelerometer accel_;
   SpeedEstimator estimator_;
   std::vector<double> omega_, rim_;

@@ -28,6 +28,7 @@ constexpr AbsmcNumber kAbsmcNumbers[] = {
     {"theta_max", [](AbsmcDef& d) -> double& { return d.theta_max; }},
     {"delta_max", [](AbsmcDef& d) -> double& { return d.delta_max; }},
     {"slip_rate_filter_s", [](AbsmcDef& d) -> double& { return d.slip_rate_filter_s; }},
+    {"hold_speed_mps", [](AbsmcDef& d) -> double& { return d.hold_speed_mps; }},
     {"rbf_width", [](AbsmcDef& d) -> double& { return d.rbf.width; }},
     {"rbf_e1_scale", [](AbsmcDef& d) -> double& { return d.rbf.e1_scale; }},
     {"rbf_e2_scale", [](AbsmcDef& d) -> double& { return d.rbf.e2_scale; }},

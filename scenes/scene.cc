@@ -169,6 +169,7 @@ void FillEcuModel(Scene& scene) {
       id.wheel_radius_m = m.wheel_radius_m;
       id.slip_speed_floor_mps = m.slip_speed_floor_mps;
       scene.run.sensors.wheel_radius_m = m.wheel_radius_m;
+      scene.run.sensors.wheel_inertia_kgm2 = m.wheel_inertia_kgm2;
     }
     id.normal_load_n.push_back(m.normal_load_n);
   }

@@ -407,6 +407,8 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     int seed = static_cast<int>(d.seed);
     r.Integer("seed", seed);
     d.seed = seed;
+    boolean("observer", d.observer);
+    r.Number("observer_bandwidth_radps", d.observer_bandwidth_radps);
     r.Finish();
   }
   if (const toml::table* t = top.Table("disturbance")) {

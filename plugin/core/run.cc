@@ -214,7 +214,10 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
     ++step;
     s = plant.State();
     RequireFiniteState(s, sum.plant);
-    if (ecu) ecu->Observe(s.t_s, std::span<const double>(&s.omega_radps, 1));
+    if (ecu) {
+      ecu->Observe(s.t_s, std::span<const double>(&s.omega_radps, 1),
+                   std::span<const double>(&tb, 1));
+    }
     if (s.omega_radps < -kBackwardsSpinRadps) {
       FailGuard(
           sum.plant, s.t_s,
