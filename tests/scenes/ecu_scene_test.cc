@@ -143,5 +143,46 @@ TEST(EcuScene, TheCarsEstimateFromFourWheelSensorsStaysInItsBand) {
   EXPECT_NO_THROW(r.table.Column("fl_slip_opt_true"));
 }
 
+TEST(EcuScene, TheToneWheelTuningHoldsSlipWithoutLockOnDryAsphalt) {
+  // 48 teeth through the angle observer, the accelerometer's v̂, the identified λ* and the torque
+  // hold below 2 m/s: no lock (docs/design.md §6) and the preset target ratio ≤ 1.03.
+  const RunResult r = RunScene(Load("ecu_tonewheel_dry_asphalt_20.toml"));
+  EXPECT_TRUE(r.summary.stopped);
+  EXPECT_FALSE(r.summary.wheel_locked);
+  EXPECT_LE(r.summary.distance_ratio, 1.03);
+}
+
+TEST(EcuScene, TheToneWheelTuningHoldsSlipThroughTheMuJump) {
+  const RunResult r = RunScene(Load("ecu_tonewheel_mu_jump_dry_to_ice.toml"));
+  EXPECT_FALSE(r.summary.wheel_locked);
+  EXPECT_LE(r.summary.distance_ratio, 1.06);
+}
+
+TEST(EcuScene, WithoutTheObserverTheSameTuningLocks) {
+  // The period reading alone (up to 1.5 edge intervals old) destabilises the 1 kHz loop.
+  const RunResult r =
+      RunScene(Load("ecu_tonewheel_dry_asphalt_20.toml", {"sensors.observer=false"}));
+  EXPECT_TRUE(r.summary.wheel_locked);
+}
+
+TEST(EcuScene, RefusesANonBooleanObserver) {
+  try {
+    LoadSceneFromString("[sensors]\noracle = false\nobserver = 1\n", "bad.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "bad.toml:3:12: sensors.observer: expected a boolean, got an integer");
+  }
+}
+
+TEST(EcuScene, RefusesANegativeHoldSpeed) {
+  try {
+    LoadSceneFromString("[controller]\ntype = \"absmc\"\nhold_speed_mps = -1.0\n", "bad.toml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key(), "controller.hold_speed_mps");
+  }
+}
+
 }  // namespace
 }  // namespace brakelab
