@@ -160,6 +160,11 @@ std::string SurfaceLabel(const SurfaceSpec& s) { return s.has_coefficients ? "cu
 
 void FillEcuModel(Scene& scene) {
   const int wheels = scene.is_car() ? kCarWheels : 1;
+  // The angle observer integrates the ECU's brake torque; only the quarter car's run loop passes
+  // it (controller/README.md, "Wheel-speed observer").
+  if (scene.is_car() && !scene.run.sensors.oracle && scene.run.sensors.observer) {
+    throw ConfigError("sensors.observer", "false on the car (its run loop passes no brake torque)");
+  }
   SurfaceIdentifierDef& id = scene.run.reference.identifier;
   id.normal_load_n.clear();
   for (int i = 0; i < wheels; ++i) {

@@ -184,5 +184,14 @@ TEST(EcuScene, RefusesANegativeHoldSpeed) {
   }
 }
 
+TEST(EcuScene, RefusesTheObserverOnTheCar) {
+  try {
+    Load("car_dry_100kmh.toml", {"sensors.oracle=false", "sensors.observer=true"});
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key(), "sensors.observer");
+  }
+}
+
 }  // namespace
 }  // namespace brakelab
