@@ -131,9 +131,11 @@ void Car(benchmark::State& state, bool encode, bool hud = true) {
 }
 
 // The showcase: ndo and lock in split screen from the top, the first 6 s, looped.
-void CarSplitTop(benchmark::State& state, bool encode) {
+void CarSplitTop(benchmark::State& state, bool encode, bool hud = true) {
   auto ctx = CreateGlContext(GlBackend::kAuto, kW, kH);
-  Renderer renderer(*ctx, ShowcaseDef(CameraMode::kTop),
+  RenderDef def = ShowcaseDef(CameraMode::kTop);
+  def.hud = hud;
+  Renderer renderer(*ctx, def,
                     {CarLane("ndo", SplitMuRuns().ndo), CarLane("lock", SplitMuRuns().lock)});
   Frames(state, renderer, encode, 6.0);
 }
@@ -143,12 +145,19 @@ void BM_RenderAndEncode720p(benchmark::State& s) { QuarterCar(s, true); }
 void BM_CarRender720p(benchmark::State& s) { Car(s, false); }
 void BM_CarRenderAndEncode720p(benchmark::State& s) { Car(s, true); }
 void BM_CarRenderNoHud720p(benchmark::State& s) { Car(s, false, false); }
+void BM_CarSplitTopRender720p(benchmark::State& s) { CarSplitTop(s, false); }
+void BM_CarSplitTopRenderNoHud720p(benchmark::State& s) { CarSplitTop(s, false, false); }
 void BM_CarSplitTopRenderAndEncode720p(benchmark::State& s) { CarSplitTop(s, true); }
 BENCHMARK(BM_Render720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_RenderAndEncode720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_CarRender720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_CarRenderAndEncode720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_CarRenderNoHud720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_CarSplitTopRender720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
+BENCHMARK(BM_CarSplitTopRenderNoHud720p)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0)
+    ->UseRealTime();
 BENCHMARK(BM_CarSplitTopRenderAndEncode720p)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)

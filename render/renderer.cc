@@ -189,29 +189,32 @@ out vec4 frag;
 void main() { frag = v_col; })";
 // HUD in pixels. `depth` places world labels (distance markers) at their anchor's depth, so the
 // depth test hides a label behind the car (the issue's "20 m drawn over the body").
+// The HUD's vertices carry their colour and depth, so a whole HUD is a few draws (HudBatch).
 constexpr const char* kHudVs = R"(#version 330 core
-layout(location = 0) in vec2 pos;
+layout(location = 0) in vec3 pos;
 layout(location = 1) in vec2 uv;
+layout(location = 2) in vec4 col;
 uniform mat4 proj;
-uniform float depth;
 out vec2 tex_uv;
+out vec4 v_col;
 void main() {
   tex_uv = uv;
-  vec4 p = proj * vec4(pos, 0.0, 1.0);
-  gl_Position = vec4(p.xy, depth, 1.0);
+  v_col = col;
+  vec4 p = proj * vec4(pos.xy, 0.0, 1.0);
+  gl_Position = vec4(p.xy, pos.z, 1.0);
 })";
 // Two programs (TEXTURED 1: glyphs from the atlas; 0: flat panels and lines), not a branch:
 // llvmpipe would sample the atlas for every panel pixel.
 constexpr const char* kHudFs = R"(
 in vec2 tex_uv;
+in vec4 v_col;
 uniform sampler2D atlas;
-uniform vec4 color;
 out vec4 frag;
 void main() {
 #if TEXTURED
-  frag = vec4(color.rgb, color.a * texture(atlas, tex_uv).r);
+  frag = vec4(v_col.rgb, v_col.a * texture(atlas, tex_uv).r);
 #else
-  frag = vec4(color.rgb, color.a);
+  frag = v_col;
 #endif
 })";
 
@@ -365,10 +368,25 @@ struct Renderer::Impl {
   GLuint mesh_prog = 0, ribbon_prog = 0;
   std::array<GLuint, 2> hud_progs{};  // plain, textured
   struct HudUniforms {
-    GLint proj, color, depth, atlas;
+    GLint proj, atlas;
   };
   std::array<HudUniforms, 2> hu{};
   float hud_depth = -1.0f;  // NDC depth of the HUD quads (world labels: their anchor's)
+  float hud_line_width = 1.0f;
+  // The HUD as recorded since BeginHud, drawn by FlushHud in the recorded order: llvmpipe pays
+  // ~30 µs of the calling thread per draw, and a car HUD is ~150 rectangles, strings and lines.
+  // Consecutive pieces with the same program, primitive and line width share one draw, so the
+  // image is the one separate draws would give.
+  struct HudDraw {
+    int textured;
+    GLenum mode;
+    float line_width;
+    GLint first;
+    GLsizei count;
+  };
+  static constexpr int kHudFloats = 9;  // x, y [px], depth [NDC], u, v, r, g, b, a
+  std::vector<float> hud_v;
+  std::vector<HudDraw> hud_draws;
   std::array<GLuint, kPatterns> mesh_progs{};  // mesh_prog is mesh_progs[0]
   GLuint cube_vao = 0, cube_vbo = 0, cyl_vao = 0, cyl_vbo = 0, disc_vao = 0, disc_vbo = 0;
   GLuint hud_vao = 0, hud_vbo = 0, atlas = 0, dyn_vao = 0, dyn_vbo = 0;
@@ -452,8 +470,7 @@ struct Renderer::Impl {
       const std::string fs = "#version 330 core\n#define TEXTURED " + std::to_string(t) + kHudFs;
       const GLuint p = Program(kHudVs, fs.c_str());
       hud_progs[t] = p;
-      hu[t] = {gl.GetUniformLocation(p, "proj"), gl.GetUniformLocation(p, "color"),
-               gl.GetUniformLocation(p, "depth"), gl.GetUniformLocation(p, "atlas")};
+      hu[t] = {gl.GetUniformLocation(p, "proj"), gl.GetUniformLocation(p, "atlas")};
     }
     ribbon_prog = Program(kRibbonVs, kRibbonFs);
     u.ribbon_mvp = gl.GetUniformLocation(ribbon_prog, "mvp");
@@ -741,11 +758,15 @@ struct Renderer::Impl {
     gl.BindVertexArray(hud_vao);
     gl.GenBuffers(1, &hud_vbo);
     gl.BindBuffer(GL_ARRAY_BUFFER, hud_vbo);
+    constexpr GLsizei kStride = kHudFloats * sizeof(float);
     gl.EnableVertexAttribArray(0);
-    gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kStride, nullptr);
     gl.EnableVertexAttribArray(1);
-    gl.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
-                           reinterpret_cast<void*>(2 * sizeof(float)));
+    gl.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, kStride,
+                           reinterpret_cast<void*>(3 * sizeof(float)));
+    gl.EnableVertexAttribArray(2);
+    gl.VertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, kStride,
+                           reinterpret_cast<void*>(5 * sizeof(float)));
     UploadRibbon({}, dyn_vao, dyn_vbo);  // per-frame arrows
   }
 
@@ -842,17 +863,51 @@ struct Renderer::Impl {
     Ribbon(dyn_vao, static_cast<GLsizei>(v.size() / 7));
   }
 
+  // Records vertices (x, y, u, v per vertex) in colour c at hud_depth; FlushHud draws them. A
+  // line strip is recorded as the GL_LINES pairs of its segments, so strips merge too.
   void HudQuads(const std::vector<float>& v, Color c, bool textured, GLenum mode = GL_TRIANGLES) {
-    if (v.empty()) return;
+    if (v.size() < 8) return;
     const int t = textured ? 1 : 0;
-    gl.UseProgram(hud_progs[t]);
-    gl.Uniform4f(hu[t].color, c.r, c.g, c.b, c.a);
-    gl.Uniform1f(hu[t].depth, hud_depth);
-    gl.BindVertexArray(hud_vao);
-    gl.BindBuffer(GL_ARRAY_BUFFER, hud_vbo);
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(float)), v.data(),
-                  GL_STREAM_DRAW);
-    gl.DrawArrays(mode, 0, static_cast<GLsizei>(v.size() / 4));
+    const GLenum recorded = mode == GL_LINE_STRIP ? GL_LINES : mode;
+    const GLint first = static_cast<GLint>(hud_v.size() / kHudFloats);
+    auto push = [&](size_t i) {
+      hud_v.insert(hud_v.end(),
+                   {v[i], v[i + 1], hud_depth, v[i + 2], v[i + 3], c.r, c.g, c.b, c.a});
+    };
+    for (size_t i = 0; i + 3 < v.size(); i += 4) {
+      if (mode == GL_LINE_STRIP && i > 4) push(i - 4);  // the next segment starts where one ended
+      push(i);
+    }
+    const GLsizei count = static_cast<GLsizei>(hud_v.size() / kHudFloats) - first;
+    if (!hud_draws.empty()) {
+      HudDraw& last = hud_draws.back();
+      if (last.textured == t && last.mode == recorded && last.line_width == hud_line_width &&
+          last.first + last.count == first) {
+        last.count += count;
+        return;
+      }
+    }
+    hud_draws.push_back({t, recorded, hud_line_width, first, count});
+  }
+
+  // Draws what the HUD recorded since BeginHud, in order, and starts a new recording.
+  void FlushHud() {
+    if (!hud_draws.empty()) {
+      gl.BindVertexArray(hud_vao);
+      gl.BindBuffer(GL_ARRAY_BUFFER, hud_vbo);
+      gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(hud_v.size() * sizeof(float)),
+                    hud_v.data(), GL_STREAM_DRAW);
+      int program = -1;
+      for (const HudDraw& d : hud_draws) {
+        if (d.textured != program) gl.UseProgram(hud_progs[d.textured]);
+        program = d.textured;
+        if (d.mode == GL_LINES) gl.LineWidth(d.line_width);
+        gl.DrawArrays(d.mode, d.first, d.count);
+      }
+      gl.LineWidth(1.0f);
+    }
+    hud_v.clear();
+    hud_draws.clear();
   }
 
   // The HUD programs over a w × h pixel area (y down), in front of everything.
@@ -866,6 +921,8 @@ struct Renderer::Impl {
       if (t == 1) gl.Uniform1i(hu[t].atlas, 0);
     }
     hud_depth = -1.0f;
+    hud_v.clear();
+    hud_draws.clear();
   }
 
   void Rect(float x, float y, float w, float h, Color c) {
@@ -975,9 +1032,9 @@ struct Renderer::Impl {
     Text(tr, px0 + pw - 2.6f * lh, py + phh + 1.05f * lh, tick);
     for (const Series& s : series) {
       if (!s.dashed) {
-        gl.LineWidth(2.0f);  // the data lines stand out from the 1-pixel grid
+        hud_line_width = 2.0f;  // the data lines stand out from the 1-pixel grid
         StripChart(px0, py, pw, phh, s.pts, t0, t1, axis.lo, axis.hi, s.color);
-        gl.LineWidth(1.0f);
+        hud_line_width = 1.0f;
         continue;
       }
       // Dashes as GL_LINES pairs (one draw): a segment wherever both ends are "on".
@@ -1397,6 +1454,7 @@ struct Renderer::Impl {
       Rect(x0 - 6, 0.3f * line_height, w + 12, 1.3f * line_height, {0.05f, 0.07f, 0.10f, 0.7f});
       Text(label, x0, 1.3f * line_height, kLaneColors[ids[0] % std::size(kLaneColors)]);
     }
+    FlushHud();
     gl.DepthMask(GL_TRUE);
   }
 
@@ -1700,6 +1758,7 @@ const std::vector<std::uint8_t>& Renderer::Render(double t_s) {
       m.DrawQuarterHud(t_s, qf);
     }
   }
+  m.FlushHud();
 
   gl.Finish();
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
