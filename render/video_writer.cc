@@ -164,6 +164,12 @@ VideoWriter::VideoWriter(const std::filesystem::path& path, int width, int heigh
   m.enc->framerate = AVRational{fps, 1};
   m.enc->gop_size = fps;
   m.enc->max_b_frames = 0;
+  // BT.709 limited range, the HD standard, and tagged so: an untagged HD stream is read as
+  // BT.709 by some players and BT.601 by others (swscale's own default matrix is BT.601).
+  m.enc->colorspace = AVCOL_SPC_BT709;
+  m.enc->color_primaries = AVCOL_PRI_BT709;
+  m.enc->color_trc = AVCOL_TRC_BT709;
+  m.enc->color_range = AVCOL_RANGE_MPEG;
   if (m.fmt->oformat->flags & AVFMT_GLOBALHEADER) m.enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   // Fast and clean for synthetic scenes; plays in common players (yuv420p, no B-frames needed).
   av_opt_set(m.enc->priv_data, "preset", "superfast", 0);
@@ -175,6 +181,11 @@ VideoWriter::VideoWriter(const std::filesystem::path& path, int width, int heigh
   Check(avformat_write_header(m.fmt, nullptr), "mp4 header");
   m.sws = sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, AV_PIX_FMT_YUV420P,
                          SWS_BILINEAR, nullptr, nullptr, nullptr);
+  // Full-range RGB in, BT.709 limited-range YUV out (brightness 0, contrast and saturation 1,
+  // in 16.16 fixed point).
+  if (sws_setColorspaceDetails(m.sws, sws_getCoefficients(SWS_CS_ITU709), 1,
+                               sws_getCoefficients(SWS_CS_ITU709), 0, 0, 1 << 16, 1 << 16) < 0)
+    throw std::runtime_error("video: swscale cannot convert to BT.709");
   m.frame = av_frame_alloc();
   m.frame->format = AV_PIX_FMT_YUV420P;
   m.frame->width = width;
@@ -314,6 +325,10 @@ VideoInfo ProbeVideo(const std::filesystem::path& path) {
       info.codec = avcodec_get_name(st->codecpar->codec_id);
       const char* pf = av_get_pix_fmt_name(static_cast<AVPixelFormat>(st->codecpar->format));
       info.pixel_format = pf ? pf : "";
+      const char* cs = av_color_space_name(st->codecpar->color_space);
+      const char* cr = av_color_range_name(st->codecpar->color_range);
+      info.color_space = cs ? cs : "";
+      info.color_range = cr ? cr : "";
       AVPacket* pkt = av_packet_alloc();
       while (av_read_frame(fmt, pkt) >= 0) {
         if (pkt->stream_index == s) ++info.frames;
@@ -326,6 +341,65 @@ VideoInfo ProbeVideo(const std::filesystem::path& path) {
   }
   avformat_close_input(&fmt);
   return info;
+}
+
+std::vector<DecodedFrame> DecodeYuv420Frames(const std::filesystem::path& path) {
+  AVFormatContext* fmt = nullptr;
+  Check(avformat_open_input(&fmt, path.c_str(), nullptr, nullptr), "open for decoding");
+  AVCodecContext* dec = nullptr;
+  AVPacket* pkt = av_packet_alloc();
+  AVFrame* frame = av_frame_alloc();
+  std::vector<DecodedFrame> out;
+  auto take = [&] {
+    while (avcodec_receive_frame(dec, frame) >= 0) {
+      if (frame->format != AV_PIX_FMT_YUV420P) throw std::runtime_error("video: not yuv420p");
+      DecodedFrame f;
+      f.width = frame->width;
+      f.height = frame->height;
+      auto plane = [&](int i, int w, int h) {
+        std::vector<std::uint8_t> p(static_cast<size_t>(w) * h);
+        av_image_copy_plane(p.data(), w, frame->data[i], frame->linesize[i], w, h);
+        return p;
+      };
+      f.y = plane(0, f.width, f.height);
+      f.cb = plane(1, f.width / 2, f.height / 2);
+      f.cr = plane(2, f.width / 2, f.height / 2);
+      out.push_back(std::move(f));
+    }
+  };
+  try {
+    Check(avformat_find_stream_info(fmt, nullptr), "stream info");
+    const int s = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+    Check(s, "video stream");
+    const AVCodec* codec = avcodec_find_decoder(fmt->streams[s]->codecpar->codec_id);
+    if (!codec) throw std::runtime_error("video: no decoder for " + path.string());
+    dec = avcodec_alloc_context3(codec);
+    Check(avcodec_parameters_to_context(dec, fmt->streams[s]->codecpar), "decoder parameters");
+    Check(avcodec_open2(dec, codec, nullptr), "open decoder");
+    while (av_read_frame(fmt, pkt) >= 0) {
+      if (pkt->stream_index == s) {
+        const int r = avcodec_send_packet(dec, pkt);
+        av_packet_unref(pkt);
+        Check(r, "decode");
+        take();
+      } else {
+        av_packet_unref(pkt);
+      }
+    }
+    Check(avcodec_send_packet(dec, nullptr), "flush decoder");
+    take();
+  } catch (...) {
+    av_frame_free(&frame);
+    av_packet_free(&pkt);
+    avcodec_free_context(&dec);
+    avformat_close_input(&fmt);
+    throw;
+  }
+  av_frame_free(&frame);
+  av_packet_free(&pkt);
+  avcodec_free_context(&dec);
+  avformat_close_input(&fmt);
+  return out;
 }
 
 }  // namespace brakelab

@@ -19,6 +19,7 @@ class VideoWriter {
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
+  // Encoded as BT.709 limited-range YUV 4:2:0, and the stream tagged so.
   void AddFrame(const std::uint8_t* rgba_top_down);  // width × height × 4 bytes
   void Close();
   std::string EncoderName() const;
@@ -41,8 +42,17 @@ struct VideoInfo {
   double duration_s = 0.0;
   int width = 0, height = 0;
   std::string codec, pixel_format;
+  std::string color_space, color_range;  // "bt709", "tv" (limited range)
 };
 VideoInfo ProbeVideo(const std::filesystem::path& path);
+
+// Decodes a yuv420p video's frames back to their planes (for tests and checks): luma
+// width × height, each chroma plane width/2 × height/2, rows packed. Throws on failure.
+struct DecodedFrame {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> y, cb, cr;
+};
+std::vector<DecodedFrame> DecodeYuv420Frames(const std::filesystem::path& path);
 
 }  // namespace brakelab
 
