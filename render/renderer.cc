@@ -133,13 +133,12 @@ void main() {
   p_world = (model * vec4(pos, 1.0)).xyz;
   gl_Position = mvp * vec4(pos, 1.0);
 })";
-// Compiled once per pattern (PATTERN defined in front of it, see MeshProgram): a branch on a
-// uniform costs llvmpipe every branch's arithmetic on every pixel.
+// Compiled once per pattern and lighting (PATTERN and LIT defined in front of it, see
+// MeshProgram): a branch on a uniform costs llvmpipe every branch's arithmetic on every pixel.
 constexpr const char* kMeshFs = R"(
 in vec3 n_world;
 in vec3 p_world;
 uniform vec4 color;
-uniform int lit;
 out vec4 frag;
 // A hash of the cell without sin (llvmpipe's sin is a long polynomial): fract of products.
 float hash(vec2 p) {
@@ -147,13 +146,18 @@ float hash(vec2 p) {
   q += dot(q, q.yzx + 33.33);
   return fract((q.x + q.y) * q.z);
 }
+// sin(t) to within 0.056 by two parabolas per period, for the same reason.
+float psin(float t) {
+  float u = fract(t * 0.15915494) * 2.0 - 1.0;
+  return -4.0 * u * (1.0 - abs(u));
+}
 void main() {
   vec3 c = color.rgb;
   vec2 p = p_world.xy;
 #if PATTERN == 1  // dry asphalt: 20 cm grain (finer noise costs x264 more than it shows)
   c *= 0.94 + 0.12 * hash(floor(p * 5.0));
 #elif PATTERN == 2  // wet asphalt: glossy streaks along the road
-  float s = 0.5 + 0.5 * sin(p.y * 2.3 + 1.7 * sin(p.x * 0.45));
+  float s = 0.5 + 0.5 * psin(p.y * 2.3 + 1.7 * psin(p.x * 0.45));
   c = mix(c, vec3(0.50, 0.60, 0.75), 0.35 * s * s * s);
 #elif PATTERN == 3  // concrete: 4 m slabs
   vec2 g = fract(p / vec2(4.0, 3.5));
@@ -167,15 +171,20 @@ void main() {
 #elif PATTERN == 5  // snow: bright, soft speckle
   c *= 0.92 + 0.08 * hash(floor(p * 9.0));
 #elif PATTERN == 6  // ice: gloss bands and white cracks
-  float k = sin(p.x * 1.1 + 2.0 * sin(p.y * 0.8));
+  float k = psin(p.x * 1.1 + 2.0 * psin(p.y * 0.8));
   c = mix(c, vec3(1.0), smoothstep(0.994, 1.0, abs(k)) * 0.45);
   c = mix(c, vec3(0.85, 0.95, 1.0), 0.12 * (k + 1.0));
 #endif
+#if LIT
   vec3 l = normalize(vec3(-0.35, -0.55, 0.76));
-  float d = lit == 1 ? 0.35 + 0.65 * max(dot(normalize(n_world), l), 0.0) : 1.0;
-  frag = vec4(c * d, color.a);
+  c *= 0.35 + 0.65 * max(dot(normalize(n_world), l), 0.0);
+#endif
+  frag = vec4(c, color.a);
 })";
 constexpr int kPatterns = 7;
+// Mesh programs: pattern × {unlit, lit}; the lit plain one is bound between draws (mesh_prog).
+constexpr int MeshProgramIndex(int pattern, bool lit) { return 2 * pattern + (lit ? 1 : 0); }
+constexpr int kMeshPrograms = 2 * kPatterns, kDefaultMeshProgram = MeshProgramIndex(0, true);
 // Per-vertex colour (skid marks, the path, force arrows).
 constexpr const char* kRibbonVs = R"(#version 330 core
 layout(location = 0) in vec3 pos;
@@ -387,7 +396,7 @@ struct Renderer::Impl {
   static constexpr int kHudFloats = 9;  // x, y [px], depth [NDC], u, v, r, g, b, a
   std::vector<float> hud_v;
   std::vector<HudDraw> hud_draws;
-  std::array<GLuint, kPatterns> mesh_progs{};  // mesh_prog is mesh_progs[0]
+  std::array<GLuint, kMeshPrograms> mesh_progs{};  // mesh_prog: kDefaultMeshProgram
   GLuint cube_vao = 0, cube_vbo = 0, cyl_vao = 0, cyl_vbo = 0, disc_vao = 0, disc_vbo = 0;
   GLuint hud_vao = 0, hud_vbo = 0, atlas = 0, dyn_vao = 0, dyn_vbo = 0;
   GLsizei cube_n = 0, cyl_n = 0, disc_n = 0;
@@ -404,9 +413,9 @@ struct Renderer::Impl {
   std::vector<Mat4> lane_view_proj;  // per lane, from the last Render (Project)
   std::vector<View> lane_view;
   struct MeshUniforms {
-    GLint mvp, model, color, lit;
+    GLint mvp, model, color;
   };
-  std::array<MeshUniforms, kPatterns> mu{};
+  std::array<MeshUniforms, kMeshPrograms> mu{};
   struct Uniforms {
     GLint ribbon_mvp;
   } u{};
@@ -464,8 +473,7 @@ struct Renderer::Impl {
     }
     patches_cover_strip = car_scene && covered >= kCarStripHalf_m;
     CreateTargets();
-    MeshProgram(0);
-    mesh_prog = mesh_progs[0];
+    mesh_prog = MeshProgram(kDefaultMeshProgram);
     for (int t = 0; t < 2; ++t) {
       const std::string fs = "#version 330 core\n#define TEXTURED " + std::to_string(t) + kHudFs;
       const GLuint p = Program(kHudVs, fs.c_str());
@@ -547,9 +555,10 @@ struct Renderer::Impl {
     c.roof_rear = -b + 0.15f;
     c.roof_hw = c.hw - 0.18f;
     // Skid marks: one ribbon per wheel from its contact point (hub position rotated by ψ), a
-    // segment every 8 cm of travel, darkness from the combined slip |(κ, sin α)| (0 below 0.05,
-    // full black at 0.5 and beyond): ABS's λ ≈ 0.1 leaves a faint trace, a locked wheel a black
-    // one.
+    // segment every 20 cm of travel (3 mm from the arc at the 1.5 m radius of a spinning car's
+    // wheel: a tenth of a pixel in `top`; llvmpipe pays per triangle on the calling thread),
+    // darkness from the combined slip |(κ, sin α)| (0 below 0.05, full black at 0.5 and beyond):
+    // ABS's λ ≈ 0.1 leaves a faint trace, a locked wheel a black one.
     std::vector<float>& sv = car_skid_v.emplace_back();
     std::vector<float>& pv = car_path_v.emplace_back();
     c.skid_upto.assign(n, 0);
@@ -570,7 +579,7 @@ struct Renderer::Impl {
           lx[w] = cx, ly[w] = cy, la[w] = alpha;
           continue;
         }
-        if (std::hypot(cx - lx[w], cy - ly[w]) < 0.08f) continue;
+        if (std::hypot(cx - lx[w], cy - ly[w]) < 0.2f) continue;
         if (la[w] > 0.01f || alpha > 0.01f) {
           PushSegment(sv, lx[w], ly[w], cx, cy, 0.2f, kMarkZ, {0.03f, 0.03f, 0.03f, la[w]},
                       {0.03f, 0.03f, 0.03f, alpha});
@@ -663,18 +672,18 @@ struct Renderer::Impl {
     return s;
   }
 
-  // The mesh program of a surface pattern, compiled on first use (llvmpipe compiles each
-  // program with LLVM: ~0.1 s, so only the patterns a scene shows).
-  GLuint MeshProgram(int pattern) {
-    if (mesh_progs[pattern] == 0) {
-      const std::string fs =
-          "#version 330 core\n#define PATTERN " + std::to_string(pattern) + kMeshFs;
+  // A mesh program (MeshProgramIndex), compiled on first use (llvmpipe compiles each program
+  // with LLVM: ~0.1 s, so only the patterns a scene shows).
+  GLuint MeshProgram(int index) {
+    if (mesh_progs[index] == 0) {
+      const std::string fs = "#version 330 core\n#define PATTERN " + std::to_string(index / 2) +
+                             "\n#define LIT " + std::to_string(index % 2) + kMeshFs;
       const GLuint p = Program(kMeshVs, fs.c_str());
-      mesh_progs[pattern] = p;
-      mu[pattern] = {gl.GetUniformLocation(p, "mvp"), gl.GetUniformLocation(p, "model"),
-                     gl.GetUniformLocation(p, "color"), gl.GetUniformLocation(p, "lit")};
+      mesh_progs[index] = p;
+      mu[index] = {gl.GetUniformLocation(p, "mvp"), gl.GetUniformLocation(p, "model"),
+                   gl.GetUniformLocation(p, "color")};
     }
-    return mesh_progs[pattern];
+    return mesh_progs[index];
   }
 
   GLuint Program(const char* vs, const char* fs) {
@@ -831,15 +840,20 @@ struct Renderer::Impl {
   // --- drawing ---------------------------------------------------------------------------
   void Mesh(GLuint vao, GLsizei n, const Mat4& model, Color c, bool lit = true, int pattern = 0) {
     const Mat4 mvp = view_proj * model;
-    if (pattern != 0) gl.UseProgram(MeshProgram(pattern));
-    const MeshUniforms& m = mu[pattern];
+    const int index = MeshProgramIndex(pattern, lit);
+    if (index != kDefaultMeshProgram) gl.UseProgram(MeshProgram(index));
+    const MeshUniforms& m = mu[index];
     gl.UniformMatrix4fv(m.mvp, 1, GL_FALSE, mvp.data());
     gl.UniformMatrix4fv(m.model, 1, GL_FALSE, model.data());
     gl.Uniform4f(m.color, c.r, c.g, c.b, c.a);
-    gl.Uniform1i(m.lit, lit ? 1 : 0);
     gl.BindVertexArray(vao);
+    // An opaque mesh is drawn without blending, the same pixels for less work: llvmpipe would
+    // read and mix the destination under every one of them (the road covers the frame).
+    const bool opaque = c.a >= 1.0f;
+    if (opaque) gl.Disable(GL_BLEND);
     gl.DrawArrays(GL_TRIANGLES, 0, n);
-    if (pattern != 0) gl.UseProgram(mesh_prog);
+    if (opaque) gl.Enable(GL_BLEND);
+    if (index != kDefaultMeshProgram) gl.UseProgram(mesh_prog);
   }
   void Cube(const Mat4& model, Color c, bool lit = true) { Mesh(cube_vao, cube_n, model, c, lit); }
   void Ground(float x0, float x1, float y0, float y1, float z, const Material& mat) {
