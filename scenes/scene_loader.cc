@@ -205,36 +205,36 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
       throw SceneError(p.file, p.line, p.column, key, "needs vehicle.type = \"car\"");
     }
   };
-  if (const toml::table* t = top.Table("steering")) {
-    car_only(*t, "steering");
-    KeyReader r(*t, "steering.", file, pos);
+  // A section only the car has: refused on the quarter car, else read by `read` and finished.
+  auto car_section = [&](const std::string& name, const auto& read) {
+    const toml::table* t = top.Table(name);
+    if (!t) return;
+    car_only(*t, name);
+    KeyReader r(*t, name + ".", file, pos);
+    read(r);
+    r.Finish();
+  };
+  car_section("steering", [&](KeyReader& r) {
     r.Enum("type", sc.steering.type, SteeringTypeNames());
     r.Number("angle_deg", sc.steering.angle_deg);
     r.Number("start_s", sc.steering.start_s);
     r.Number("ramp_time_s", sc.steering.ramp_time_s);
     r.Number("frequency_hz", sc.steering.frequency_hz);
-    r.Finish();
-  }
-  if (const toml::table* t = top.Table("driver")) {
-    car_only(*t, "driver");
-    KeyReader r(*t, "driver.", file, pos);
+  });
+  car_section("driver", [&](KeyReader& r) {
     r.Enum("type", sc.driver.type, DriverTypeNames());
     r.Number("lateral_gain_radpm", sc.driver.lateral_gain_radpm);
     r.Number("heading_gain", sc.driver.heading_gain);
     r.Number("yaw_rate_gain_s", sc.driver.yaw_rate_gain_s);
     r.Number("max_steer_rate_degps", sc.driver.max_steer_rate_degps);
     r.Number("max_angle_deg", sc.driver.max_angle_deg);
-    r.Finish();
-  }
-  if (const toml::table* t = top.Table("abs")) {
-    car_only(*t, "abs");
-    KeyReader r(*t, "abs.", file, pos);
+  });
+  car_section("abs", [&](KeyReader& r) {
     r.Enum("strategy", sc.strategy.type, AxleStrategyNames());
     r.Number("yaw_limit_initial_nm", sc.strategy.yaw_limit_initial_nm);
     r.Number("yaw_limit_rate_nmps", sc.strategy.yaw_limit_rate_nmps);
     r.Number("yaw_limit_max_nm", sc.strategy.yaw_limit_max_nm);
-    r.Finish();
-  }
+  });
   SurfaceSpec tire_table;  // tire.slip / tire.mu: the tabulated curve for every segment
   if (const toml::table* t = top.Table("tire")) {
     KeyReader r(*t, "tire.", file, pos);
