@@ -12,6 +12,7 @@
 #include "brakelab/app/figures.h"
 #include "brakelab/app/regtest_command.h"
 #include "brakelab/scenes/scene_loader.h"
+#include "brakelab/tests/support/refusal.h"
 
 namespace brakelab {
 namespace {
@@ -38,16 +39,18 @@ fs::path WriteSuite(const std::string& name, const std::string& body) {
   return p;
 }
 
+// The message the suite loader refuses `suite` with.
 std::string RefusalOf(const fs::path& suite) {
-  try {
-    LoadRegtestSuite(suite.string());
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "(accepted)";
+  return testing::RefusalOf([&] { LoadRegtestSuite(suite.string()); }, suite.string()).what();
 }
 
 #define SCENES BRAKELAB_SOURCE_DIR "/scenes/"
+
+// The first three lines of a suite file's test `name` on the repository's scene `scene`; the
+// test's own keys follow from line 4.
+std::string TestOn(const std::string& scene, const std::string& name = "a") {
+  return "[[tests]]\nname = \"" + name + "\"\nscene = \"" SCENES + scene + "\"\n";
+}
 
 // v = v0 − a t: the crossing of any speed is at (v0 − v)/a, interpolated between samples.
 TEST(RegtestArithmetic, CrossingTimeInterpolatesBetweenSamples) {
@@ -120,103 +123,97 @@ TEST(RegtestArithmetic, WeightedAdhesionWeightsByTheDynamicAxleLoads) {
   EXPECT_NEAR(WeightedAdhesion(1.0, 0.0, z, l), ff / pg, 1e-12);
 }
 
-TEST(RegtestCriteria, NoLockFailsNamingTheLockedWheel) {
+// max |y_m| over the trace, whichever side of the centre line it is on.
+TEST(RegtestArithmetic, MaxAbsLateralOffsetIsTheLargestExcursionEitherSide) {
+  TraceTable t;
+  t.columns = {"t_s", "y_m"};
+  t.values = {0.0, 0.2, 0.1, -1.3, 0.2, 0.5};
+  EXPECT_DOUBLE_EQ(MaxAbsLateralOffset(t), 1.3);
+}
+
+// The criteria a test sets and the measurement of its run; Check() is the verdict of the one
+// criterion set.
+class RegtestCriteriaTest : public ::testing::Test {
+ protected:
+  RegtestCheck Check() const {
+    const std::vector<RegtestCheck> checks = EvaluateCriteria(c, m);
+    EXPECT_EQ(checks.size(), 1u);
+    return checks.empty() ? RegtestCheck{} : checks[0];
+  }
+
   RegtestCriteria c;
-  c.no_lock_wheels = {"fl", "rl"};
   RegtestMeasurement m;
+};
+
+TEST_F(RegtestCriteriaTest, NoLockFailsNamingTheLockedWheel) {
+  c.no_lock_wheels = {"fl", "rl"};
   m.wheel_locked = {{"fl", false}, {"fr", true}, {"rl", true}, {"rr", false}};
-  const auto checks = EvaluateCriteria(c, m);
-  ASSERT_EQ(checks.size(), 1u);
-  EXPECT_FALSE(checks[0].pass);
-  EXPECT_EQ(checks[0].measured, "rl locked");
-  EXPECT_EQ(checks[0].limit, "fl, rl unlocked");
+  EXPECT_FALSE(Check().pass);
+  EXPECT_EQ(Check().measured, "rl locked");
+  EXPECT_EQ(Check().limit, "fl, rl unlocked");
 }
 
-TEST(RegtestCriteria, NoLockPassesWhenOnlyAnUnlistedWheelLocks) {
-  RegtestCriteria c;
+TEST_F(RegtestCriteriaTest, NoLockPassesWhenOnlyAnUnlistedWheelLocks) {
   c.no_lock_wheels = {"fl", "rl"};
-  RegtestMeasurement m;
   m.wheel_locked = {{"fl", false}, {"fr", true}, {"rl", false}, {"rr", true}};
-  const auto checks = EvaluateCriteria(c, m);
-  ASSERT_EQ(checks.size(), 1u);
-  EXPECT_TRUE(checks[0].pass);
-  EXPECT_EQ(checks[0].measured, "none locked");
+  EXPECT_TRUE(Check().pass);
+  EXPECT_EQ(Check().measured, "none locked");
 }
 
-TEST(RegtestCriteria, NoLockFailsForAWheelTheRunDoesNotHave) {
-  RegtestCriteria c;
+TEST_F(RegtestCriteriaTest, NoLockFailsForAWheelTheRunDoesNotHave) {
   c.no_lock_wheels = {"fl"};
-  RegtestMeasurement m;
   m.wheel_locked = {{"wheel", false}};
-  const auto checks = EvaluateCriteria(c, m);
-  EXPECT_FALSE(checks.at(0).pass);
-  EXPECT_EQ(checks.at(0).measured, "no wheel fl");
+  EXPECT_FALSE(Check().pass);
+  EXPECT_EQ(Check().measured, "no wheel fl");
 }
 
-TEST(RegtestCriteria, StoppingDistanceIsAnInclusiveUpperBound) {
-  RegtestCriteria c;
+TEST_F(RegtestCriteriaTest, StoppingDistanceIsAnInclusiveUpperBound) {
   c.max_stopping_distance_m = 70.0;
-  RegtestMeasurement m;
   m.stopped = true;
   m.stopping_distance_m = 70.0;
-  EXPECT_TRUE(EvaluateCriteria(c, m).at(0).pass);
+  EXPECT_TRUE(Check().pass);
   m.stopping_distance_m = 70.001;
-  EXPECT_FALSE(EvaluateCriteria(c, m).at(0).pass);
+  EXPECT_FALSE(Check().pass);
 }
 
-TEST(RegtestCriteria, ARunThatDidNotStopFailsTheDistance) {
-  RegtestCriteria c;
+TEST_F(RegtestCriteriaTest, ARunThatDidNotStopFailsTheDistance) {
   c.max_stopping_distance_m = 70.0;
-  RegtestMeasurement m;
   m.stopped = false;
   m.stopping_distance_m = 10.0;  // where max_time_s ended it
-  const auto checks = EvaluateCriteria(c, m);
-  EXPECT_FALSE(checks.at(0).pass);
-  EXPECT_EQ(checks.at(0).measured, "did not stop");
+  EXPECT_FALSE(Check().pass);
+  EXPECT_EQ(Check().measured, "did not stop");
 }
 
-TEST(RegtestCriteria, LateralOffsetFailsPastTheLaneHalfWidth) {
-  RegtestCriteria c;
+TEST_F(RegtestCriteriaTest, LateralOffsetFailsPastTheLaneHalfWidth) {
   c.max_abs_lateral_offset_m = 1.75;
-  RegtestMeasurement m;
   m.max_abs_lateral_offset_m = 1.76;
-  EXPECT_FALSE(EvaluateCriteria(c, m).at(0).pass);
+  EXPECT_FALSE(Check().pass);
   m.max_abs_lateral_offset_m = 1.2;
-  EXPECT_TRUE(EvaluateCriteria(c, m).at(0).pass);
+  EXPECT_TRUE(Check().pass);
 }
 
-TEST(RegtestCriteria, AdhesionUtilisationPassesAtTheBoundAndFailsWhenNotMeasured) {
-  RegtestCriteria c;
+TEST_F(RegtestCriteriaTest, AdhesionUtilisationPassesAtTheBoundAndFailsWhenNotMeasured) {
   c.min_adhesion_utilisation = 0.75;
-  RegtestMeasurement m;
   m.adhesion_utilisation = 0.75;
-  EXPECT_TRUE(EvaluateCriteria(c, m).at(0).pass);
+  EXPECT_TRUE(Check().pass);
   m.adhesion_utilisation = 0.7499;
-  EXPECT_FALSE(EvaluateCriteria(c, m).at(0).pass);
+  EXPECT_FALSE(Check().pass);
   m.adhesion_utilisation = std::nan("");
-  EXPECT_FALSE(EvaluateCriteria(c, m).at(0).pass);
-  EXPECT_EQ(EvaluateCriteria(c, m).at(0).measured, "ε not measured");
+  EXPECT_FALSE(Check().pass);
+  EXPECT_EQ(Check().measured, "ε not measured");
 }
 
-TEST(RegtestCriteria, EveryCriterionSetIsCheckedInOrder) {
-  RegtestCriteria c;
+TEST_F(RegtestCriteriaTest, EveryCriterionSetIsCheckedInOrder) {
   c.no_lock_wheels = {"wheel"};
   c.max_stopping_distance_m = 1.0;
   c.max_abs_lateral_offset_m = 1.0;
   c.min_adhesion_utilisation = 0.75;
-  const auto checks = EvaluateCriteria(c, RegtestMeasurement{});
+  const auto checks = EvaluateCriteria(c, m);
   ASSERT_EQ(checks.size(), 4u);
   EXPECT_EQ(checks[0].criterion, "no_lock");
   EXPECT_EQ(checks[1].criterion, "max_stopping_distance_m");
   EXPECT_EQ(checks[2].criterion, "max_abs_lateral_offset_m");
   EXPECT_EQ(checks[3].criterion, "min_adhesion_utilisation");
-}
-
-TEST(RegtestCriteria, MaxAbsLateralOffsetIsTheLargestExcursionEitherSide) {
-  TraceTable t;
-  t.columns = {"t_s", "y_m"};
-  t.values = {0.0, 0.2, 0.1, -1.3, 0.2, 0.5};
-  EXPECT_DOUBLE_EQ(MaxAbsLateralOffset(t), 1.3);
 }
 
 TEST(RegtestSuite, TheShippedSuitesLoad) {
@@ -232,32 +229,30 @@ TEST(RegtestSuite, TheShippedSuitesLoad) {
 }
 
 TEST(RegtestSuite, RefusesAnUnknownKeyAtItsPosition) {
-  const fs::path p = WriteSuite("unknown_key", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
-                                               "ecu_1khz.toml\"\nmax_stoping_distance_m = 70\n");
+  const fs::path p =
+      WriteSuite("unknown_key", TestOn("ecu_1khz.toml") + "max_stoping_distance_m = 70\n");
   EXPECT_EQ(RefusalOf(p), p.string() +
                               ":4:1: tests[0].max_stoping_distance_m: unknown key; did you mean "
                               "'tests[0].max_stopping_distance_m'?");
 }
 
 TEST(RegtestSuite, RefusesAWheelTheVehicleDoesNotHave) {
-  const fs::path p = WriteSuite("bad_wheel", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
-                                             "ecu_1khz.toml\"\nno_lock_wheels = [\"fl\"]\n");
+  const fs::path p =
+      WriteSuite("bad_wheel", TestOn("ecu_1khz.toml") + "no_lock_wheels = [\"fl\"]\n");
   EXPECT_EQ(RefusalOf(p), p.string() +
                               ":4:19: tests[0].no_lock_wheels: expected one of all, wheel (the "
                               "scene's quarter_car), got 'fl'");
 }
 
 TEST(RegtestSuite, RefusesATestWithoutACriterion) {
-  const fs::path p =
-      WriteSuite("no_criterion", "[[tests]]\nname = \"a\"\nscene = \"" SCENES "ecu_1khz.toml\"\n");
+  const fs::path p = WriteSuite("no_criterion", TestOn("ecu_1khz.toml"));
   EXPECT_NE(RefusalOf(p).find(":1:1: tests[0]: expected at least one criterion"), std::string::npos)
       << RefusalOf(p);
 }
 
 TEST(RegtestSuite, RefusesAnAdhesionCriterionOnAPlainStop) {
-  const fs::path p = WriteSuite("adhesion_on_stop", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
-                                                    "ecu_1khz.toml\"\nmin_adhesion_utilisation "
-                                                    "= 0.75\n");
+  const fs::path p =
+      WriteSuite("adhesion_on_stop", TestOn("ecu_1khz.toml") + "min_adhesion_utilisation = 0.75\n");
   EXPECT_EQ(RefusalOf(p), p.string() +
                               ":4:28: tests[0].min_adhesion_utilisation: expected procedure = "
                               "\"adhesion_utilisation\" for this criterion");
@@ -265,35 +260,34 @@ TEST(RegtestSuite, RefusesAnAdhesionCriterionOnAPlainStop) {
 
 // A `set` entry the scene refuses is blamed on the entry in the suite file.
 TEST(RegtestSuite, RefusesABadSetEntryAtItsPlaceInTheSuite) {
-  const fs::path p = WriteSuite(
-      "bad_set", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
-                 "ecu_1khz.toml\"\nset = [\"sim.plant=\\\"bullet\\\"\", \"road.surface=icee\"]\n"
-                 "no_lock_wheels = [\"all\"]\n");
+  const fs::path p =
+      WriteSuite("bad_set", TestOn("ecu_1khz.toml") +
+                                "set = [\"sim.plant=\\\"bullet\\\"\", \"road.surface=icee\"]\n"
+                                "no_lock_wheels = [\"all\"]\n");
   const std::string why = RefusalOf(p);
   EXPECT_EQ(why.rfind(p.string() + ":4:32: road.surface: expected one of", 0), 0u) << why;
   EXPECT_NE(why.find("(set in tests[0])"), std::string::npos) << why;
 }
 
 TEST(RegtestSuite, RefusesStrategiesOnTheQuarterCar) {
-  const fs::path p = WriteSuite("strategy_quarter", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
-                                                    "ecu_1khz.toml\"\nno_lock_wheels = [\"all\"]\n"
-                                                    "strategies = [\"individual\"]\n");
+  const fs::path p = WriteSuite("strategy_quarter", TestOn("ecu_1khz.toml") +
+                                                        "no_lock_wheels = [\"all\"]\n"
+                                                        "strategies = [\"individual\"]\n");
   EXPECT_EQ(RefusalOf(p), p.string() +
                               ":5:15: tests[0].strategies: expected a car scene (vehicle.type = "
                               "\"car\"): abs.strategy is the car's");
 }
 
 TEST(RegtestSuite, RefusesAnUnknownStrategyAtItsPlace) {
-  const fs::path p = WriteSuite("strategy_unknown", "[[tests]]\nname = \"a\"\nscene = \"" SCENES
-                                                    "car_split_mu.toml\"\nno_lock_wheels = "
-                                                    "[\"all\"]\nstrategies = [\"select_low\"]\n");
+  const fs::path p = WriteSuite("strategy_unknown", TestOn("car_split_mu.toml") +
+                                                        "no_lock_wheels = [\"all\"]\n"
+                                                        "strategies = [\"select_low\"]\n");
   const std::string why = RefusalOf(p);
   EXPECT_EQ(why.rfind(p.string() + ":5:15: abs.strategy: expected one of", 0), 0u) << why;
 }
 
 TEST(RegtestSuite, RefusesTwoTestsOfTheSameName) {
-  const std::string test =
-      "[[tests]]\nname = \"a\"\nscene = \"" SCENES "ecu_1khz.toml\"\nno_lock_wheels = [\"all\"]\n";
+  const std::string test = TestOn("ecu_1khz.toml") + "no_lock_wheels = [\"all\"]\n";
   const fs::path p = WriteSuite("same_name", test + test);
   EXPECT_EQ(RefusalOf(p), p.string() +
                               ":6:8: tests[1].name: expected a name no other test has, got 'a' "
@@ -304,10 +298,10 @@ TEST(RegtestSuite, RefusesTwoTestsOfTheSameName) {
 // exits 0 for ABS alone and 1 with lock, and results.csv says which.
 TEST(RegtestCommand, AbsPassesTheIceStopAndLockFailsIt) {
   const fs::path suite =
-      WriteSuite("ice_suite", "[[tests]]\nname = \"ice\"\nscene = \"" SCENES
-                              "car_dry_100kmh.toml\"\nset = ['road.surface=\"ice\"', "
-                              "'vehicle.initial_speed_mps=8.0', 'sim.plant=\"analytic\"']\n"
-                              "no_lock_wheels = [\"all\"]\n");
+      WriteSuite("ice_suite", TestOn("car_dry_100kmh.toml", "ice") +
+                                  "set = ['road.surface=\"ice\"', 'vehicle.initial_speed_mps=8.0', "
+                                  "'sim.plant=\"analytic\"']\n"
+                                  "no_lock_wheels = [\"all\"]\n");
   RegtestOptions o;
   o.suite = suite.string();
   o.figures = false;

@@ -8,13 +8,12 @@ namespace brakelab {
 namespace {
 
 using testing::Brake;
+using testing::FreeRoll;
 using testing::PresetRoad;
 using testing::Which;
 
 TEST(AnalyticPlant, HoldsSpeedExactlyWithoutBrakeFromFreeRolling) {
-  RunDef run;
-  run.max_time_s = 5.0;
-  const auto o = Brake(Which::kAnalytic, MakeConstantBrake({0.0}), {}, PresetRoad(), 1e-4, run);
+  const auto o = FreeRoll(Which::kAnalytic, 5.0);
   EXPECT_FALSE(o.result.summary.stopped);
   for (const auto& row : o.result.trace) {
     EXPECT_EQ(row.v_mps, 20.0);

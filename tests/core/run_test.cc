@@ -15,6 +15,7 @@ namespace brakelab {
 namespace {
 
 using testing::Brake;
+using testing::FreeRoll;
 using testing::Which;
 
 TEST(RunBraking, InterpolatesTheStopSpeedCrossingExactly) {
@@ -32,10 +33,7 @@ TEST(RunBraking, SamplesTheTraceAtTheOutputPeriod) {
 }
 
 TEST(RunBraking, StopsAtMaxTimeWhenTheVehicleDoesNotStop) {
-  RunDef run;
-  run.max_time_s = 0.5;
-  const auto o =
-      Brake(Which::kAnalytic, MakeConstantBrake({0.0}), {}, testing::PresetRoad(), 1e-4, run);
+  const auto o = FreeRoll(Which::kAnalytic, 0.5);
   EXPECT_FALSE(o.result.summary.stopped);
   EXPECT_NEAR(o.result.summary.stopping_time_s, 0.5, 1e-9);
 }

@@ -15,6 +15,7 @@
 #include "brakelab/controller/basic_controllers.h"
 #include "brakelab/controller/validate.h"
 #include "brakelab/tests/support/braking_fixture.h"
+#include "brakelab/tests/support/nan_tire.h"
 #include "brakelab/tests/support/user_world.h"
 
 namespace brakelab {
@@ -540,18 +541,8 @@ TEST(BulletCar, ValidatesItsOptionsNamingTheKey) {
       std::out_of_range);
 }
 
-class NanTire final : public TireModel {
- public:
-  double Mu(double) const override { return std::numeric_limits<double>::quiet_NaN(); }
-  double MuSlope(double) const override { return 0.0; }
-  double MuMax() const override { return 1.0; }
-  double OptimalSlip() const override { return 0.1; }
-  double theta() const override { return 1.0; }
-  std::string label() const override { return "nan"; }
-};
-
 TEST(BulletCar, StopsApplyingForcesAndSaysWhyWhenTheTireForceIsNotFinite) {
-  CarWorld cw(kFine, {}, Road::Uniform(std::make_shared<NanTire>()));
+  CarWorld cw(kFine, {}, Road::Uniform(std::make_shared<testing::NanTire>()));
   cw.Run(0.01);
   EXPECT_NE(cw.car->fault().find("non-finite"), std::string::npos) << cw.car->fault();
   EXPECT_NE(cw.car->fault().find("wheel fl"), std::string::npos) << cw.car->fault();

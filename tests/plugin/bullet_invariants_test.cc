@@ -9,13 +9,12 @@ namespace brakelab {
 namespace {
 
 using testing::Brake;
+using testing::FreeRoll;
 using testing::PresetRoad;
 using testing::Which;
 
 TEST(BulletPlant, HoldsSpeedAndZeroSlipWithoutBrake) {
-  RunDef run;
-  run.max_time_s = 5.0;
-  const auto o = Brake(Which::kBullet, MakeConstantBrake({0.0}), {}, PresetRoad(), 1e-4, run);
+  const auto o = FreeRoll(Which::kBullet, 5.0);
   EXPECT_FALSE(o.result.summary.stopped);
   for (const auto& row : o.result.trace) {
     EXPECT_LT(std::abs(row.v_mps - 20.0), 1e-6);

@@ -3,9 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include <limits>
-
 #include "brakelab/tests/support/braking_fixture.h"
+#include "brakelab/tests/support/nan_tire.h"
 #include "brakelab/tests/support/user_world.h"
 
 namespace brakelab {
@@ -53,19 +52,8 @@ TEST(BulletQuarterCar, RemovesEverythingItAddedWhenDestroyed) {
   EXPECT_EQ(w.world.getNumConstraints(), 0);
 }
 
-// A friction curve that fails: the plug-in must stop applying forces and say why.
-class NanTire final : public TireModel {
- public:
-  double Mu(double) const override { return std::numeric_limits<double>::quiet_NaN(); }
-  double MuSlope(double) const override { return 0.0; }
-  double MuMax() const override { return 1.0; }
-  double OptimalSlip() const override { return 0.1; }
-  double theta() const override { return 1.0; }
-  std::string label() const override { return "nan"; }
-};
-
 TEST(BulletPlant, FailsWithAClearMessageWhenTheTireForceIsNotFinite) {
-  BulletPlant plant({}, Road::Uniform(std::make_shared<NanTire>()));
+  BulletPlant plant({}, Road::Uniform(std::make_shared<testing::NanTire>()));
   try {
     for (int i = 0; i < 3; ++i) plant.Advance(100.0);
     FAIL() << "expected a fault";

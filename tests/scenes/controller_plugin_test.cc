@@ -12,6 +12,7 @@
 #include "brakelab/plugin/core/run.h"
 #include "brakelab/scenes/registry.h"
 #include "brakelab/scenes/scene_loader.h"
+#include "brakelab/tests/support/refusal.h"
 
 namespace brakelab {
 namespace {
@@ -70,18 +71,16 @@ SceneError Refusal(const std::string& library, const std::string& extra = "",
                    const std::string& path = "") {
   const std::string text =
       "[controller]\ntype = \"plugin\"\nlibrary = \"" + library + "\"\n" + extra;
-  try {
-    if (path.empty()) {
-      LoadSceneFromString(text, "p.toml");
-    } else {
-      std::ofstream(path) << text;
-      LoadScene(path);
-    }
-  } catch (const SceneError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "accepted " << library;
-  return SceneError("", 0, 0, "", "");
+  return testing::RefusalOf(
+      [&] {
+        if (path.empty()) {
+          LoadSceneFromString(text, "p.toml");
+        } else {
+          std::ofstream(path) << text;
+          LoadScene(path);
+        }
+      },
+      text);
 }
 
 void ExpectAtLibrary(const SceneError& e, const std::string& file) {

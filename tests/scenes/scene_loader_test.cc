@@ -5,18 +5,14 @@
 #include <filesystem>
 #include <string>
 
+#include "brakelab/tests/support/refusal.h"
+
 namespace brakelab {
 namespace {
 
 // Loads `text` and returns the error; fails the test if it loads.
 SceneError Refused(const std::string& text, const std::vector<std::string>& sets = {}) {
-  try {
-    LoadSceneFromString(text, "bad.toml", sets);
-  } catch (const SceneError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "scene was accepted:\n" << text;
-  return SceneError("", 0, 0, "", "");
+  return testing::RefusalOf([&] { LoadSceneFromString(text, "bad.toml", sets); }, text);
 }
 
 TEST(SceneLoader, RefusesAnUnknownKeyAndSuggestsTheClosest) {

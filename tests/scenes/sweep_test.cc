@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <set>
 
+#include "brakelab/tests/support/refusal.h"
+
 namespace brakelab {
 namespace {
 
@@ -12,14 +14,9 @@ const std::string kDir = BRAKELAB_SOURCE_DIR "/scenes";
 
 Sweep Load(const std::string& text) { return LoadSweepFromString(text, "s.toml", kDir); }
 
-SceneError Refused(const std::string& text) {
-  try {
-    Load(text);
-  } catch (const SceneError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "accepted:\n" << text;
-  return SceneError("", 0, 0, "", "");
+// Loads `text` (with `sets` as --set) and returns the error; fails the test if it loads.
+SceneError Refused(const std::string& text, const std::vector<std::string>& sets = {}) {
+  return testing::RefusalOf([&] { LoadSweepFromString(text, "s.toml", kDir, sets); }, text);
 }
 
 TEST(Sweep, ExpandsAGridAsACartesianProductWithTheLastAxisFastest) {
@@ -166,16 +163,6 @@ TEST(Sweep, EveryShippedSweepLoads) {
 namespace brakelab {
 namespace {
 
-SceneError RefusedWith(const std::string& text, const std::vector<std::string>& sets) {
-  try {
-    LoadSweepFromString(text, "s.toml", kDir, sets);
-  } catch (const SceneError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "accepted:\n" << text;
-  return SceneError("", 0, 0, "", "");
-}
-
 // Row 11: only the first value was checked, so "fast" failed its run instead of the file.
 TEST(Sweep, RefusesAValueOfTheWrongTypeAfterTheFirstAtThatValue) {
   const SceneError e = Refused(
@@ -223,7 +210,7 @@ TEST(Sweep, LeavesAValueThatBreaksARuleWithABaseKeyToItsRun) {
 
 // Row 15: the drawn θ silently replaced `--set tire.theta=0.3` in every run.
 TEST(Sweep, RefusesASetOnADrawnKeyNamingTheKeyAndTheAxis) {
-  const SceneError e = RefusedWith(
+  const SceneError e = Refused(
       "base = \"ecu_1khz.toml\"\nsamples = 10\n[distributions]\n"
       "\"tire.theta\" = { uniform = [0.5, 1.1] }\n",
       {"tire.theta=0.3"});
@@ -233,9 +220,9 @@ TEST(Sweep, RefusesASetOnADrawnKeyNamingTheKeyAndTheAxis) {
 }
 
 TEST(Sweep, RefusesASetOnASweptKeyWrittenAsATable) {
-  const SceneError e = RefusedWith(
-      "base = \"ecu_1khz.toml\"\n[axes]\n\"vehicle.initial_speed_mps\" = [10.0, 20.0]\n",
-      {"sim.plant=\"analytic\"", "vehicle={initial_speed_mps=5.0}"});
+  const SceneError e =
+      Refused("base = \"ecu_1khz.toml\"\n[axes]\n\"vehicle.initial_speed_mps\" = [10.0, 20.0]\n",
+              {"sim.plant=\"analytic\"", "vehicle={initial_speed_mps=5.0}"});
   EXPECT_EQ(e.key(), "vehicle.initial_speed_mps");
   EXPECT_EQ(e.file(), "--set vehicle={initial_speed_mps=5.0}");
   EXPECT_NE(e.message().find("is an axis of this sweep (vehicle.initial_speed_mps at s.toml:3:31)"),

@@ -54,6 +54,14 @@ inline Outcome Brake(Which which, std::unique_ptr<BrakeController> controller,
   return o;
 }
 
+// The quarter car rolling from its initial speed with no brake torque until max_time_s: it never
+// stops, so the run is the free-rolling one.
+inline Outcome FreeRoll(Which which, double max_time_s) {
+  RunDef run;
+  run.max_time_s = max_time_s;
+  return Brake(which, MakeConstantBrake({0.0}), {}, PresetRoad(), 1e-4, run);
+}
+
 inline double RelErr(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
 }  // namespace brakelab::testing
