@@ -6,8 +6,8 @@ target_compile_definitions(brakelab_bench PRIVATE BRAKELAB_SOURCE_DIR="${PROJECT
 
 if(BRAKELAB_RENDER)
   add_executable(brakelab_render_bench render_bench.cc)
-  target_link_libraries(brakelab_render_bench PRIVATE brakelab_scenes brakelab_render
-                        benchmark::benchmark)
+  target_link_libraries(brakelab_render_bench PRIVATE brakelab_app_render brakelab_scenes
+                        brakelab_render benchmark::benchmark)
   target_compile_definitions(brakelab_render_bench PRIVATE
                              BRAKELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -2,7 +2,8 @@
 // for a car scene; the quarter car's figure beside it). Wall time (UseRealTime): llvmpipe and x264
 // work on their own threads; the CPU time Google Benchmark reports is this thread's only, so
 // measure the whole process's with `perf stat -e task-clock` or /usr/bin/time (bench/README.md).
-// Run: build/brakelab_render_bench --benchmark_repetitions=5
+// BM_CarSplitTopVideo720p renders the README's showcase video whole, frame by frame as `brakelab
+// render` does, once per repetition. Run: build/brakelab_render_bench --benchmark_repetitions=3
 // --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -10,6 +11,7 @@
 #include <ctime>
 #include <filesystem>
 
+#include "brakelab/app/render_command.h"
 #include "brakelab/plugin/core/car_run.h"
 #include "brakelab/plugin/core/run.h"
 #include "brakelab/render/renderer.h"
@@ -19,7 +21,9 @@
 namespace brakelab {
 namespace {
 
-constexpr int kW = 1280, kH = 720, kFps = 60;
+// `brakelab render`'s defaults: 1280x720 at 60 fps, the last state held 1 s.
+const RenderOptions kDefaults;
+const int kW = kDefaults.width, kH = kDefaults.height, kFps = kDefaults.fps;
 
 const RunResult& PaperRun() {
   static const RunResult r = [] {
@@ -89,13 +93,14 @@ double ProcessCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-void Frames(benchmark::State& state, Renderer& renderer, bool encode, double period_s) {
+// Frame k at t = (k mod period) / fps, sequentially, as `brakelab render` draws them.
+void Frames(benchmark::State& state, Renderer& renderer, bool encode, long period_frames) {
   const auto path = std::filesystem::temp_directory_path() / "brakelab_render_bench.mp4";
   auto video = encode ? std::make_unique<VideoWriter>(path, kW, kH, kFps) : nullptr;
   long frame = 0;
   const double cpu0 = ProcessCpuSeconds();
   for (auto _ : state) {
-    const double t = static_cast<double>(frame % static_cast<long>(period_s * kFps)) / kFps;
+    const double t = static_cast<double>(frame % period_frames) / kFps;
     const auto& img = renderer.Render(t);
     if (video) video->AddFrame(img.data());
     ++frame;
@@ -118,7 +123,7 @@ void QuarterCar(benchmark::State& state, bool encode) {
   lane.label = "absmc_ndo";
   lane.trace = &PaperRun().trace;
   Renderer renderer(*ctx, def, {lane});
-  Frames(state, renderer, encode, 3.0);
+  Frames(state, renderer, encode, 3 * kFps);
 }
 
 // One car, chase camera, forces and HUD on: the first 3.5 s of the ABS stop, looped.
@@ -127,17 +132,32 @@ void Car(benchmark::State& state, bool encode, bool hud = true) {
   RenderDef def = ShowcaseDef(CameraMode::kChase);
   def.hud = hud;
   Renderer renderer(*ctx, def, {CarLane("ndo", SplitMuRuns().ndo)});
-  Frames(state, renderer, encode, 3.5);
+  Frames(state, renderer, encode, 7 * kFps / 2);
 }
 
 // The showcase: ndo and lock in split screen from the top, the first 6 s, looped.
-void CarSplitTop(benchmark::State& state, bool encode, bool hud = true) {
+void CarSplitTop(benchmark::State& state, bool hud) {
   auto ctx = CreateGlContext(GlBackend::kAuto, kW, kH);
   RenderDef def = ShowcaseDef(CameraMode::kTop);
   def.hud = hud;
   Renderer renderer(*ctx, def,
                     {CarLane("ndo", SplitMuRuns().ndo), CarLane("lock", SplitMuRuns().lock)});
-  Frames(state, renderer, encode, 6.0);
+  Frames(state, renderer, false, 6 * kFps);
+}
+
+// The showcase's whole video, `brakelab render scenes/car_split_mu.toml --controllers ndo,lock
+// --camera top`: its frame count, and one pass over it per repetition (Iterations = frames).
+long ShowcaseFrames() {
+  const CarRuns& c = SplitMuRuns();
+  const double end = std::max(c.ndo.table.at(c.ndo.table.rows() - 1, c.ndo.table.Column("t_s")),
+                              c.lock.table.at(c.lock.table.rows() - 1, c.lock.table.Column("t_s")));
+  return static_cast<long>(std::ceil((end + kDefaults.hold_s) * kFps));
+}
+void BM_CarSplitTopVideo720p(benchmark::State& state) {
+  auto ctx = CreateGlContext(GlBackend::kAuto, kW, kH);
+  Renderer renderer(*ctx, ShowcaseDef(CameraMode::kTop),
+                    {CarLane("ndo", SplitMuRuns().ndo), CarLane("lock", SplitMuRuns().lock)});
+  Frames(state, renderer, true, ShowcaseFrames());
 }
 
 void BM_Render720p(benchmark::State& s) { QuarterCar(s, false); }
@@ -145,9 +165,8 @@ void BM_RenderAndEncode720p(benchmark::State& s) { QuarterCar(s, true); }
 void BM_CarRender720p(benchmark::State& s) { Car(s, false); }
 void BM_CarRenderAndEncode720p(benchmark::State& s) { Car(s, true); }
 void BM_CarRenderNoHud720p(benchmark::State& s) { Car(s, false, false); }
-void BM_CarSplitTopRender720p(benchmark::State& s) { CarSplitTop(s, false); }
-void BM_CarSplitTopRenderNoHud720p(benchmark::State& s) { CarSplitTop(s, false, false); }
-void BM_CarSplitTopRenderAndEncode720p(benchmark::State& s) { CarSplitTop(s, true); }
+void BM_CarSplitTopRender720p(benchmark::State& s) { CarSplitTop(s, true); }
+void BM_CarSplitTopRenderNoHud720p(benchmark::State& s) { CarSplitTop(s, false); }
 BENCHMARK(BM_Render720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_RenderAndEncode720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 BENCHMARK(BM_CarRender720p)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
@@ -158,12 +177,19 @@ BENCHMARK(BM_CarSplitTopRenderNoHud720p)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0)
     ->UseRealTime();
-BENCHMARK(BM_CarSplitTopRenderAndEncode720p)
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(3.0)
-    ->UseRealTime();
 
 }  // namespace
 }  // namespace brakelab
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  // Registered here: its iteration count is the video's frame count, known once the runs exist.
+  benchmark::RegisterBenchmark("BM_CarSplitTopVideo720p", brakelab::BM_CarSplitTopVideo720p)
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(brakelab::ShowcaseFrames())
+      ->UseRealTime();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
