@@ -11,6 +11,7 @@
 #include <ctime>
 #include <filesystem>
 
+#include "brakelab/app/parallel_runs.h"
 #include "brakelab/app/render_command.h"
 #include "brakelab/plugin/core/car_run.h"
 #include "brakelab/plugin/core/run.h"
@@ -41,26 +42,12 @@ struct CarRuns {
   Scene scene;
   RunResult ndo, lock;
 };
-RunResult RunCar(const Scene& s) {
-  auto plant = BuildCarPlant(s);
-  std::array<std::unique_ptr<ControlLoop>, kCarWheels> owned;
-  std::array<ControlLoop*, kCarWheels> loops{};
-  for (int i = 0; i < kCarWheels; ++i) {
-    owned[i] = BuildControlLoop(s, i);
-    loops[i] = owned[i].get();
-  }
-  CarRunDef def;
-  def.steering = s.steering;
-  def.driver = s.driver;
-  def.strategy = s.strategy;
-  return RunCarBraking(*plant, loops, def, s.car, BuildRoad(s), s.run);
-}
 const CarRuns& SplitMuRuns() {
   static const CarRuns r = [] {
     CarRuns c;
     c.scene = LoadScene(BRAKELAB_SOURCE_DIR "/scenes/car_split_mu.toml");
-    c.ndo = RunCar(WithController(c.scene, "ndo"));
-    c.lock = RunCar(WithController(c.scene, "lock"));
+    c.ndo = RunScene(WithController(c.scene, "ndo"));
+    c.lock = RunScene(WithController(c.scene, "lock"));
     return c;
   }();
   return r;

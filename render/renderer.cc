@@ -1500,16 +1500,30 @@ struct Renderer::Impl {
     return out;
   }
 
-  void DrawQuarterHud(double t_s, const std::vector<LaneFrame>& frames) {
+  // The text panel (top left, `width_fraction` of the image wide, room for three lines per
+  // lane) and its first line, the scene and the time.
+  struct TextPanel {
+    float w, h;
+    float first_lane_y;  // the first lane's baseline
+  };
+  TextPanel DrawTextPanel(double t_s, float width_fraction) {
     const float lh = line_height, pad = lh * 0.6f;
-    const Color white{1, 1, 1, 1}, dim{0.85f, 0.9f, 0.95f, 1};
-    const float panel_w = def.width * 0.34f, panel_h = lh * (1.6f + 4.0f * lanes.size()) + pad;
-    Rect(pad, pad, panel_w, panel_h, {0.05f, 0.07f, 0.10f, 0.72f});
+    TextPanel p{def.width * width_fraction, lh * (1.6f + 4.0f * lanes.size()) + pad, 0};
+    Rect(pad, pad, p.w, p.h, {0.05f, 0.07f, 0.10f, 0.72f});
     float ty = pad + lh * 1.1f;
     char buf[256];
     std::snprintf(buf, sizeof buf, "%s   t = %.2f s", def.title.c_str(), t_s);
-    Text(buf, 2 * pad, ty, white);
+    Text(buf, 2 * pad, ty, {1, 1, 1, 1});
     ty += lh * 1.5f;
+    p.first_lane_y = ty;
+    return p;
+  }
+
+  void DrawQuarterHud(double t_s, const std::vector<LaneFrame>& frames) {
+    const float lh = line_height, pad = lh * 0.6f;
+    const Color white{1, 1, 1, 1}, dim{0.85f, 0.9f, 0.95f, 1};
+    float ty = DrawTextPanel(t_s, 0.34f).first_lane_y;
+    char buf[256];
     for (size_t k = 0; k < lanes.size(); ++k) {
       const TraceRow& r = frames[k].row;
       const Color c = kLaneColors[k % std::size(kLaneColors)];
@@ -1554,13 +1568,10 @@ struct Renderer::Impl {
   void DrawCarHud(double t_s, const std::vector<CarFrame>& frames) {
     const float lh = line_height, pad = lh * 0.6f;
     const Color white{1, 1, 1, 1}, dim{0.85f, 0.9f, 0.95f, 1};
-    const float panel_w = def.width * 0.30f, panel_h = lh * (1.6f + 4.0f * lanes.size()) + pad;
-    Rect(pad, pad, panel_w, panel_h, {0.05f, 0.07f, 0.10f, 0.72f});
-    float ty = pad + lh * 1.1f;
+    const TextPanel panel = DrawTextPanel(t_s, 0.30f);
+    const float panel_w = panel.w, panel_h = panel.h;
+    float ty = panel.first_lane_y;
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%s   t = %.2f s", def.title.c_str(), t_s);
-    Text(buf, 2 * pad, ty, white);
-    ty += lh * 1.5f;
     constexpr double kDeg = 180.0 / std::numbers::pi;
     for (size_t k = 0; k < lanes.size(); ++k) {
       const CarFrame& f = frames[k];

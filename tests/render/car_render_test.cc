@@ -18,6 +18,7 @@
 #include "brakelab/render/renderer.h"
 #include "brakelab/render/video_writer.h"
 #include "brakelab/scenes/scene_loader.h"
+#include "brakelab/tests/render/run_and_render.h"
 #include "brakelab/tests/support/braking_fixture.h"
 
 namespace brakelab {
@@ -143,30 +144,11 @@ TEST(CarRenderer, MatchesTheReferenceOfTheSplitScreenTopView) {
 
 TEST(CarRenderCommand, LeavesTheCarTraceBitIdenticalToAPlainRun) {
   if (!ContextOrNull(GlBackend::kAuto, 64, 64)) GTEST_SKIP() << "no OpenGL backend";
-  const fs::path base = fs::temp_directory_path() / "brakelab_car_render_test_same";
-  fs::remove_all(base);
-  RunOptions run;
-  run.scene_path = BRAKELAB_SOURCE_DIR "/scenes/car_split_mu.toml";
-  run.out_dir = (base / "run").string();
-  std::ostringstream so, se;
-  ASSERT_EQ(RunCommand(run, so, se), kExitOk) << se.str();
-  RenderOptions r;
-  r.scene_path = run.scene_path;
-  r.out_dir = (base / "render").string();
-  r.width = 160;
-  r.height = 90;
-  r.fps = 10;
-  r.camera = "top";
-  ASSERT_EQ(RenderCommand(r, so, se), kExitOk) << se.str();
-  auto read = [](const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  const std::string a = read(base / "run" / "trace.csv");
-  EXPECT_GT(a.size(), 100000u);  // the car's 59 columns over 3.5 s
-  EXPECT_EQ(a, read(base / "render" / "trace.csv"));
+  const auto traces =
+      testing::RunAndRender(BRAKELAB_SOURCE_DIR "/scenes/car_split_mu.toml", "top",
+                            fs::temp_directory_path() / "brakelab_car_render_test_same");
+  EXPECT_GT(traces.run.size(), 100000u);  // the car's 59 columns over 3.5 s
+  EXPECT_EQ(traces.run, traces.render);
 }
 
 // The hub positions from the trace alone (x, y, ψ) and the car's geometry (DeriveMassProperties),

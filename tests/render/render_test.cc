@@ -9,6 +9,7 @@
 #include "brakelab/app/render_command.h"
 #include "brakelab/render/renderer.h"
 #include "brakelab/render/video_writer.h"
+#include "brakelab/tests/render/run_and_render.h"
 #include "brakelab/tests/support/braking_fixture.h"
 
 namespace brakelab {
@@ -148,27 +149,11 @@ TEST(RenderCommand, WritesAnMp4WithTheExpectedFrameCountAndDuration) {
 
 TEST(RenderCommand, LeavesTheTraceBitIdenticalToAPlainRun) {
   if (!ContextOrSkip(64, 64)) GTEST_SKIP() << "no OpenGL backend";
-  const fs::path base = fs::temp_directory_path() / "brakelab_render_test_same";
-  fs::remove_all(base);
-  RunOptions run;
-  run.scene_path = BRAKELAB_SOURCE_DIR "/scenes/paper_dry_asphalt_constant.toml";
-  run.out_dir = (base / "run").string();
-  std::ostringstream so, se;
-  ASSERT_EQ(RunCommand(run, so, se), kExitOk) << se.str();
-  RenderOptions r;
-  r.scene_path = run.scene_path;
-  r.out_dir = (base / "render").string();
-  r.width = 160;
-  r.height = 90;
-  r.fps = 10;
-  ASSERT_EQ(RenderCommand(r, so, se), kExitOk) << se.str();
-  auto read = [](const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  EXPECT_EQ(read(base / "run" / "trace.csv"), read(base / "render" / "trace.csv"));
+  const auto traces =
+      testing::RunAndRender(BRAKELAB_SOURCE_DIR "/scenes/paper_dry_asphalt_constant.toml", "side",
+                            fs::temp_directory_path() / "brakelab_render_test_same");
+  EXPECT_FALSE(traces.run.empty());
+  EXPECT_EQ(traces.run, traces.render);
 }
 
 }  // namespace
