@@ -1,5 +1,6 @@
 #include "brakelab/app/render_command.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +21,8 @@ namespace brakelab {
 
 int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& err) {
   namespace fs = std::filesystem;
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point started = Clock::now();
   GlBackend backend;
   CameraMode camera;
   try {
@@ -115,6 +118,7 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
     VideoWriter video(dir / "video.mp4", opts.width, opts.height, opts.fps);
     if (opts.frames) fs::create_directories(dir / "frames");
     ProgressBar bar("render", n);
+    const Clock::time_point frames_started = Clock::now();
     for (long k = 0; k < n; ++k) {
       const auto& img = renderer.Render(static_cast<double>(k) / opts.fps);
       video.AddFrame(img.data());
@@ -127,9 +131,16 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
     }
     bar.Finish();
     video.Close();
+    // Frames per wall second, drawing and encoding, and for the whole command (runs included).
+    const double frames_s = std::chrono::duration<double>(Clock::now() - frames_started).count(),
+                 all_s = std::chrono::duration<double>(Clock::now() - started).count();
+    char rate[96];
+    std::snprintf(rate, sizeof rate,
+                  " in %.1f s (%.1f frames/s; %.1f s, %.1f frames/s with the runs)", frames_s,
+                  static_cast<double>(n) / frames_s, all_s, static_cast<double>(n) / all_s);
     out << "rendered " << n << " frames (" << opts.width << "x" << opts.height << " @ " << opts.fps
         << " fps, " << context->Name() << ", " << video.EncoderName() << ") to "
-        << (dir / "video.mp4").string() << "\n";
+        << (dir / "video.mp4").string() << rate << "\n";
     for (size_t i = 0; i < results.size(); ++i) {
       char line[160];
       std::snprintf(line, sizeof line, "  %s: %s %.3f m in %.3f s, distance ratio %.4f\n",

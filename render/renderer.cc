@@ -383,9 +383,9 @@ struct Renderer::Impl {
   float hud_depth = -1.0f;  // NDC depth of the HUD quads (world labels: their anchor's)
   float hud_line_width = 1.0f;
   // The HUD as recorded since BeginHud, drawn by FlushHud in the recorded order: llvmpipe pays
-  // ~30 µs of the calling thread per draw, and a car HUD is ~150 rectangles, strings and lines.
-  // Consecutive pieces with the same program, primitive and line width share one draw, so the
-  // image is the one separate draws would give.
+  // ~30 µs of the calling thread per draw, and a split-screen car HUD is ~120 rectangles, strings
+  // and lines. Consecutive pieces with the same program, primitive and line width share one draw,
+  // so the image is the one separate draws would give.
   struct HudDraw {
     int textured;
     GLenum mode;
