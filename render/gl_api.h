@@ -19,6 +19,7 @@ namespace brakelab {
   X(PFNGLDISABLEPROC, Disable) \
   X(PFNGLBLENDFUNCPROC, BlendFunc) \
   X(PFNGLDEPTHMASKPROC, DepthMask) \
+  X(PFNGLCOLORMASKPROC, ColorMask) \
   X(PFNGLREADPIXELSPROC, ReadPixels) \
   X(PFNGLFINISHPROC, Finish) \
   X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers) \

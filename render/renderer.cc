@@ -119,6 +119,9 @@ const Color kLaneColors[] = {{0.85f, 0.20f, 0.15f}, {0.15f, 0.45f, 0.85f}, {0.95
 const Color kWheelColors[] = {
     {1.0f, 0.55f, 0.15f}, {0.25f, 0.85f, 1.0f}, {0.95f, 0.35f, 0.85f}, {0.55f, 0.95f, 0.30f}};
 const Color kFxColor{1.0f, 0.25f, 0.2f}, kFyColor{0.25f, 1.0f, 0.35f};
+// The HUD's panels (text, legend, charts): opaque, so that the scene is not shaded under them
+// (Render masks their area in the depth buffer first).
+const Color kPanelColor{0.09f, 0.11f, 0.14f, 1.0f};
 
 // --- shaders -------------------------------------------------------------------------------
 constexpr const char* kMeshVs = R"(#version 330 core
@@ -396,6 +399,7 @@ struct Renderer::Impl {
   static constexpr int kHudFloats = 9;  // x, y [px], depth [NDC], u, v, r, g, b, a
   std::vector<float> hud_v;
   std::vector<HudDraw> hud_draws;
+  std::vector<std::array<float, 4>> hud_panels;    // x, y, w, h [px] of the recorded panels
   std::array<GLuint, kMeshPrograms> mesh_progs{};  // mesh_prog: kDefaultMeshProgram
   GLuint cube_vao = 0, cube_vbo = 0, cyl_vao = 0, cyl_vbo = 0, disc_vao = 0, disc_vbo = 0;
   GLuint hud_vao = 0, hud_vbo = 0, atlas = 0, dyn_vao = 0, dyn_vbo = 0;
@@ -939,6 +943,12 @@ struct Renderer::Impl {
     hud_draws.clear();
   }
 
+  // A HUD panel's background (kPanelColor), also remembered for the depth mask.
+  void Panel(float x, float y, float w, float h) {
+    Rect(x, y, w, h, kPanelColor);
+    hud_panels.push_back({x, y, w, h});
+  }
+
   void Rect(float x, float y, float w, float h, Color c) {
     HudQuads({x, y, 0, 0, x + w, y,     0, 0, x + w, y + h, 0, 0,
               x, y, 0, 0, x + w, y + h, 0, 0, x,     y + h, 0, 0},
@@ -1017,7 +1027,7 @@ struct Renderer::Impl {
              double t1, const std::vector<Series>& series) {
     const float lh = line_height, pad = lh * 0.6f;
     const Color white{1, 1, 1, 1}, grid{0.55f, 0.6f, 0.65f, 0.45f}, tick{0.75f, 0.8f, 0.85f, 1};
-    Rect(cx0, cy, cw, ch + 2.8f * lh, {0.05f, 0.07f, 0.10f, 0.72f});
+    Panel(cx0, cy, cw, ch + 2.8f * lh);
     float tx = Text(title, cx0 + pad, cy + lh, white);
     for (const auto& [word, c] : legend) tx = Text(word, tx + 0.4f * lh, cy + lh, c);
     const float label_w = 3.2f * lh;  // room for the tick values on the left
@@ -1297,10 +1307,14 @@ struct Renderer::Impl {
       const float a = std::max(s, x_lo), b = std::min(e, x_hi);
       if (b > a) Ground(a, b, road_y0, road_y1, -0.002f, SurfaceMaterial(def.road[i].label));
     }
-    // Grass beside the road only: early depth rejection still costs llvmpipe a pass per pixel.
+    // Grass beside the road only (early depth rejection still costs llvmpipe a pass per pixel),
+    // reaching 0.5 m under the road's edges: the road lies 1.8 cm above it, and a grass edge at
+    // the road's edge left the sky showing through a pixel-high gap in the side view.
     const Color grass{0.36f, 0.55f, 0.30f};
-    Mesh(cube_vao, cube_n, Flat(cx - 400, cx + 400, road_y1, cy + 400, -0.02f), grass, false);
-    Mesh(cube_vao, cube_n, Flat(cx - 400, cx + 400, cy - 400, road_y0, -0.02f), grass, false);
+    Mesh(cube_vao, cube_n, Flat(cx - 400, cx + 400, road_y1 - 0.5f, cy + 400, -0.02f), grass,
+         false);
+    Mesh(cube_vao, cube_n, Flat(cx - 400, cx + 400, cy - 400, road_y0 + 0.5f, -0.02f), grass,
+         false);
     gl.DepthMask(GL_FALSE);
     gl.DepthFunc(GL_LEQUAL);
     gl.Enable(GL_POLYGON_OFFSET_FILL);
@@ -1509,7 +1523,7 @@ struct Renderer::Impl {
   TextPanel DrawTextPanel(double t_s, float width_fraction) {
     const float lh = line_height, pad = lh * 0.6f;
     TextPanel p{def.width * width_fraction, lh * (1.6f + 4.0f * lanes.size()) + pad, 0};
-    Rect(pad, pad, p.w, p.h, {0.05f, 0.07f, 0.10f, 0.72f});
+    Panel(pad, pad, p.w, p.h);
     float ty = pad + lh * 1.1f;
     char buf[256];
     std::snprintf(buf, sizeof buf, "%s   t = %.2f s", def.title.c_str(), t_s);
@@ -1591,7 +1605,7 @@ struct Renderer::Impl {
     const auto legend = Legend();
     float ly = pad + panel_h + pad;
     const float legend_h = lh * (1.4f + legend.size() + (def.forces ? 1.0f : 0.0f)) + 0.4f * lh;
-    Rect(pad, ly, panel_w, legend_h, {0.05f, 0.07f, 0.10f, 0.72f});
+    Panel(pad, ly, panel_w, legend_h);
     ly += lh * 1.1f;
     Text("road", 2 * pad, ly, white);
     for (const auto& [text, c] : legend) {
@@ -1744,6 +1758,30 @@ const std::vector<std::uint8_t>& Renderer::Render(double t_s) {
       qf.push_back(Sample(i, t_s));
     }
   }
+  const size_t n = m.lanes.size();
+  // The HUD first, recorded only (drawn last, over everything): pixel coordinates over the
+  // whole image, y down.
+  m.hud_v.clear();
+  m.hud_draws.clear();
+  m.hud_panels.clear();
+  m.hud_depth = -1.0f;
+  if (m.car_scene && n > 1) {
+    const int band = d.height / static_cast<int>(n);
+    for (size_t k = 1; k < n; ++k)
+      m.Rect(0, static_cast<float>(k * band) - 1.5f, static_cast<float>(d.width), 3.0f,
+             {0.05f, 0.07f, 0.10f, 1});
+  }
+  if (d.hud) {
+    if (m.car_scene) {
+      m.DrawCarHud(t_s, cf);
+    } else {
+      m.DrawQuarterHud(t_s, qf);
+    }
+  }
+  std::vector<float> hud_v = std::move(m.hud_v);
+  std::vector<Impl::HudDraw> hud_draws = std::move(m.hud_draws);
+  const std::vector<std::array<float, 4>> panels = std::move(m.hud_panels);
+
   gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo);
   gl.Viewport(0, 0, d.width, d.height);
   gl.ClearColor(0.62f, 0.78f, 0.92f, 1.0f);
@@ -1751,7 +1789,16 @@ const std::vector<std::uint8_t>& Renderer::Render(double t_s) {
   gl.Enable(GL_DEPTH_TEST);
   gl.Enable(GL_BLEND);
   gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  const size_t n = m.lanes.size();
+  if (!panels.empty()) {
+    // The panels' area at the near plane in the depth buffer only: the scene fails the depth
+    // test there, so llvmpipe shades nothing under the panels (~40 % of a split-screen frame).
+    // What is drawn without the depth test (force arrows, top-view wheels) the HUD covers.
+    m.BeginHud(static_cast<float>(d.width), static_cast<float>(d.height));
+    for (const auto& p : panels) m.Rect(p[0], p[1], p[2], p[3], kPanelColor);
+    gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    m.FlushHud();
+    gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  }
   if (m.car_scene && n > 1) {
     // Split screen: each car in its own band, on its own copy of the road, top to bottom.
     const int band = d.height / static_cast<int>(n);
@@ -1766,23 +1813,12 @@ const std::vector<std::uint8_t>& Renderer::Render(double t_s) {
     m.DrawView({0, 0, d.width, d.height}, all, t_s, qf, cf);
   }
 
-  // HUD: pixel coordinates over the whole image, y down.
+  // The HUD as recorded above.
   gl.Viewport(0, 0, d.width, d.height);
   gl.Disable(GL_DEPTH_TEST);
   m.BeginHud(static_cast<float>(d.width), static_cast<float>(d.height));
-  if (m.car_scene && n > 1) {
-    const int band = d.height / static_cast<int>(n);
-    for (size_t k = 1; k < n; ++k)
-      m.Rect(0, static_cast<float>(k * band) - 1.5f, static_cast<float>(d.width), 3.0f,
-             {0.05f, 0.07f, 0.10f, 1});
-  }
-  if (d.hud) {
-    if (m.car_scene) {
-      m.DrawCarHud(t_s, cf);
-    } else {
-      m.DrawQuarterHud(t_s, qf);
-    }
-  }
+  m.hud_v = std::move(hud_v);
+  m.hud_draws = std::move(hud_draws);
   m.FlushHud();
 
   gl.Finish();
