@@ -8,15 +8,11 @@
 #include "brakelab/plugin/core/car_run.h"
 #include "brakelab/plugin/core/run.h"
 #include "brakelab/scenes/scene_loader.h"
+#include "brakelab/tests/support/refusal.h"
+#include "brakelab/tests/support/scene_run.h"
 
 namespace brakelab {
 namespace {
-
-RunResult RunScene(const Scene& scene) {
-  auto plant = BuildPlant(scene);
-  auto loop = BuildControlLoop(scene);
-  return RunBraking(*plant, *loop, BuildRoad(scene), scene.run);
-}
 
 Scene Load(const std::string& file, std::vector<std::string> sets = {}) {
   sets.push_back("sim.plant=\"analytic\"");
@@ -30,33 +26,27 @@ TEST(EcuScene, KeepsTheOracleByDefault) {
 }
 
 TEST(EcuScene, RefusesTooFewTeethAtTheKey) {
-  try {
-    LoadSceneFromString("[sensors]\noracle = false\nwheel_teeth = 2\n", "bad.toml");
-    FAIL();
-  } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "bad.toml:3:15: sensors.wheel_teeth: expected an integer in [4, 1000]");
-  }
+  const SceneError e = testing::RefusalOf(
+      [&] { LoadSceneFromString("[sensors]\noracle = false\nwheel_teeth = 2\n", "bad.toml"); }, "");
+  EXPECT_EQ(std::string(e.what()),
+            "bad.toml:3:15: sensors.wheel_teeth: expected an integer in [4, 1000]");
 }
 
 TEST(EcuScene, RefusesANonBooleanOracle) {
-  try {
-    LoadSceneFromString("[sensors]\noracle = 1\n", "bad.toml");
-    FAIL();
-  } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "bad.toml:2:10: sensors.oracle: expected a boolean, got an integer");
-  }
+  const SceneError e =
+      testing::RefusalOf([&] { LoadSceneFromString("[sensors]\noracle = 1\n", "bad.toml"); }, "");
+  EXPECT_EQ(std::string(e.what()),
+            "bad.toml:2:10: sensors.oracle: expected a boolean, got an integer");
 }
 
 TEST(EcuScene, RefusesANegativeMemoryAtTheKey) {
-  try {
-    LoadSceneFromString("[reference]\ntype = \"identified\"\nmemory_s = -1.0\n", "bad.toml");
-    FAIL();
-  } catch (const SceneError& e) {
-    EXPECT_EQ(e.key(), "reference.memory_s");
-    EXPECT_EQ(e.line(), 3);
-  }
+  const SceneError e = testing::RefusalOf(
+      [&] {
+        LoadSceneFromString("[reference]\ntype = \"identified\"\nmemory_s = -1.0\n", "bad.toml");
+      },
+      "");
+  EXPECT_EQ(e.key(), "reference.memory_s");
+  EXPECT_EQ(e.line(), 3);
 }
 
 TEST(EcuScene, FillsTheIdentifierWithTheSevenPresetsAndTheNominalWheel) {
@@ -69,7 +59,7 @@ TEST(EcuScene, FillsTheIdentifierWithTheSevenPresetsAndTheNominalWheel) {
 }
 
 TEST(EcuScene, OracleSensorsGiveTheTrueSpeedInTheTrace) {
-  const RunResult r = RunScene(Load("ndo_dry_asphalt_20.toml"));
+  const RunResult r = testing::RunQuarterCarScene(Load("ndo_dry_asphalt_20.toml"));
   for (const TraceRow& row : r.trace) EXPECT_EQ(row.v_est_mps, row.v_mps) << row.t_s;
 }
 
@@ -77,7 +67,7 @@ TEST(EcuScene, TheEstimateOnIceStaysInItsBandAndNeverReadsTheCarStopped) {
   // v − (δ + |b|) t − ε ≤ v̂ ≤ v + ε, ε = the tone wheel's error at brake onset; and v̂ > 0 while
   // the car moves above that band (docs/design.md §10).
   const Scene s = Load("ecu_sensors_ice_20.toml");
-  const RunResult r = RunScene(s);
+  const RunResult r = testing::RunQuarterCarScene(s);
   const double rate = s.run.sensors.accel_margin_mps2 + std::abs(s.run.sensors.accel_bias_mps2);
   const double eps = 0.05;  // m/s, plus the noise's random walk σ √(Ts t) < 0.001 m/s
   for (const TraceRow& row : r.trace) {
@@ -95,19 +85,21 @@ TEST(EcuScene, NoisySensorsRepeatBitForBitAndDependOnTheSeed) {
   other.push_back("sensors.seed=2");
   const Scene a = Load("ecu_sensors_ice_20.toml", noisy),
               c = Load("ecu_sensors_ice_20.toml", other);
-  EXPECT_EQ(HashTrace(RunScene(a).trace), HashTrace(RunScene(a).trace));
-  EXPECT_NE(HashTrace(RunScene(a).trace), HashTrace(RunScene(c).trace));
+  EXPECT_EQ(HashTrace(testing::RunQuarterCarScene(a).trace),
+            HashTrace(testing::RunQuarterCarScene(a).trace));
+  EXPECT_NE(HashTrace(testing::RunQuarterCarScene(a).trace),
+            HashTrace(testing::RunQuarterCarScene(c).trace));
 }
 
 TEST(EcuScene, TheTraceCarriesTheTrueOptimalSlip) {
-  const RunResult r = RunScene(Load("ecu_identified_mu_jump_dry_to_ice.toml"));
+  const RunResult r = testing::RunQuarterCarScene(Load("ecu_identified_mu_jump_dry_to_ice.toml"));
   EXPECT_NEAR(r.trace.front().slip_opt_true, std::log(1.2801 * 23.99 / 0.52) / 23.99, 1e-12);
   EXPECT_NEAR(r.trace.back().slip_opt_true, std::log(0.05 * 306.39 / 0.001) / 306.39, 1e-12);
 }
 
 TEST(EcuScene, TheIdentifiedReferenceFindsIceAfterTheMuJump) {
   // λd ends at ice's λ* (0.0315), never told the surface, within 0.3 s of reaching ice.
-  const RunResult r = RunScene(Load("ecu_identified_mu_jump_dry_to_ice.toml"));
+  const RunResult r = testing::RunQuarterCarScene(Load("ecu_identified_mu_jump_dry_to_ice.toml"));
   const double ice = std::log(0.05 * 306.39 / 0.001) / 306.39;
   double t_ice = -1.0;
   for (const TraceRow& row : r.trace) {
@@ -146,51 +138,48 @@ TEST(EcuScene, TheCarsEstimateFromFourWheelSensorsStaysInItsBand) {
 TEST(EcuScene, TheToneWheelTuningHoldsSlipWithoutLockOnDryAsphalt) {
   // 48 teeth through the angle observer, the accelerometer's v̂, the identified λ* and the torque
   // hold below 2 m/s: no lock (docs/design.md §6) and the preset target ratio ≤ 1.03.
-  const RunResult r = RunScene(Load("ecu_tonewheel_dry_asphalt_20.toml"));
+  const RunResult r = testing::RunQuarterCarScene(Load("ecu_tonewheel_dry_asphalt_20.toml"));
   EXPECT_TRUE(r.summary.stopped);
   EXPECT_FALSE(r.summary.wheel_locked);
   EXPECT_LE(r.summary.distance_ratio, 1.03);
 }
 
 TEST(EcuScene, TheToneWheelTuningHoldsSlipThroughTheMuJump) {
-  const RunResult r = RunScene(Load("ecu_tonewheel_mu_jump_dry_to_ice.toml"));
+  const RunResult r = testing::RunQuarterCarScene(Load("ecu_tonewheel_mu_jump_dry_to_ice.toml"));
   EXPECT_FALSE(r.summary.wheel_locked);
   EXPECT_LE(r.summary.distance_ratio, 1.06);
 }
 
 TEST(EcuScene, WithoutTheObserverTheSameTuningLocks) {
   // The period reading alone (up to 1.5 edge intervals old) destabilises the 1 kHz loop.
-  const RunResult r =
-      RunScene(Load("ecu_tonewheel_dry_asphalt_20.toml", {"sensors.observer=false"}));
+  const RunResult r = testing::RunQuarterCarScene(
+      Load("ecu_tonewheel_dry_asphalt_20.toml", {"sensors.observer=false"}));
   EXPECT_TRUE(r.summary.wheel_locked);
 }
 
 TEST(EcuScene, RefusesANonBooleanObserver) {
-  try {
-    LoadSceneFromString("[sensors]\noracle = false\nobserver = 1\n", "bad.toml");
-    FAIL();
-  } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "bad.toml:3:12: sensors.observer: expected a boolean, got an integer");
-  }
+  const SceneError e = testing::RefusalOf(
+      [&] { LoadSceneFromString("[sensors]\noracle = false\nobserver = 1\n", "bad.toml"); }, "");
+  EXPECT_EQ(std::string(e.what()),
+            "bad.toml:3:12: sensors.observer: expected a boolean, got an integer");
 }
 
 TEST(EcuScene, RefusesANegativeHoldSpeed) {
-  try {
-    LoadSceneFromString("[controller]\ntype = \"absmc\"\nhold_speed_mps = -1.0\n", "bad.toml");
-    FAIL();
-  } catch (const SceneError& e) {
-    EXPECT_EQ(e.key(), "controller.hold_speed_mps");
-  }
+  const SceneError e = testing::RefusalOf(
+      [&] {
+        LoadSceneFromString("[controller]\ntype = \"absmc\"\nhold_speed_mps = -1.0\n", "bad.toml");
+      },
+      "");
+  EXPECT_EQ(e.key(), "controller.hold_speed_mps");
 }
 
 TEST(EcuScene, RefusesTheObserverOnTheCar) {
-  try {
-    Load("car_dry_100kmh.toml", {"sensors.oracle=false", "sensors.observer=true"});
-    FAIL();
-  } catch (const SceneError& e) {
-    EXPECT_EQ(e.key(), "sensors.observer");
-  }
+  const SceneError e = testing::RefusalOf(
+      [&] {
+        Load("car_dry_100kmh.toml", {"sensors.oracle=false", "sensors.observer=true"});
+      },
+      "");
+  EXPECT_EQ(e.key(), "sensors.observer");
 }
 
 }  // namespace

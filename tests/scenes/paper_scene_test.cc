@@ -5,15 +5,10 @@
 
 #include "brakelab/plugin/core/run.h"
 #include "brakelab/scenes/scene_loader.h"
+#include "brakelab/tests/support/scene_run.h"
 
 namespace brakelab {
 namespace {
-
-RunResult RunScene(const Scene& scene) {
-  auto plant = BuildPlant(scene);
-  auto loop = BuildControlLoop(scene);
-  return RunBraking(*plant, *loop, BuildRoad(scene), scene.run);
-}
 
 Scene Paper(const std::string& plant, const std::string& file = "paper_dry_asphalt.toml") {
   return LoadScene(std::string(BRAKELAB_SOURCE_DIR) + "/scenes/" + file,
@@ -43,21 +38,21 @@ void ExpectHoldsSlip(const RunResult& r) {
 class PaperScene : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(PaperScene, NdoHoldsSlipAtTheReferenceWithoutLocking) {
-  const RunResult r = RunScene(Paper(GetParam()));
+  const RunResult r = testing::RunQuarterCarScene(Paper(GetParam()));
   ExpectHoldsSlip(r);
   RecordProperty("settling_time_s", std::to_string(r.summary.settling_time_s));
   EXPECT_LT(r.summary.settling_time_s, 0.15);  // measured 0.083 s on both plants
 }
 
 TEST_P(PaperScene, RbfHoldsSlipAtTheReferenceWithoutLocking) {
-  ExpectHoldsSlip(RunScene(Paper(GetParam(), "paper_dry_asphalt_rbf.toml")));
+  ExpectHoldsSlip(testing::RunQuarterCarScene(Paper(GetParam(), "paper_dry_asphalt_rbf.toml")));
 }
 
 TEST_P(PaperScene, EcuTuningHoldsSlipAtOneKilohertz) {
   const Scene s = Paper(GetParam(), "ecu_1khz.toml");
   EXPECT_DOUBLE_EQ(s.control_period_s, 1e-3);
   EXPECT_DOUBLE_EQ(s.physics_step_s, 1e-4);
-  ExpectHoldsSlip(RunScene(s));
+  ExpectHoldsSlip(testing::RunQuarterCarScene(s));
 }
 
 INSTANTIATE_TEST_SUITE_P(BothPlants, PaperScene, ::testing::Values("analytic", "bullet"));
@@ -66,18 +61,18 @@ TEST(PaperScene, PaperGainsLockTheWheelWhenSampledAtTheEcuRate) {
   // docs/design.md §3: the paper's gains need a fast controller; at 1 ms they cannot hold slip.
   const Scene s = LoadScene(BRAKELAB_SOURCE_DIR "/scenes/paper_dry_asphalt.toml",
                             {"sim.plant=\"analytic\"", "sim.control_period_s=1e-3"});
-  const RunResult r = RunScene(s);
+  const RunResult r = testing::RunQuarterCarScene(s);
   EXPECT_TRUE(r.summary.wheel_locked);
 }
 
 TEST(Baselines, LockLocksTheWheel) {
-  const RunResult r = RunScene(WithController(Paper("analytic"), "lock"));
+  const RunResult r = testing::RunQuarterCarScene(WithController(Paper("analytic"), "lock"));
   EXPECT_TRUE(r.summary.wheel_locked);
   EXPECT_GT(r.summary.distance_ratio, 1.3);
 }
 
 TEST(Baselines, BangBangOscillatesAroundItsThreshold) {
-  const RunResult r = RunScene(WithController(Paper("analytic"), "bang_bang"));
+  const RunResult r = testing::RunQuarterCarScene(WithController(Paper("analytic"), "bang_bang"));
   int crossings = 0;
   double sum = 0.0;
   int n = 0;
@@ -93,7 +88,7 @@ TEST(Baselines, BangBangOscillatesAroundItsThreshold) {
 }
 
 TEST(Baselines, PidTracksTheReference) {
-  const RunResult r = RunScene(WithController(Paper("analytic"), "pid"));
+  const RunResult r = testing::RunQuarterCarScene(WithController(Paper("analytic"), "pid"));
   EXPECT_FALSE(r.summary.wheel_locked);
   for (const TraceRow& row : r.trace) {
     if (row.t_s > 0.5 && row.v_mps > 2.0) {
