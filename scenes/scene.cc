@@ -135,8 +135,15 @@ std::unique_ptr<ControlLoop> BuildControlLoop(const Scene& scene, int wheel) {
 
 std::unique_ptr<CarPlant> BuildCarPlant(const Scene& scene) {
   if (scene.plant == PlantKind::kAnalytic) {
-    // The reference integrates everything at the wheel substep, so both plants step the stiff
-    // wheel loop at physics_step_s / wheel_substeps and the run loop at physics_step_s.
+    if (scene.analytic_car_step == CarStepScheme::kAdaptive) {
+      // RK4 over each physics step, divided as the state's stiffness needs (docs/design.md §9,
+      // "Step control in the analytic car").
+      return std::make_unique<DoubleTrackPlant>(scene.car, BuildRoad(scene), scene.physics_step_s,
+                                                LoadTransferSolve::kFixedPoint,
+                                                CarStepScheme::kAdaptive);
+    }
+    // The fine reference integrates everything at the wheel substep, as the Bullet car steps its
+    // stiff wheel loop, with the run loop at physics_step_s.
     return std::make_unique<SubsteppedCarPlant>(
         std::make_unique<DoubleTrackPlant>(scene.car, BuildRoad(scene),
                                            scene.physics_step_s / scene.wheel_substeps),

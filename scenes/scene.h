@@ -20,6 +20,7 @@
 #include "brakelab/controller/nominal_model.h"
 #include "brakelab/plugin/core/car_def.h"
 #include "brakelab/plugin/core/car_plant.h"
+#include "brakelab/plugin/core/double_track_plant.h"
 #include "brakelab/plugin/core/driver.h"
 #include "brakelab/plugin/core/plant.h"
 #include "brakelab/plugin/core/quarter_car_def.h"
@@ -95,6 +96,8 @@ struct Scene {
   int solver_iterations = 4;  // see BulletWorldDef; the car's default is 6 (BulletCarWorldDef)
   // sim.wheel_substeps: the wheel loop at physics_step_s / this; the car's default is 10
   int wheel_substeps = 1;
+  // sim.analytic_car_step: how the analytic car divides physics_step_s (double_track_plant.h)
+  CarStepScheme analytic_car_step = CarStepScheme::kAdaptive;
   RunDef run;
   bool is_car() const { return vehicle_type == VehicleType::kCar; }
 };

@@ -523,6 +523,10 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("control_period_s", sc.control_period_s);
     r.Integer("solver_iterations", sc.solver_iterations);
     r.Integer("wheel_substeps", sc.wheel_substeps);
+    if (sc.is_car()) {
+      r.Enum("analytic_car_step", sc.analytic_car_step,
+             std::vector<std::string>(kCarStepSchemeNames.begin(), kCarStepSchemeNames.end()));
+    }
     r.Number("stop_speed_mps", sc.run.stop_speed_mps);
     r.Number("max_time_s", sc.run.max_time_s);
     r.Number("output_period_s", sc.run.output_period_s);

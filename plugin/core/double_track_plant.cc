@@ -33,32 +33,14 @@ SupportLoads SupportWheelLoads(const std::array<double, kCarWheels>& fz_n) {
   return out;
 }
 
-struct DoubleTrackPlant::Eval {
-  struct Wheel {
-    double steer_rad = 0.0;
-    double vx_mps = 0.0, vy_mps = 0.0;  // hub velocity in the wheel's heading frame
-    double contact_x_m = 0.0, contact_y_m = 0.0;
-    double omega_radps = 0.0;
-    const TireModel* tire = nullptr;
-    TireSlip slip;       // κ, α and (once solved) Fz
-    TireForce force;     // heading frame, braking-positive Fx
-    double fbx_n = 0.0;  // the force in the body frame
-    double fby_n = 0.0;
-  };
-  std::array<Wheel, kCarWheels> wheels;
-  double fx_body_n = 0.0, fy_body_n = 0.0, mz_nm = 0.0;
-  Accel accel;                // (fx_body, fy_body)/m
-  bool support_lost = false;  // SupportWheelLoads found no distribution with every Fz ≥ 0
-  std::array<double, kCarWheels> spring_n{};  // LoadTransfer::kDynamic: suspension forces
-};
-
 DoubleTrackPlant::DoubleTrackPlant(const CarDef& def, Road road, double step_s,
-                                   LoadTransferSolve solve)
+                                   LoadTransferSolve solve, CarStepScheme scheme)
     : def_(def),
       mp_(DeriveMassProperties(def)),  // validates def
       road_(std::move(road)),
       h_(step_s),
       solve_(solve),
+      scheme_(scheme),
       front_roll_share_(mp_.b_m / def.wheelbase_m) {
   RequirePositive(step_s, "sim.physics_step_s");
   relax_.fill(SlipRelaxation(def.relaxation));
@@ -75,21 +57,46 @@ DoubleTrackPlant::DoubleTrackPlant(const CarDef& def, Road road, double step_s,
   }
   y_[3] = def.initial_speed_mps;
   for (int i = 0; i < kCarWheels; ++i) y_[6 + i] = def.initial_speed_mps / def.wheel_radius_m;
+  // kAdaptive's rates (docs/design.md §9, "Step control in the analytic car"): the steepest
+  // initial slope of any surface the car may meet, and a bound on the unsprung corner's
+  // eigenvalues, |λ| ≤ sqrt((k_s + k_t)/m_w) + (c_s + c_t)/m_w.
+  for (const RoadSegment& seg : road_.segments()) {
+    mu_slope_max_ = std::max(mu_slope_max_, seg.tire->MuSlope(0.0));
+  }
+  for (const RoadPatch& p : road_.patches()) {
+    mu_slope_max_ = std::max(mu_slope_max_, p.tire->MuSlope(0.0));
+  }
+  const double mw = def.wheel_mass_kg;
+  body_rate_max_ =
+      std::sqrt((def.suspension_stiffness_npm + def.tire_vertical_stiffness_npm) / mw) +
+      (def.suspension_damping_nspm + def.tire_vertical_damping_nspm) / mw;
 }
 
 DoubleTrackPlant::Eval DoubleTrackPlant::Evaluate(const Y& y, Accel guess) const {
   Eval e;
-  const double psi = y[2], vx = y[3], vy = y[4], r = y[5];
-  const double c_psi = std::cos(psi), s_psi = std::sin(psi);
+  Evaluate(y, guess, e);
+  return e;
+}
+
+void DoubleTrackPlant::Evaluate(const Y& y, Accel guess, Eval& e) const {
+  // Every field the callers read is written below, so `e` may hold an earlier evaluation.
+  e.support_lost = false;
+  const double vx = y[3], vy = y[4], r = y[5];
+  HeadingTrig(y[2], e.cos_psi, e.sin_psi);
+  const double c_psi = e.cos_psi, s_psi = e.sin_psi;
   const double radius = def_.wheel_radius_m;
   // Slip and surface do not depend on the loads: once per state.
   for (int i = 0; i < kCarWheels; ++i) {
     auto& w = e.wheels[i];
     const double xi = mp_.hub_x_m[i], yi = mp_.hub_y_m[i];
-    w.steer_rad = IsFrontWheel(i) ? steer_ : 0.0;
+    // δ's cosine and sine once per Advance (cos 0 = 1 and sin 0 = 0 exactly at the rear).
+    const bool front = IsFrontWheel(i);
+    w.steer_rad = front ? steer_ : 0.0;
+    w.steer_cos = front ? steer_cos_ : 1.0;
+    w.steer_sin = front ? steer_sin_ : 0.0;
     // Hub velocity in the body frame (rigid body: v + r × r_i), then in the wheel's heading.
     const double hx = vx - r * yi, hy = vy + r * xi;
-    const double c_d = std::cos(w.steer_rad), s_d = std::sin(w.steer_rad);
+    const double c_d = w.steer_cos, s_d = w.steer_sin;
     w.vx_mps = c_d * hx + s_d * hy;
     w.vy_mps = -s_d * hx + c_d * hy;
     w.contact_x_m = y[0] + c_psi * xi - s_psi * yi;
@@ -111,7 +118,7 @@ DoubleTrackPlant::Eval DoubleTrackPlant::Evaluate(const Y& y, Accel guess) const
       // The right-hand tires are the left's mirror image (tire_model.h MirroredForce).
       w.force = IsLeftWheel(i) ? w.tire->Force(w.slip) : w.tire->MirroredForce(w.slip);
       // Heading frame (−Fx, Fy) back to the body frame.
-      const double c_d = std::cos(w.steer_rad), s_d = std::sin(w.steer_rad);
+      const double c_d = w.steer_cos, s_d = w.steer_sin;
       w.fbx_n = -c_d * w.force.fx_n - s_d * w.force.fy_n;
       w.fby_n = -s_d * w.force.fx_n + c_d * w.force.fy_n;
       e.fx_body_n += w.fbx_n;
@@ -136,7 +143,7 @@ DoubleTrackPlant::Eval DoubleTrackPlant::Evaluate(const Y& y, Accel guess) const
                                : 0.0;
     }
     forces_with(fz);
-    return e;
+    return;
   }
   // Quasi-static loads at acceleration a (docs/design.md §9), then the forces they give.
   const double long_per_wheel = m * def_.cg_height_m / (2.0 * def_.wheelbase_m);
@@ -155,19 +162,19 @@ DoubleTrackPlant::Eval DoubleTrackPlant::Evaluate(const Y& y, Accel guess) const
   forces_at(guess);
   if (solve_ == LoadTransferSolve::kPreviousStep) {
     // The loads stay those of `guess`: e.accel is what the next step's loads will use.
-    return e;
+    return;
   }
   Accel a = guess;
   for (int it = 0; it < kMaxLoadTransferIterations; ++it) {
     const Accel next = e.accel;
     const double change = std::hypot(next.x - a.x, next.y - a.y);
-    if (change <= kLoadTransferTolMps2) return e;
+    if (change <= kLoadTransferTolMps2) return;
     a = next;
     forces_at(a);
   }
   // Past the support's edge the map has no fixed point (the moments it asks for cannot be carried
   // on the wheels): that is the state to report, not a numerical failure.
-  if (e.support_lost) return e;
+  if (e.support_lost) return;
   throw std::runtime_error(
       "double-track plant: the quasi-static load transfer did not converge in " +
       std::to_string(kMaxLoadTransferIterations) + " iterations at t = " + std::to_string(t_) +
@@ -175,8 +182,8 @@ DoubleTrackPlant::Eval DoubleTrackPlant::Evaluate(const Y& y, Accel guess) const
 }
 
 DoubleTrackPlant::Y DoubleTrackPlant::Derivative(const Eval& e, const Y& y, double t_s) const {
-  const double psi = y[2], vx = y[3], vy = y[4], r = y[5];
-  const double c_psi = std::cos(psi), s_psi = std::sin(psi);
+  const double vx = y[3], vy = y[4], r = y[5];
+  const double c_psi = e.cos_psi, s_psi = e.sin_psi;  // Evaluate's, of the same y
   const double m = def_.mass_kg;
   Y d{};
   d[0] = vx * c_psi - vy * s_psi;
@@ -212,7 +219,7 @@ DoubleTrackPlant::Y DoubleTrackPlant::Derivative(const Eval& e, const Y& y, doub
       // What the hub passes to the body: the tire's force less what the wheel's own mass needs.
       const double hx = w.fbx_n - mw * e.accel.x, hy = w.fby_n - mw * e.accel.y;
       lift += spring;
-      pitch += -body_[i].x_m * spring - arm * hx + brake_nm[i] * std::cos(w.steer_rad);
+      pitch += -body_[i].x_m * spring - arm * hx + brake_nm[i] * w.steer_cos;
       roll += body_[i].y_m * spring + arm * hy + radius * w.fby_n;
       d[kBody + 6 + i] = y[kBody + 10 + i];
       d[kBody + 10 + i] = (w.slip.fz_n - spring) / mw - g;
@@ -237,7 +244,78 @@ DoubleTrackPlant::Y DoubleTrackPlant::Derivative(const Eval& e, const Y& y, doub
 void DoubleTrackPlant::Advance(const std::array<double, kCarWheels>& brake_torque_nm,
                                double steer_rad) {
   tb_ = brake_torque_nm;
-  steer_ = steer_rad;
+  if (!last_valid_ || steer_rad != steer_) {
+    steer_ = steer_rad;
+    steer_cos_ = std::cos(steer_rad);
+    steer_sin_ = std::sin(steer_rad);
+    last_valid_ = false;  // the cached evaluation was made at the old δ
+  }
+  if (scheme_ == CarStepScheme::kFixed) {
+    Step(h_);
+    return;
+  }
+  if (!last_valid_ || !(last_guess_.x == accel_.x && last_guess_.y == accel_.y)) {
+    Evaluate(y_, accel_, last_);
+    last_guess_ = accel_;
+    last_valid_ = true;
+  }
+  const int parts = PartsFor(last_);
+  for (int p = 0; p < parts; ++p) Step(h_ / parts);
+}
+
+int DoubleTrackPlant::PartsFor(const Eval& e) const {
+  // The wheel spin's rate J ω' = R Fx linearised about zero slip (the steepest μ' any surface
+  // gives), at each wheel's load and hub speed (docs/design.md §9, "Step control in the analytic
+  // car"); the body's modes do not change with the state.
+  const double radius = def_.wheel_radius_m;
+  double rate = body_rate_max_;
+  for (int i = 0; i < kCarWheels; ++i) {
+    const auto& w = e.wheels[i];
+    const double v = std::max(std::abs(w.vx_mps), def_.slip_speed_floor_mps);
+    rate = std::max(rate,
+                    w.slip.fz_n * mu_slope_max_ * radius * radius / (def_.wheel_inertia_kgm2 * v));
+  }
+  const double parts = std::ceil(h_ * rate / kAdaptiveStepBound);
+  if (!(parts <= kMaxAdaptiveParts)) {
+    throw std::runtime_error("double-track plant: the step control needs " + std::to_string(parts) +
+                             " RK4 steps in one period of " + std::to_string(h_) +
+                             " s at t = " + std::to_string(t_) +
+                             " s (a wheel load or a slip stiffness far beyond a car's)");
+  }
+  return std::max(1, static_cast<int>(parts));
+}
+
+void DoubleTrackPlant::HeadingTrig(double psi, double& c, double& s) const {
+  // The stages' headings differ from the step's start by h r, well under 1e-2 rad: there the
+  // angle-addition form with sin and cos of the difference to their fifth and sixth powers is
+  // exact to rounding (the first term left out is below 1e-18), and costs no libm call.
+  const double d = psi - psi0_;
+  if (d == 0.0) {
+    c = cos_psi0_;
+    s = sin_psi0_;
+    return;
+  }
+  if (std::abs(d) < 1e-2) {
+    const double d2 = d * d;
+    const double sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+    const double cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+    c = cos_psi0_ * cd - sin_psi0_ * sd;
+    s = sin_psi0_ * cd + cos_psi0_ * sd;
+    return;
+  }
+  c = std::cos(psi);
+  s = std::sin(psi);
+}
+
+void DoubleTrackPlant::SetHeadingReference(double psi) {
+  if (psi == psi0_) return;
+  psi0_ = psi;
+  cos_psi0_ = std::cos(psi);
+  sin_psi0_ = std::sin(psi);
+}
+
+void DoubleTrackPlant::Step(double h) {
+  SetHeadingReference(y_[2]);
   auto axpy = [](const Y& a, double s, const Y& b) {
     Y out;
     for (size_t i = 0; i < out.size(); ++i) out[i] = a[i] + s * b[i];
@@ -248,33 +326,49 @@ void DoubleTrackPlant::Advance(const std::array<double, kCarWheels>& brake_torqu
   const bool lagged = solve_ == LoadTransferSolve::kPreviousStep;
   Accel warm = accel_;
   auto stage = [&](const Y& y, double t_s) {
-    const Eval e = Evaluate(y, lagged ? accel_ : warm);
-    warm = e.accel;
-    return Derivative(e, y, t_s);
+    Evaluate(y, lagged ? accel_ : warm, stage_);
+    warm = stage_.accel;
+    return Derivative(stage_, y, t_s);
   };
-  const Eval start = Evaluate(y_, lagged ? accel_ : warm);
+  // The start is the last step's end when δ, the relaxation states and the guess are unchanged.
+  if (!(last_valid_ && last_guess_.x == accel_.x && last_guess_.y == accel_.y)) {
+    Evaluate(y_, accel_, last_);
+    last_guess_ = accel_;
+  }
+  last_valid_ = false;  // last_ is the start's evaluation until the end's replaces it below
+  const Eval& start = last_;
   warm = start.accel;
   const Y k1 = Derivative(start, y_, t_);
-  const Y k2 = stage(axpy(y_, 0.5 * h_, k1), t_ + 0.5 * h_);
-  const Y k3 = stage(axpy(y_, 0.5 * h_, k2), t_ + 0.5 * h_);
-  const Y k4 = stage(axpy(y_, h_, k3), t_ + h_);
+  const Y k2 = stage(axpy(y_, 0.5 * h, k1), t_ + 0.5 * h);
+  const Y k3 = stage(axpy(y_, 0.5 * h, k2), t_ + 0.5 * h);
+  const Y k4 = stage(axpy(y_, h, k3), t_ + h);
   for (size_t i = 0; i < y_.size(); ++i) {
-    y_[i] += h_ / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    y_[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
   for (int i = 0; i < kCarWheels; ++i) {
     y_[6 + i] = std::max(y_[6 + i], 0.0);  // the friction brake cannot reverse the wheel
     const auto& w = start.wheels[i];
-    relax_[i].Track({w.vx_mps, w.vy_mps, w.omega_radps * def_.wheel_radius_m}, h_,
+    relax_[i].Track({w.vx_mps, w.vy_mps, w.omega_radps * def_.wheel_radius_m}, h,
                     def_.slip_speed_floor_mps, *w.tire);
   }
-  t_ += h_;
+  t_ += h;
+  ++rk4_steps_;
   // kPreviousStep: the acceleration of the new state under the loads just used (one evaluation
   // per step, one step of lag); kFixedPoint: the last stage's converged value, a warm start.
-  accel_ = lagged ? Evaluate(y_, accel_).accel : warm;
+  if (lagged) {
+    accel_ = Evaluate(y_, accel_).accel;
+    return;
+  }
+  accel_ = warm;
+  // The end state's evaluation, as State() and the next step's start make it.
+  Evaluate(y_, accel_, last_);
+  last_guess_ = accel_;
+  last_valid_ = true;
 }
 
 CarState DoubleTrackPlant::State() const {
-  const Eval e = Evaluate(y_, accel_);
+  const bool cached = last_valid_ && last_guess_.x == accel_.x && last_guess_.y == accel_.y;
+  const Eval e = cached ? last_ : Evaluate(y_, accel_);
   CarState s;
   s.t_s = t_;
   s.x_m = y_[0];

@@ -48,6 +48,7 @@
 #define BRAKELAB_PLUGIN_CORE_DOUBLE_TRACK_PLANT_H_
 
 #include <array>
+#include <string_view>
 
 #include "brakelab/plugin/core/car_def.h"
 #include "brakelab/plugin/core/car_plant.h"
@@ -73,13 +74,31 @@ enum class LoadTransferSolve { kFixedPoint, kPreviousStep };
 // Convergence bound of the fixed point on |Δa| [m/s²]; about 1e-11 g.
 inline constexpr double kLoadTransferTolMps2 = 1e-10;
 
+// How Advance divides its period (sim.analytic_car_step; docs/design.md §9, "Step control in the
+// analytic car"). kAdaptive: RK4 over the whole period, in as many equal parts as the fastest mode
+// needs at the current state, h |λ|max ≤ kAdaptiveStepBound (the wheel spin's
+// Fz μ'(0) R² / (J max(v, v_floor)) grows as the car slows; the body's modes are fixed).
+// kFixed: RK4 at the constructor's step every time (the fine reference).
+enum class CarStepScheme { kAdaptive, kFixed };
+inline constexpr std::array<std::string_view, 2> kCarStepSchemeNames = {"adaptive", "fixed"};
+constexpr std::string_view CarStepSchemeName(CarStepScheme s) {
+  return kCarStepSchemeNames[static_cast<int>(s)];
+}
+// RK4 is stable for h|λ| up to 2.78 on the negative real axis and 2.83 on the imaginary one; at 1
+// its one-step error on the fastest mode is below 1 % and the modes the run resolves (the
+// body's, the ABS cycle's) are far slower (docs/design.md §9, "Step control in the analytic car").
+inline constexpr double kAdaptiveStepBound = 2.0;
+// More parts than this in one period is a stiffness the model cannot have at a sane CarDef.
+inline constexpr int kMaxAdaptiveParts = 100000;
+
 class DoubleTrackPlant final : public CarPlant {
  public:
-  // step_s: the RK4 step (sim.physics_step_s, default 1e-4 s). Validates the CarDef (ConfigError
-  // naming the vehicle.* key) and the step. Starts at the origin heading +x at
-  // def.initial_speed_mps with every wheel rolling freely (ω = v0/R).
+  // step_s: the period of Advance, the RK4 step itself under kFixed (sim.physics_step_s).
+  // Validates the CarDef (ConfigError naming the vehicle.* key) and the step. Starts at the origin
+  // heading +x at def.initial_speed_mps with every wheel rolling freely (ω = v0/R).
   DoubleTrackPlant(const CarDef& def, Road road, double step_s,
-                   LoadTransferSolve solve = LoadTransferSolve::kFixedPoint);
+                   LoadTransferSolve solve = LoadTransferSolve::kFixedPoint,
+                   CarStepScheme scheme = CarStepScheme::kFixed);
 
   // One step with each wheel's brake capacity [N·m] and the front road-wheel angle δ [rad, > 0
   // left] held over it. Throws std::runtime_error if the load-transfer fixed point diverges
@@ -90,6 +109,8 @@ class DoubleTrackPlant final : public CarPlant {
   CarLedger Ledger() const override;
   double step_s() const override { return h_; }
   std::string Name() const override { return "analytic"; }
+  // RK4 steps taken so far (> the Advance count where kAdaptive divided a period).
+  long rk4_steps() const { return rk4_steps_; }
 
  private:
   // y = [x, y, ψ, vx, vy, r, ω1..4, ∫Fx_road dt, ∫Fy_road dt, Σ∫Tb_f ω dt, then from kBody the
@@ -101,21 +122,50 @@ class DoubleTrackPlant final : public CarPlant {
   struct Accel {
     double x = 0.0, y = 0.0;  // CG acceleration in the body frame [m/s²]
   };
-  struct Eval;  // every wheel's slip, load and force at one state (double_track_plant.cc)
+  // Every wheel's slip, load and force at one state.
+  struct Eval {
+    struct Wheel {
+      double steer_rad = 0.0;
+      double steer_cos = 1.0, steer_sin = 0.0;
+      double vx_mps = 0.0, vy_mps = 0.0;  // hub velocity in the wheel's heading frame
+      double contact_x_m = 0.0, contact_y_m = 0.0;
+      double omega_radps = 0.0;
+      const TireModel* tire = nullptr;
+      TireSlip slip;       // κ, α and (once solved) Fz
+      TireForce force;     // heading frame, braking-positive Fx
+      double fbx_n = 0.0;  // the force in the body frame
+      double fby_n = 0.0;
+    };
+    std::array<Wheel, kCarWheels> wheels;
+    double cos_psi = 1.0, sin_psi = 0.0;  // of the state's heading
+    double fx_body_n = 0.0, fy_body_n = 0.0, mz_nm = 0.0;
+    Accel accel;                // (fx_body, fy_body)/m
+    bool support_lost = false;  // SupportWheelLoads found no distribution with every Fz ≥ 0
+    std::array<double, kCarWheels> spring_n{};  // LoadTransfer::kDynamic: suspension forces
+  };
 
   // Tire forces at state y: with solve_ kFixedPoint iterated from `guess` to the load-transfer
   // fixed point, with kPreviousStep evaluated at `guess` once.
   Eval Evaluate(const Y& y, Accel guess) const;
+  void Evaluate(const Y& y, Accel guess, Eval& out) const;  // into `out`, with no copy
   Y Derivative(const Eval& e, const Y& y, double t_s) const;
+  void Step(double step_s);  // one RK4 step of the whole state
+  // cos ψ and sin ψ from those of the reference heading psi0_ (see the .cc).
+  void HeadingTrig(double psi, double& c, double& s) const;
+  void SetHeadingReference(double psi);
+  int PartsFor(const Eval& e) const;  // kAdaptive: the parts this period needs (see above)
 
   CarDef def_;
   CarMassProperties mp_;
   Road road_;
   double h_;
   LoadTransferSolve solve_;
+  CarStepScheme scheme_;
   double front_roll_share_;  // χ_front = b/L (see above)
   double t_ = 0.0;
   double steer_ = 0.0;
+  double steer_cos_ = 1.0, steer_sin_ = 0.0;             // of steer_, once per Advance
+  double psi0_ = 0.0, cos_psi0_ = 1.0, sin_psi0_ = 0.0;  // HeadingTrig's reference
   std::array<double, kCarWheels> tb_{};
   Accel accel_;  // kFixedPoint: warm start; kPreviousStep: the loads' acceleration
   Y y_{};
@@ -127,6 +177,16 @@ class DoubleTrackPlant final : public CarPlant {
   };
   std::array<Body, kCarWheels> body_{};
   double sprung_mass_kg_ = 0.0, sprung_cg_height_m_ = 0.0;
+  // kAdaptive's rates: the steepest μ'(0) on the road, and the wheel hop's |λ| (fixed).
+  double mu_slope_max_ = 0.0, body_rate_max_ = 0.0;
+  long rk4_steps_ = 0;
+  // The evaluation at the end of the last step, with the inputs it was made with: State() reads
+  // it, and the next step starts from it when its inputs are the same (Evaluate is a pure
+  // function of them), so a step costs four evaluations, not five.
+  Eval last_;
+  Eval stage_;  // Step's scratch for the inner stages
+  Accel last_guess_;
+  bool last_valid_ = false;
 };
 
 }  // namespace brakelab

@@ -31,7 +31,10 @@ void ValidateRelaxationDef(const RelaxationDef& def) {
 double TireSlipAngle(double vx_mps, double vy_mps, double tan_alpha_state, double speed_floor_mps) {
   const double v = std::abs(vx_mps);
   const double d = std::max(v, speed_floor_mps);
-  return std::atan2(vy_mps + (d - v) * tan_alpha_state, d);
+  const double lateral = vy_mps + (d - v) * tan_alpha_state;
+  // atan2(±0, d > 0) is ±0: a wheel rolling straight costs no arctangent.
+  if (lateral == 0.0) return lateral;
+  return std::atan2(lateral, d);
 }
 
 SlipRelaxation::SlipRelaxation(const RelaxationDef& def) : def_(def) { ValidateRelaxationDef(def); }

@@ -48,7 +48,7 @@ void Road::AddPatch(RoadPatch patch, const std::string& key) {
   patches_.push_back(std::move(patch));
 }
 
-const TireModel& Road::TireAt(double x_m, double y_m) const {
+const TireModel& Road::PatchOrSegmentAt(double x_m, double y_m) const {
   for (auto it = patches_.rbegin(); it != patches_.rend(); ++it) {
     if (it->Contains(x_m, y_m)) return *it->tire;
   }

@@ -52,7 +52,11 @@ class Road {
 
   // The surface under the road point (x, y): the topmost patch containing it, else the segment
   // at x. This is what a tire of the full vehicle reads at its own contact point.
-  const TireModel& TireAt(double x_m, double y_m) const;
+  const TireModel& TireAt(double x_m, double y_m) const {
+    // Every wheel asks at every stage: a one-surface road answers without a search.
+    if (patches_.empty() && segments_.size() == 1) return *segments_.front().tire;
+    return PatchOrSegmentAt(x_m, y_m);
+  }
 
   const std::vector<RoadPatch>& patches() const { return patches_; }
   bool has_patches() const { return !patches_.empty(); }
@@ -66,6 +70,7 @@ class Road {
                                double gravity_mps2) const;
 
  private:
+  const TireModel& PatchOrSegmentAt(double x_m, double y_m) const;
   std::vector<RoadSegment> segments_;
   std::vector<RoadPatch> patches_;
 };
