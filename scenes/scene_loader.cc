@@ -526,6 +526,8 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     if (sc.is_car()) {
       r.Enum("analytic_car_step", sc.analytic_car_step,
              std::vector<std::string>(kCarStepSchemeNames.begin(), kCarStepSchemeNames.end()));
+    } else if (const toml::node* n = r.Get("analytic_car_step")) {
+      car_only(*n, r.Full("analytic_car_step"));
     }
     r.Number("stop_speed_mps", sc.run.stop_speed_mps);
     r.Number("max_time_s", sc.run.max_time_s);

@@ -1,5 +1,6 @@
-// Analytic planar reference of the full vehicle: the double-track (four-wheel) model of
-// docs/design.md §9, integrated with fixed-step RK4, the way AnalyticPlant referees the quarter
+// Analytic reference of the full vehicle: the double-track (four-wheel) model of docs/design.md
+// §9 with its body dynamics, integrated with RK4 (at a fixed step, or over each period in as many
+// parts as its stiffness needs: CarStepScheme below), the way AnalyticPlant referees the quarter
 // car.
 //
 // States: CG position (x, y) and heading ψ on the road, CG velocity (vx, vy) and yaw rate r in the

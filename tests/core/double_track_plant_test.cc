@@ -558,10 +558,11 @@ TEST(DoubleTrackPlantBody, SettlesAtTheStaticLateralTransferMAHOverTInASteadyTur
 struct AnalyticPitchStep {
   testing::StepFeatures plant, closed_form;
 };
-AnalyticPitchStep RunAnalyticBrakingStep() {
+AnalyticPitchStep RunAnalyticBrakingStep(double step_s = kStep,
+                                         CarStepScheme scheme = CarStepScheme::kFixed) {
   const CarDef c = DynamicCar(100.0 / 3.6);
   const BodyModes modes = ComputeBodyModes(c);
-  DoubleTrackPlant p(c, UniformRoad(), kStep);
+  DoubleTrackPlant p(c, UniformRoad(), step_s, LoadTransferSolve::kFixedPoint, scheme);
   std::vector<double> t, x, cx;
   double v_half = 0.0, v_end = 0.0, steady = 0.0;
   int n_steady = 0;
@@ -598,6 +599,18 @@ TEST(DoubleTrackPlantBody,
   EXPECT_NEAR(r.plant.overshoot, r.closed_form.overshoot, 0.04);
 }
 
+TEST(DoubleTrackPlantBody, PitchesAsTheFineReferenceDoesUnderTheAdaptiveStepAtOneMillisecond) {
+  // The same braking step at 1 ms adaptive (docs/design.md §9, "Step control in the analytic
+  // car"): steady pitch, frequency, damping and overshoot within 1e-5 of the reference's.
+  const AnalyticPitchStep fine = RunAnalyticBrakingStep();
+  const AnalyticPitchStep fast = RunAnalyticBrakingStep(1e-3, CarStepScheme::kAdaptive);
+  EXPECT_NEAR(fast.plant.steady, fine.plant.steady, 1e-5 * fine.plant.steady);
+  EXPECT_NEAR(fast.plant.damped_frequency_hz, fine.plant.damped_frequency_hz,
+              1e-5 * fine.plant.damped_frequency_hz);
+  EXPECT_NEAR(fast.plant.damping_ratio, fine.plant.damping_ratio, 1e-5);
+  EXPECT_NEAR(fast.plant.overshoot, fine.plant.overshoot, 1e-5);
+}
+
 TEST(DoubleTrackPlantBody, LiftsTheRearWheelsOfAHighCarOnTheDynamicOvershootAlone) {
   // h = 0.8 m: quasi-statically the rear keeps 8 % of the weight in an ABS stop at μ ≈ 1.1, but
   // the pitch overshoot (≈ 28 % at ζ ≈ 0.37) takes it past: Fz = 0 for a while, then back down.
@@ -615,6 +628,52 @@ TEST(DoubleTrackPlantBody, LiftsTheRearWheelsOfAHighCarOnTheDynamicOvershootAlon
   }
   EXPECT_GT(air, 0.01);
   EXPECT_TRUE(landed);
+}
+
+// Step control (docs/design.md §9, "Step control in the analytic car"): each 1 ms period in
+// ceil(h |λ|max / kAdaptiveStepBound) equal RK4 steps, |λ|max the wheel spin's
+// Fz μ'(0) R² / (J max(v, v_floor)) at the stiffest wheel, or the corner's hop if larger.
+int ClosedFormParts(const CarDef& c, double period_s, double speed_mps) {
+  const CarMassProperties mp = DeriveMassProperties(c);
+  const double fz = *std::max_element(mp.static_fz_n.begin(), mp.static_fz_n.end());
+  const double slope = Surface("dry_asphalt")->MuSlope(0.0);
+  const double spin = fz * slope * c.wheel_radius_m * c.wheel_radius_m /
+                      (c.wheel_inertia_kgm2 * std::max(speed_mps, c.slip_speed_floor_mps));
+  return static_cast<int>(std::ceil(period_s * spin / kAdaptiveStepBound));
+}
+
+TEST(DoubleTrackPlantStepControl, TakesOneStepPerPeriodWhileTheWheelSpinIsSlow) {
+  // 30 m/s rolling freely: |λ| = 4.2e3 N · 30.2 · 0.31² / (1.0 · 30) ≈ 0.4e3 1/s, h|λ| ≈ 0.4.
+  const CarDef c = Car(30.0);
+  ASSERT_EQ(ClosedFormParts(c, 1e-3, 30.0), 1);
+  DoubleTrackPlant p(c, UniformRoad(), 1e-3, LoadTransferSolve::kFixedPoint,
+                     CarStepScheme::kAdaptive);
+  RunFor(p, {0, 0, 0, 0}, 0.0, 0.1);
+  EXPECT_EQ(p.rk4_steps(), 100);
+}
+
+TEST(DoubleTrackPlantStepControl, DividesEachPeriodAsTheWheelSpinStiffensAtLowSpeed) {
+  // 2 m/s: the rate grows as 1/v, so each period takes the closed form's parts.
+  const CarDef c = Car(2.0);
+  const int parts = ClosedFormParts(c, 1e-3, 2.0);
+  ASSERT_GE(parts, 2);
+  DoubleTrackPlant p(c, UniformRoad(), 1e-3, LoadTransferSolve::kFixedPoint,
+                     CarStepScheme::kAdaptive);
+  p.Advance({0, 0, 0, 0}, 0.0);
+  EXPECT_EQ(p.rk4_steps(), parts);
+}
+
+TEST(DoubleTrackPlantStepControl, DeceleratesALockedFrontAxleAsTheFineReferenceDoes) {
+  // Locked front axle from 25 m/s on dry asphalt: the quasi-static closed-form deceleration
+  // window as above, at 1 ms adaptive against the reference's 1e-4 s fixed step. Measured:
+  // the two window decelerations agree to 1.4e-12 of their value.
+  const Torques tb{kLock, kLock, 0.0, 0.0};
+  DoubleTrackPlant fine(Car(25.0), UniformRoad(), kStep);
+  DoubleTrackPlant fast(Car(25.0), UniformRoad(), 1e-3, LoadTransferSolve::kFixedPoint,
+                        CarStepScheme::kAdaptive);
+  const double d_fine = WindowDeceleration(fine, tb, 20.0, 10.0);
+  const double d_fast = WindowDeceleration(fast, tb, 20.0, 10.0);
+  EXPECT_LT(RelErr(d_fast, d_fine), 1e-9);
 }
 
 TEST(DoubleTrackPlant, RejectsANonPositiveStepNamingTheSceneKey) {

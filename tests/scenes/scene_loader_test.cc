@@ -314,13 +314,13 @@ TEST(SceneLoader, RefusesASteeringAngleWithoutASteeringType) {
 
 TEST(SceneLoader, RefusesASineSteeringAtOrAboveTheNyquistFrequencyOfTheControlRate) {
   // The car's 1 kHz control rate: 500 Hz is its Nyquist frequency; 1000 Hz would read 0 always.
-  const std::string car = "[vehicle]\ntype = \"car\"\n[steering]\ntype = \"sine\"\n"
-                          "angle_deg = 2.0\nfrequency_hz = ";
+  const std::string car =
+      "[vehicle]\ntype = \"car\"\n[steering]\ntype = \"sine\"\n"
+      "angle_deg = 2.0\nfrequency_hz = ";
   for (const char* f : {"1000.0", "500.0"}) {
     const SceneError e = Refused(car + f + "\n");
     EXPECT_EQ(e.key(), "steering.frequency_hz") << f;
-    EXPECT_NE(std::string(e.what()).find("below 500 Hz, the Nyquist frequency"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("below 500 Hz, the Nyquist frequency"), std::string::npos)
         << e.what();
   }
   EXPECT_NO_THROW(LoadSceneFromString(car + "499.0\n", "ok.toml"));
@@ -330,6 +330,18 @@ TEST(SceneLoader, RefusesACarKeyOnTheQuarterCarNamingTheVehicleType) {
   const SceneError e = Refused("[vehicle]\ntrack_width_m = 1.5\n");
   EXPECT_EQ(std::string(e.what()),
             "bad.toml:2:17: vehicle.track_width_m: needs vehicle.type = \"car\"");
+}
+
+TEST(SceneLoader, RefusesTheAnalyticCarStepOnTheQuarterCar) {
+  const SceneError e = Refused("[sim]\nanalytic_car_step = \"fixed\"\n");
+  EXPECT_EQ(std::string(e.what()),
+            "bad.toml:2:21: sim.analytic_car_step: needs vehicle.type = \"car\"");
+}
+
+TEST(SceneLoader, RefusesAnAnalyticCarStepThatIsNotAScheme) {
+  const SceneError e = Refused("[vehicle]\ntype = \"car\"\n[sim]\nanalytic_car_step = \"rk2\"\n");
+  EXPECT_EQ(e.key(), "sim.analytic_car_step");
+  EXPECT_NE(std::string(e.what()).find("adaptive"), std::string::npos) << e.what();
 }
 
 // A --set that breaks a rule stated on another key is refused at the key the user wrote.
