@@ -20,6 +20,7 @@
 #include <variant>
 
 #include "brakelab/app/fd_io.h"
+#include "brakelab/app/scene_session.h"
 #include "brakelab/plugin/core/car_run.h"
 #include "brakelab/plugin/core/metrics.h"
 #include "brakelab/plugin/core/text_format.h"
@@ -197,51 +198,12 @@ std::optional<std::string> Finish(Child& c, RunResult& result) {
   return std::nullopt;
 }
 
-// Counts the commands the run's controllers rejected into its summary and, if there were any,
-// warns once with the earliest (controller/README.md, "C plug-ins").
-void CountRejectedOutputs(const Scene& scene, std::span<ControlLoop* const> loops,
-                          RunSummary& summary) {
-  RejectedOutputs first;
-  long total = 0;
-  for (const ControlLoop* loop : loops) {
-    const RejectedOutputs r = loop->controller().Rejected();
-    total += r.count;
-    if (r.count > 0 && (first.count == 0 || r.first_t_s < first.first_t_s)) first = r;
-  }
-  summary.rejected_controller_outputs = total;
-  if (total == 0) return;
-  const std::string library = PluginLibraryPath(scene);
-  char when[64];
-  std::snprintf(when, sizeof when, "%.6g", first.first_t_s);
-  std::cerr << "warning: controller " << (library.empty() ? "" : "plug-in " + library + " ")
-            << "returned " << FormatDouble(first.first_value) << " N·m at t = " << when
-            << " s, not a torque in [0, " << FormatDouble(scene.brake.max_torque_nm) << "]; "
-            << total << (total == 1 ? " command" : " commands")
-            << " rejected, the previous one held\n";
-}
-
 }  // namespace
 
 RunResult RunScene(const Scene& scene, TraceSink* sink) {
-  if (scene.is_car()) {
-    auto plant = BuildCarPlant(scene);
-    std::array<std::unique_ptr<ControlLoop>, kCarWheels> owned;
-    std::array<ControlLoop*, kCarWheels> loops{};
-    for (int i = 0; i < kCarWheels; ++i) {
-      owned[i] = BuildControlLoop(scene, i);
-      loops[i] = owned[i].get();
-    }
-    RunResult result = RunCarBraking(*plant, loops, {scene.steering, scene.driver, scene.strategy},
-                                     scene.car, BuildRoad(scene), scene.run, sink);
-    CountRejectedOutputs(scene, loops, result.summary);
-    return result;
-  }
-  auto plant = BuildPlant(scene);
-  auto loop = BuildControlLoop(scene);
-  RunResult result = RunBraking(*plant, *loop, BuildRoad(scene), scene.run, sink);
-  ControlLoop* const loops[] = {loop.get()};
-  CountRejectedOutputs(scene, loops, result.summary);
-  return result;
+  SceneSession session(scene, CommandSource::kScene, sink);
+  while (!session.done()) session.Step();
+  return session.TakeResult();
 }
 
 RunResult RunInWorker(const std::function<RunResult()>& body) {

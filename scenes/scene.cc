@@ -114,6 +114,15 @@ NominalModel BuildNominalModel(const Scene& scene, int wheel) {
   return m;
 }
 
+std::unique_ptr<ControlLoop> BuildControlLoop(const Scene& scene,
+                                              std::unique_ptr<BrakeController> controller) {
+  ControlLoopDef def;
+  def.control_period_s = scene.control_period_s;
+  def.physics_step_s = scene.physics_step_s;
+  def.actuator = scene.brake;
+  return std::make_unique<ControlLoop>(std::move(controller), def);
+}
+
 std::unique_ptr<BrakeController> BuildController(const Scene& scene, int wheel) {
   const ControllerSpec& c = scene.controller;
   const ControllerType* type = FindControllerType(c.type);
@@ -126,11 +135,7 @@ std::unique_ptr<BrakeController> BuildController(const Scene& scene, int wheel) 
 }
 
 std::unique_ptr<ControlLoop> BuildControlLoop(const Scene& scene, int wheel) {
-  ControlLoopDef def;
-  def.control_period_s = scene.control_period_s;
-  def.physics_step_s = scene.physics_step_s;
-  def.actuator = scene.brake;
-  return std::make_unique<ControlLoop>(BuildController(scene, wheel), def);
+  return BuildControlLoop(scene, BuildController(scene, wheel));
 }
 
 std::unique_ptr<CarPlant> BuildCarPlant(const Scene& scene) {

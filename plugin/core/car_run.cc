@@ -179,127 +179,140 @@ double CarIdealStoppingDistance(const CarDef& car, const Road& road, double v0_m
   return x;
 }
 
-RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWheels>& loops,
-                        const CarRunDef& car_run, const CarDef& car, const Road& road,
-                        const RunDef& def, TraceSink* sink) {
-  ValidateAxleStrategyDef(car_run.strategy);
-  Driver driver(car_run.driver, car_run.steering);
-  const double h = plant.step_s();
-  ValidateRunDef(def, h);
-  const auto wall_start = std::chrono::steady_clock::now();
-  const long output_every = std::lround(def.output_period_s / h);
-  const long max_steps = std::lround(std::ceil(def.max_time_s / h));
+// Everything the car's run keeps between physics steps: RunCarBraking's locals, step by step.
+struct CarBrakingSession::Impl {
+  Impl(CarPlant& p, const std::array<ControlLoop*, kCarWheels>& l, const CarRunDef& cr,
+       const CarDef& c, const Road& road, const RunDef& d, TraceSink* sink)
+      : plant(p),
+        loops(l),
+        car_run((ValidateAxleStrategyDef(cr.strategy), cr)),
+        car(c),
+        def(d),
+        driver(car_run.driver, car_run.steering),
+        h(plant.step_s()),
+        wall_start((ValidateRunDef(def, h), std::chrono::steady_clock::now())),
+        output_every(std::lround(def.output_period_s / h)),
+        max_steps(std::lround(std::ceil(def.max_time_s / h))),
+        control_every(loops[0]->steps_per_period()),
+        ts(control_every * h) {
+    // The ECU samples every wheel at one instant (docs/design.md §10).
+    for (const ControlLoop* loop : loops) {
+      if (loop->steps_per_period() != control_every) {
+        throw std::invalid_argument(
+            "RunCarBraking: every wheel's control loop must have the control period of wheel fl");
+      }
+    }
+    sum.plant = plant.Name();
+    sum.controller = loops[0]->controller().Name();
+    TraceTable& table = result.table;
+    table.columns = CarTraceColumns();
+    // Reserve (address space only, touched as rows arrive) so the trace never moves while
+    // growing.
+    if (!sink) {
+      table.values.reserve(table.columns.size() * static_cast<size_t>(std::min<long>(
+                                                      max_steps / output_every + 2, 1 << 20)));
+    }
+    trace.emplace(table, sink);
+    for (ControlLoop* loop : loops) loop->Reset();
 
-  RunResult result;
-  RunSummary& sum = result.summary;
-  sum.plant = plant.Name();
-  sum.controller = loops[0]->controller().Name();
-  TraceTable& table = result.table;
-  table.columns = CarTraceColumns();
-  // Reserve (address space only, touched as rows arrive) so the trace never moves while growing.
-  if (!sink) {
-    table.values.reserve(table.columns.size() * static_cast<size_t>(std::min<long>(
-                                                    max_steps / output_every + 2, 1 << 20)));
-  }
-  CarTrace trace(table, sink);
-  for (ControlLoop* l : loops) l->Reset();
-
-  CarState s = plant.State();
-  const double yaw0 = s.yaw_rad;
-  sum.ideal_distance_m = CarIdealStoppingDistance(car, road, s.speed_mps, def.stop_speed_mps);
-  // The ECU's inputs (docs/design.md §10): under sensors.oracle each wheel's true ω and its hub's
-  // true speed; else the four wheel sensors' ω and one v̂ for every wheel (no yaw correction to the
-  // hubs). Under reference.type = "identified" each wheel its own identifier.
-  std::optional<EcuSensors> ecu;
-  std::array<double, kCarWheels> omega_true{};
-  auto true_omegas = [&](const CarState& st) {
-    for (int i = 0; i < kCarWheels; ++i) omega_true[i] = st.wheels[i].omega_radps;
-    return std::span<const double>(omega_true);
-  };
-  if (!def.sensors.oracle) {
-    ecu.emplace(def.sensors, kCarWheels, def.sensors.wheel_radius_m);
-    ecu->Reset(s.t_s, true_omegas(s));
-  }
-  std::vector<SurfaceIdentifier> identifiers;
-  if (def.reference.type == SlipReferenceType::kIdentified) {
+    s = plant.State();
+    yaw0 = s.yaw_rad;
+    sum.ideal_distance_m = CarIdealStoppingDistance(car, road, s.speed_mps, def.stop_speed_mps);
+    // The ECU's inputs (docs/design.md §10): under sensors.oracle each wheel's true ω and its
+    // hub's true speed; else the four wheel sensors' ω and one v̂ for every wheel (no yaw
+    // correction to the hubs). Under reference.type = "identified" each wheel its own identifier.
+    if (!def.sensors.oracle) {
+      ecu.emplace(def.sensors, kCarWheels, def.sensors.wheel_radius_m);
+      ecu->Reset(s.t_s, TrueOmegas());
+    }
+    if (def.reference.type == SlipReferenceType::kIdentified) {
+      for (int i = 0; i < kCarWheels; ++i) {
+        identifiers.emplace_back(def.reference.identifier, i, def.reference.slip);
+      }
+    }
+    v_at_tick = s.speed_mps;
+    body = {0.0, s.speed_mps};
     for (int i = 0; i < kCarWheels; ++i) {
-      identifiers.emplace_back(def.reference.identifier, i, def.reference.slip);
+      in[i].slip_ref =
+          EvaluateSlipReference(def.reference, s.t_s, ReferenceSlip(i, s.wheels[i])).value;
+    }
+    driver.Reset();
+    body.steer_rad = car_run.driver.type == DriverType::kOpenLoop
+                         ? SteeringAngleAt(car_run.steering, s.t_s)
+                         : 0.0;
+    AppendRow(s, body, in, prev_row);
+    trace->Add(prev_row);
+    sum.wheels.resize(kCarWheels);
+    for (int i = 0; i < kCarWheels; ++i) sum.wheels[i].name = std::string(kCarWheelNames[i]);
+    prev_speed = s.speed_mps;
+    done = !(s.speed_mps > def.stop_speed_mps) || max_steps <= 0;
+    if (done) {
+      Finish();
+    } else {
+      PrepareMeasurements();
     }
   }
-  auto reference_slip = [&](int i, const CarWheelState& w) {
-    return identifiers.empty() ? w.optimal_slip : identifiers[i].optimal_slip();
-  };
-  const double ts = loops[0]->steps_per_period() * h;  // the ECU samples at wheel 0's period
-  double v_at_tick = s.speed_mps;
-  std::array<double, kCarWheels> omega_used{};
-  BodyInputs body{0.0, s.speed_mps};
-  std::array<WheelInputs, kCarWheels> in{};
-  for (int i = 0; i < kCarWheels; ++i) {
-    in[i].slip_ref =
-        EvaluateSlipReference(def.reference, s.t_s, reference_slip(i, s.wheels[i])).value;
-  }
-  driver.Reset();
-  double steer =
-      car_run.driver.type == DriverType::kOpenLoop ? SteeringAngleAt(car_run.steering, s.t_s) : 0.0;
-  body.steer_rad = steer;
-  std::vector<double> prev_row, row;
-  AppendRow(s, body, in, prev_row);
-  trace.Add(prev_row);
 
-  std::array<SlipMetrics, kCarWheels> metrics;
-  std::array<double, kCarWheels> locked_for{}, fz_sum{}, airborne_for{};
+  std::span<const double> TrueOmegas() {
+    for (int i = 0; i < kCarWheels; ++i) omega_true[i] = s.wheels[i].omega_radps;
+    return std::span<const double>(omega_true);
+  }
+  double ReferenceSlip(int i, const CarWheelState& w) const {
+    return identifiers.empty() ? w.optimal_slip : identifiers[i].optimal_slip();
+  }
   // A spell in the air counts once it lasts kAirMinDuration_s (the whole spell then).
-  auto end_air_spell = [&](int i) {
+  void EndAirSpell(int i) {
     if (airborne_for[i] >= kAirMinDuration_s) sum.wheels[i].air_time_s += airborne_for[i];
     airborne_for[i] = 0.0;
-  };
-  bool overturned = false;
-  sum.wheels.resize(kCarWheels);
-  for (int i = 0; i < kCarWheels; ++i) sum.wheels[i].name = std::string(kCarWheelNames[i]);
-  bool in_window = true;
-  double distance = 0.0, prev_speed = s.speed_mps;
-  const size_t t_col = 0;
-  const size_t v_col = 3;  // kBodyColumns: v_mps
+  }
 
-  long step = 0;
-  while (s.speed_mps > def.stop_speed_mps && step < max_steps) {
-    std::array<double, kCarWheels> tb{};
-    const bool control_tick = step % loops[0]->steps_per_period() == 0;
-    if (control_tick && ecu) {
+  // At a control instant, before the controllers compute: the ECU samples its sensors, the
+  // identifiers update, and each wheel's measurement is assembled.
+  void PrepareMeasurements() {
+    if (ecu) {
       ecu->Sample(s.t_s, (s.speed_mps - v_at_tick) / ts, ts);
       v_at_tick = s.speed_mps;
       for (int i = 0; i < kCarWheels; ++i) omega_used[i] = ecu->omega_radps(i);
       body.v_est_mps = ecu->v_mps();
-    } else if (!ecu) {
+    } else {
       for (int i = 0; i < kCarWheels; ++i) omega_used[i] = s.wheels[i].omega_radps;
     }
     for (int i = 0; i < kCarWheels; ++i) {
       const CarWheelState& w = s.wheels[i];
       // The oracle: the wheel centre's true speed along its heading.
       const double v_used = ecu ? ecu->v_mps() : w.hub_speed_mps;
-      if (control_tick && !identifiers.empty()) {
+      if (!identifiers.empty()) {
         // The torque the ECU's brake delivered over the last step, after the axle strategy.
         identifiers[i].Update(w.brake_torque_nm, omega_used[i], v_used, ts);
       }
       const SlipReferenceValue ref =
-          EvaluateSlipReference(def.reference, s.t_s, reference_slip(i, w));
-      BrakeMeasurement m;
-      m.t_s = s.t_s;
-      m.omega_radps = omega_used[i];
-      m.v_mps = v_used;
-      m.slip_ref = ref.value;
-      m.slip_ref_rate = ref.rate;
-      m.slip_ref_accel = ref.accel;
-      tb[i] = loops[i]->Advance(m);
+          EvaluateSlipReference(def.reference, s.t_s, ReferenceSlip(i, w));
+      BrakeMeasurement& mi = m[i];
+      mi.t_s = s.t_s;
+      mi.omega_radps = omega_used[i];
+      mi.v_mps = v_used;
+      mi.brake_torque_nm = loops[i]->torque_nm();
+      mi.slip_ref = ref.value;
+      mi.slip_ref_rate = ref.rate;
+      mi.slip_ref_accel = ref.accel;
+    }
+  }
+
+  // One physics step: each wheel's loop (reading its measurement at its control instants only)
+  // → the axle strategy → the plant, then the guards, the metrics and the trace.
+  void PhysicsStep() {
+    std::array<double, kCarWheels> tb{};
+    for (int i = 0; i < kCarWheels; ++i) {
+      tb[i] = loops[i]->Advance(m[i]);
       in[i].diag = loops[i]->controller().Diagnostics();
     }
-    steer = driver.Steer(s, h);
+    const double steer = driver.Steer(s, h);
     plant.Advance(ApplyAxleStrategy(car_run.strategy, tb, s.t_s), steer);
     ++step;
     s = plant.State();
     RequireFinite(s, sum.plant);
     if (ecu) {
-      ecu->Observe(s.t_s, true_omegas(s));
+      ecu->Observe(s.t_s, TrueOmegas());
     } else {
       body.v_est_mps = s.speed_mps;
     }
@@ -320,7 +333,7 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
            << " rad/s) at t = " << s.t_s << " s; the result would be wrong";
         throw std::runtime_error(os.str());
       }
-      in[i].slip_ref = EvaluateSlipReference(def.reference, s.t_s, reference_slip(i, w)).value;
+      in[i].slip_ref = EvaluateSlipReference(def.reference, s.t_s, ReferenceSlip(i, w)).value;
       WheelSummary& ws = sum.wheels[i];
       ws.peak_brake_torque_nm = std::max(ws.peak_brake_torque_nm, w.brake_torque_nm);
       sum.peak_brake_torque_nm = std::max(sum.peak_brake_torque_nm, w.brake_torque_nm);
@@ -328,7 +341,7 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
       if (w.fz_n == 0.0) {
         airborne_for[i] += h;
       } else {
-        end_air_spell(i);
+        EndAirSpell(i);
       }
       if (window) metrics[i].Add(s.t_s, h, w.slip, in[i].slip_ref);
     }
@@ -343,19 +356,21 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
     if (s.support_lost || PastTippingAngle(car, s)) {
       overturned = true;
       prev_row = row;
-      break;
+      done = true;
+      return;
     }
 
     if (s.speed_mps <= def.stop_speed_mps) {
       // Interpolate every column at the crossing of the stop speed within this step.
-      const double pv = prev_row[v_col], v = row[v_col];
+      const double pv = prev_row[kVCol], v = row[kVCol];
       const double wgt = (pv - def.stop_speed_mps) / (pv - v);
       for (size_t c = 0; c < row.size(); ++c) row[c] = prev_row[c] + wgt * (row[c] - prev_row[c]);
-      trace.Add(row);
+      trace->Add(row);
       sum.stopped = true;
-      sum.stopping_time_s = row[t_col];
+      sum.stopping_time_s = row[kTCol];
       sum.stopping_distance_m = distance - (1.0 - wgt) * 0.5 * (pv + v) * h;
-      break;
+      done = true;
+      return;
     }
     for (int i = 0; i < kCarWheels; ++i) {
       const CarWheelState& w = s.wheels[i];
@@ -367,56 +382,155 @@ RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWhee
       }
     }
     prev_row = row;
-    if (step % output_every == 0) trace.Add(row);
+    if (step % output_every == 0) trace->Add(row);
+    if (step >= max_steps) done = true;
   }
-  if (!sum.stopped) {
-    sum.stopping_time_s = s.t_s;
-    sum.stopping_distance_m = distance;
-    if (trace.last_t_s() != s.t_s) trace.Add(prev_row);
+
+  void Finish() {
+    if (!sum.stopped) {
+      sum.stopping_time_s = s.t_s;
+      sum.stopping_distance_m = distance;
+      if (trace->last_t_s() != s.t_s) trace->Add(prev_row);
+    }
+    sum.end_reason = EndReasonName(sum.stopped  ? EndReason::kStopped
+                                   : overturned ? EndReason::kOverturned
+                                                : EndReason::kMaxTime);
+    // The car's slip metrics pool its wheels: RMS over all four, the worst overshoot, the last
+    // wheel to settle.
+    double sum_sq = 0.0, window = 0.0;
+    for (int i = 0; i < kCarWheels; ++i) {
+      WheelSummary& ws = sum.wheels[i];
+      ws.slip_rms_error = metrics[i].rms();
+      ws.mean_fz_n = step > 0 ? fz_sum[i] / static_cast<double>(step) : s.wheels[i].fz_n;
+      EndAirSpell(i);
+      sum.max_air_time_s = std::max(sum.max_air_time_s, ws.air_time_s);
+      sum.wheel_locked = sum.wheel_locked || ws.locked;
+      sum_sq += metrics[i].sum_sq();
+      window += metrics[i].window_s();
+      sum.slip_overshoot_pct = std::max(sum.slip_overshoot_pct, metrics[i].overshoot_pct());
+      const double settle = metrics[i].settling_time_s();
+      sum.settling_time_s = i == 0 ? settle
+                                   : (std::isnan(settle) || std::isnan(sum.settling_time_s)
+                                          ? kNaN
+                                          : std::max(sum.settling_time_s, settle));
+    }
+    sum.metrics_window_s = metrics[0].window_s();
+    sum.slip_rms_error = window > 0.0 ? std::sqrt(sum_sq / window) : 0.0;
+    sum.heading_change_deg = (s.yaw_rad - yaw0) * kDeg;
+    sum.lateral_offset_m = s.y_m;
+    if (sum.stopped) {  // at the interpolated stop row, the trace's last
+      sum.lateral_offset_m = row[result.table.Column("y_m")];
+      sum.heading_change_deg = row[result.table.Column("yaw_deg")] - yaw0 * kDeg;
+    }
+    sum.physics_steps = step;
+    // A run that did not stop has no stopping distance to rate (docs/design.md §6): NaN, never a
+    // ratio that would sort an overturned or unfinished run among the best stops.
+    sum.distance_ratio = !sum.stopped ? kNaN
+                         : sum.ideal_distance_m > 0.0
+                             ? sum.stopping_distance_m / sum.ideal_distance_m
+                             : 0.0;
+    const CarLedger l = plant.Ledger();
+    result.ledger.tire_impulse_ns = l.tire_impulse_x_ns;
+    result.ledger.momentum_nsx = l.momentum_x_nsx;
+    result.ledger.brake_work_j = l.brake_work_j;
+    sum.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   }
-  sum.end_reason = EndReasonName(sum.stopped  ? EndReason::kStopped
-                                 : overturned ? EndReason::kOverturned
-                                              : EndReason::kMaxTime);
-  // The car's slip metrics pool its wheels: RMS over all four, the worst overshoot, the last
-  // wheel to settle.
-  double sum_sq = 0.0, window = 0.0;
-  for (int i = 0; i < kCarWheels; ++i) {
-    WheelSummary& ws = sum.wheels[i];
-    ws.slip_rms_error = metrics[i].rms();
-    ws.mean_fz_n = step > 0 ? fz_sum[i] / static_cast<double>(step) : s.wheels[i].fz_n;
-    end_air_spell(i);
-    sum.max_air_time_s = std::max(sum.max_air_time_s, ws.air_time_s);
-    sum.wheel_locked = sum.wheel_locked || ws.locked;
-    sum_sq += metrics[i].sum_sq();
-    window += metrics[i].window_s();
-    sum.slip_overshoot_pct = std::max(sum.slip_overshoot_pct, metrics[i].overshoot_pct());
-    const double settle = metrics[i].settling_time_s();
-    sum.settling_time_s = i == 0 ? settle
-                                 : (std::isnan(settle) || std::isnan(sum.settling_time_s)
-                                        ? kNaN
-                                        : std::max(sum.settling_time_s, settle));
+
+  static constexpr size_t kTCol = 0;  // kBodyColumns: t_s
+  static constexpr size_t kVCol = 3;  // kBodyColumns: v_mps
+
+  CarPlant& plant;
+  const std::array<ControlLoop*, kCarWheels> loops;
+  const CarRunDef car_run;
+  const CarDef car;
+  const RunDef def;
+  Driver driver;
+  const double h;
+  const std::chrono::steady_clock::time_point wall_start;
+  const long output_every;
+  const long max_steps;
+  const int control_every;
+  const double ts;  // the ECU's sampling period
+
+  RunResult result;
+  RunSummary& sum = result.summary;
+  std::optional<CarTrace> trace;
+  std::optional<EcuSensors> ecu;
+  std::vector<SurfaceIdentifier> identifiers;
+  CarState s;
+  double yaw0 = 0.0;
+  std::array<double, kCarWheels> omega_true{}, omega_used{};
+  double v_at_tick = 0.0;
+  BodyInputs body;
+  std::array<WheelInputs, kCarWheels> in{};
+  std::array<BrakeMeasurement, kCarWheels> m{};
+  std::vector<double> prev_row, row;
+  std::array<SlipMetrics, kCarWheels> metrics;
+  std::array<double, kCarWheels> locked_for{}, fz_sum{}, airborne_for{};
+  bool overturned = false;
+  bool in_window = true;
+  double distance = 0.0, prev_speed = 0.0;
+  long step = 0;
+  bool done = false;
+  bool taken = false;
+  std::string failure;  // what a failed step threw: the session cannot go on
+};
+
+CarBrakingSession::CarBrakingSession(CarPlant& plant,
+                                     const std::array<ControlLoop*, kCarWheels>& loops,
+                                     const CarRunDef& car_run, const CarDef& car, const Road& road,
+                                     const RunDef& def, TraceSink* sink)
+    : impl_(std::make_unique<Impl>(plant, loops, car_run, car, road, def, sink)) {}
+
+CarBrakingSession::~CarBrakingSession() = default;
+
+const std::array<BrakeMeasurement, kCarWheels>& CarBrakingSession::measurements() const {
+  return impl_->m;
+}
+const CarState& CarBrakingSession::state() const { return impl_->s; }
+bool CarBrakingSession::done() const { return impl_->done; }
+const TraceTable& CarBrakingSession::trace() const { return impl_->result.table; }
+
+double CarBrakingSession::slip_error_sq_s() const {
+  double sum_sq = 0.0;
+  for (const SlipMetrics& m : impl_->metrics) sum_sq += m.sum_sq();
+  return sum_sq;
+}
+
+void CarBrakingSession::Step() {
+  Impl& r = *impl_;
+  RequireSteppable(r.done, r.failure);
+  try {
+    for (int k = 0; k < r.control_every && !r.done; ++k) r.PhysicsStep();
+    if (r.done) {
+      r.Finish();
+    } else {
+      r.PrepareMeasurements();
+    }
+  } catch (const std::exception& e) {
+    r.failure = e.what();
+    throw;
   }
-  sum.metrics_window_s = metrics[0].window_s();
-  sum.slip_rms_error = window > 0.0 ? std::sqrt(sum_sq / window) : 0.0;
-  sum.heading_change_deg = (s.yaw_rad - yaw0) * kDeg;
-  sum.lateral_offset_m = s.y_m;
-  if (sum.stopped) {  // at the interpolated stop row, the trace's last
-    sum.lateral_offset_m = row[table.Column("y_m")];
-    sum.heading_change_deg = row[table.Column("yaw_deg")] - yaw0 * kDeg;
-  }
-  sum.physics_steps = step;
-  // A run that did not stop has no stopping distance to rate (docs/design.md §6): NaN, never a
-  // ratio that would sort an overturned or unfinished run among the best stops.
-  sum.distance_ratio = !sum.stopped ? kNaN
-                       : sum.ideal_distance_m > 0.0 ? sum.stopping_distance_m / sum.ideal_distance_m
-                                                    : 0.0;
-  const CarLedger l = plant.Ledger();
-  result.ledger.tire_impulse_ns = l.tire_impulse_x_ns;
-  result.ledger.momentum_nsx = l.momentum_x_nsx;
-  result.ledger.brake_work_j = l.brake_work_j;
-  sum.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return result;
+}
+
+const RunResult& CarBrakingSession::result() const {
+  RequireResult(impl_->done, impl_->taken);
+  return impl_->result;
+}
+
+RunResult CarBrakingSession::TakeResult() {
+  RequireResult(impl_->done, impl_->taken);
+  impl_->taken = true;
+  return std::move(impl_->result);
+}
+
+RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWheels>& loops,
+                        const CarRunDef& car_run, const CarDef& car, const Road& road,
+                        const RunDef& def, TraceSink* sink) {
+  CarBrakingSession session(plant, loops, car_run, car, road, def, sink);
+  while (!session.done()) session.Step();
+  return session.TakeResult();
 }
 
 }  // namespace brakelab

@@ -5,6 +5,7 @@
 #define BRAKELAB_PLUGIN_CORE_CAR_RUN_H_
 
 #include <array>
+#include <memory>
 
 #include "brakelab/controller/axle_strategy.h"
 #include "brakelab/controller/control_loop.h"
@@ -47,9 +48,42 @@ struct CarRunDef {
   AxleStrategyDef strategy;
 };
 
-// Runs to the stop rule (the CG's speed at def.stop_speed_mps, interpolated). `loops[i]` brakes
-// wheel i; every loop's physics_step_s must be the plant's step; the strategy combines their
-// torques before the brakes. The rows go to RunResult.table, or to `sink` if given (RunBraking's
+// The car's braking run one control period at a time: BrakingSession's contract (run.h) for the
+// car. `loops[i]` brakes wheel i; every loop's physics_step_s must be the plant's step and every
+// loop's control period wheel fl's (the ECU samples the four wheels at one instant; else
+// std::invalid_argument); the strategy combines their torques before the brakes. The plant,
+// loops and road are the caller's and must outlive the session.
+class CarBrakingSession {
+ public:
+  CarBrakingSession(CarPlant& plant, const std::array<ControlLoop*, kCarWheels>& loops,
+                    const CarRunDef& car_run, const CarDef& car, const Road& road,
+                    const RunDef& def, TraceSink* sink = nullptr);
+  CarBrakingSession(const CarBrakingSession&) = delete;
+  CarBrakingSession& operator=(const CarBrakingSession&) = delete;
+  ~CarBrakingSession();
+
+  // What each wheel's controller is given at the control instant the next Step starts with
+  // (fl, fr, rl, rr): under sensors.oracle the wheel's true ω and its hub's true speed, else the
+  // wheel sensor's ω and the one v̂ (docs/design.md §10).
+  const std::array<BrakeMeasurement, kCarWheels>& measurements() const;
+  const CarState& state() const;
+  bool done() const;
+  // One control period (BrakingSession::Step); the driver steers at every physics step.
+  void Step();
+  // Σ over the four wheels of Σ (λ − λd)² h over the active window so far (the pooled
+  // slip_rms_error's integrand).
+  double slip_error_sq_s() const;
+  const TraceTable& trace() const;  // the rows so far (columns only if a sink takes them)
+  const RunResult& result() const;  // once done, else std::logic_error
+  RunResult TakeResult();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Runs to the stop rule (the CG's speed at def.stop_speed_mps, interpolated): CarBrakingSession
+// stepped until done. The rows go to RunResult.table, or to `sink` if given (RunBraking's
 // contract). Throws std::runtime_error on a non-finite state or a braked wheel spinning
 // backwards.
 RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWheels>& loops,

@@ -108,6 +108,20 @@ class QuarterTrace {
   double last_t_s_ = kNaN;
 };
 
+}  // namespace
+
+void RequireSteppable(bool done, const std::string& failure) {
+  if (!failure.empty()) throw std::logic_error("the run failed earlier: " + failure);
+  if (done) throw std::logic_error("the run has ended: nothing is left to step");
+}
+
+void RequireResult(bool done, bool taken) {
+  if (!done) throw std::logic_error("the run has not ended: its result is not ready");
+  if (taken) throw std::logic_error("the run's result was already taken");
+}
+
+namespace {
+
 [[noreturn]] void FailGuard(const std::string& plant, double t_s, const std::string& what) {
   std::ostringstream os;
   os << plant << " plant: " << what << " at t = " << t_s << " s; the result would be wrong";
@@ -154,88 +168,94 @@ void ValidateStepStability(double normal_load_n, double wheel_inertia_kgm2, doub
   }
 }
 
-RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def,
-                     TraceSink* sink) {
-  const double h = plant.step_s();
-  ValidateRunDef(def, h);
-  const auto wall_start = std::chrono::steady_clock::now();
-  const long output_every = std::lround(def.output_period_s / h);
-  const long max_steps = std::lround(std::ceil(def.max_time_s / h));
-  const int control_every = loop.steps_per_period();
-  const double ts = control_every * h;
+// Everything the run keeps between physics steps: RunBraking's locals, step by step.
+struct BrakingSession::Impl {
+  Impl(Plant& p, ControlLoop& l, const Road& r, const RunDef& d, TraceSink* sink)
+      : plant(p),
+        loop(l),
+        road(r),
+        def(d),
+        h(plant.step_s()),
+        wall_start((ValidateRunDef(def, h), std::chrono::steady_clock::now())),
+        output_every(std::lround(def.output_period_s / h)),
+        max_steps(std::lround(std::ceil(def.max_time_s / h))),
+        control_every(loop.steps_per_period()),
+        ts(control_every * h) {
+    sum.plant = plant.Name();
+    sum.controller = loop.controller().Name();
+    loop.Reset();
+    s = plant.State();
+    x0 = s.x_m;
+    sum.ideal_distance_m =
+        road.IdealStoppingDistance(x0, s.v_mps, def.stop_speed_mps, def.gravity_mps2);
+    if (!sink) {
+      result.trace.reserve(
+          static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)));
+    }
+    trace.emplace(result.trace, sink);
+    // The ECU's inputs (docs/design.md §10): the true ω and v under sensors.oracle, else the
+    // wheel sensor's ω and the estimator's v̂; the identifier's λ* under reference.type =
+    // "identified".
+    if (!def.sensors.oracle) {
+      ecu.emplace(def.sensors, 1, def.sensors.wheel_radius_m);
+      ecu->Reset(s.t_s, std::span<const double>(&s.omega_radps, 1));
+    }
+    if (def.reference.type == SlipReferenceType::kIdentified) {
+      identifier.emplace(def.reference.identifier, 0, def.reference.slip);
+    }
+    v_used = s.v_mps;
+    omega_used = s.omega_radps;
+    v_at_tick = s.v_mps;
+    ref = EvaluateSlipReference(def.reference, s.t_s, ReferenceSlip(s));
+    prev = MakeRow(s, ref.value, v_used, {}, kNaN);
+    trace->Add(prev);
+    energy0_j = plant.Ledger().mechanical_energy_j;
+    done = s.v_mps <= def.stop_speed_mps || max_steps <= 0;
+    if (done) {
+      Finish();
+    } else {
+      PrepareMeasurement();
+    }
+  }
 
-  RunResult result;
-  RunSummary& sum = result.summary;
-  sum.plant = plant.Name();
-  sum.controller = loop.controller().Name();
-
-  loop.Reset();
-  PlantState s = plant.State();
-  const double x0 = s.x_m;
-  sum.ideal_distance_m =
-      road.IdealStoppingDistance(x0, s.v_mps, def.stop_speed_mps, def.gravity_mps2);
-  if (!sink) {
-    result.trace.reserve(
-        static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)));
-  }
-  QuarterTrace trace(result.trace, sink);
-  // The ECU's inputs (docs/design.md §10): the true ω and v under sensors.oracle, else the wheel
-  // sensor's ω and the estimator's v̂; the identifier's λ* under reference.type = "identified".
-  std::optional<EcuSensors> ecu;
-  if (!def.sensors.oracle) {
-    ecu.emplace(def.sensors, 1, def.sensors.wheel_radius_m);
-    ecu->Reset(s.t_s, std::span<const double>(&s.omega_radps, 1));
-  }
-  std::optional<SurfaceIdentifier> identifier;
-  if (def.reference.type == SlipReferenceType::kIdentified) {
-    identifier.emplace(def.reference.identifier, 0, def.reference.slip);
-  }
-  auto reference_slip = [&](const PlantState& st) {
+  double ReferenceSlip(const PlantState& st) const {
     return identifier ? identifier->optimal_slip() : st.optimal_slip;
-  };
-  double v_used = s.v_mps, omega_used = s.omega_radps;
-  double v_at_tick = s.v_mps;  // true v at the last control instant (the accelerometer's mean)
-  SlipReferenceValue ref = EvaluateSlipReference(def.reference, s.t_s, reference_slip(s));
-  TraceRow prev = MakeRow(s, ref.value, v_used, {}, kNaN);
-  trace.Add(prev);
-  double locked_for_s = 0.0;
-  SlipMetrics metrics;
-  bool in_window = true;
+  }
 
-  // Actual lumped uncertainty: true slip at the last three control instants, and the controller's
-  // F θ + G u at the middle one.
-  double slip_hist[3] = {kNaN, kNaN, kNaN};
-  double model_mid = kNaN;
-  double d_actual = kNaN;
-
-  const double energy0_j = plant.Ledger().mechanical_energy_j;
-  const bool already_stopped = s.v_mps <= def.stop_speed_mps;
-  long step = 0;
-  while (!already_stopped && step < max_steps) {
-    const bool control_tick = step % control_every == 0;
-    if (control_tick && ecu) {
+  // At a control instant, before the controller computes: the ECU samples its sensors, the
+  // identifier updates, and the measurement is assembled.
+  void PrepareMeasurement() {
+    if (ecu) {
       ecu->Sample(s.t_s, (s.v_mps - v_at_tick) / ts, ts);
       v_at_tick = s.v_mps;
       omega_used = ecu->omega_radps(0);
       v_used = ecu->v_mps();
-    } else if (!ecu) {
+    } else {
       omega_used = s.omega_radps;
       v_used = s.v_mps;
     }
-    if (control_tick && identifier) {
+    if (identifier) {
       identifier->Update(loop.torque_nm(), omega_used, v_used, ts);
-      ref = EvaluateSlipReference(def.reference, s.t_s, reference_slip(s));
+      ref = EvaluateSlipReference(def.reference, s.t_s, ReferenceSlip(s));
     }
-    BrakeMeasurement m;
     m.t_s = s.t_s;
     m.omega_radps = omega_used;
     m.v_mps = v_used;
+    m.brake_torque_nm = loop.torque_nm();
     m.slip_ref = ref.value;
     m.slip_ref_rate = ref.rate;
     m.slip_ref_accel = ref.accel;
+  }
+
+  // One physics step: measure (the loop reads `m` at its control instants only) → ControlLoop →
+  // Plant, then the guards, the metrics and the trace.
+  void PhysicsStep() {
+    const bool control_tick = step % control_every == 0;
     const double tb = loop.Advance(m);
     const ControllerDiagnostics diag = loop.controller().Diagnostics();
     if (control_tick) {
+      // Actual lumped uncertainty: true slip at the last three control instants, and the
+      // controller's F θ + G u at the middle one.
       slip_hist[0] = slip_hist[1];
       slip_hist[1] = slip_hist[2];
       slip_hist[2] = s.slip;
@@ -265,7 +285,7 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
                       std::to_string(e) + " J with no source");
       }
     }
-    ref = EvaluateSlipReference(def.reference, s.t_s, reference_slip(s));
+    ref = EvaluateSlipReference(def.reference, s.t_s, ReferenceSlip(s));
     TraceRow row = MakeRow(s, ref.value, ecu ? v_used : s.v_mps, diag, d_actual);
     sum.peak_brake_torque_nm = std::max(sum.peak_brake_torque_nm, s.brake_torque_nm);
 
@@ -279,13 +299,15 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
       // Interpolate the crossing of the stop speed within this step.
       const double w = (prev.v_mps - def.stop_speed_mps) / (prev.v_mps - s.v_mps);
       const TraceRow stop_row = Lerp(prev, row, w);
-      trace.Add(stop_row);
+      trace->Add(stop_row);
       sum.stopped = true;
       sum.stopping_time_s = stop_row.t_s;
       sum.stopping_distance_m = stop_row.x_m - x0;
-      break;
+      done = true;
+      return;
     }
-    // docs/design.md §6 lock: ωR < 0.05 v sustained for more than 50 ms while above the stop speed.
+    // docs/design.md §6 lock: ωR < 0.05 v sustained for more than 50 ms while above the stop
+    // speed.
     if (s.rolling_speed_mps < kLockSpeedFraction * s.v_mps) {
       locked_for_s += h;
       if (locked_for_s > kLockMinDuration_s) sum.wheel_locked = true;
@@ -293,25 +315,110 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
       locked_for_s = 0.0;
     }
     prev = row;
-    if (step % output_every == 0) trace.Add(row);
+    if (step % output_every == 0) trace->Add(row);
+    if (step >= max_steps) done = true;
   }
-  if (!sum.stopped) {
-    sum.stopping_time_s = s.t_s;
-    sum.stopping_distance_m = s.x_m - x0;
-    if (trace.last_t_s() != s.t_s) trace.Add(prev);
+
+  void Finish() {
+    if (!sum.stopped) {
+      sum.stopping_time_s = s.t_s;
+      sum.stopping_distance_m = s.x_m - x0;
+      if (trace->last_t_s() != s.t_s) trace->Add(prev);
+    }
+    sum.end_reason = EndReasonName(sum.stopped ? EndReason::kStopped : EndReason::kMaxTime);
+    metrics.Finish(sum);
+    sum.physics_steps = step;
+    // A run that did not stop has no stopping distance to rate (docs/design.md §6): NaN, never a
+    // ratio that would sort an overturned or unfinished run among the best stops.
+    sum.distance_ratio = !sum.stopped ? kNaN
+                         : sum.ideal_distance_m > 0.0
+                             ? sum.stopping_distance_m / sum.ideal_distance_m
+                             : 0.0;
+    result.ledger = plant.Ledger();
+    sum.wall_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   }
-  sum.end_reason = EndReasonName(sum.stopped ? EndReason::kStopped : EndReason::kMaxTime);
-  metrics.Finish(sum);
-  sum.physics_steps = step;
-  // A run that did not stop has no stopping distance to rate (docs/design.md §6): NaN, never a
-  // ratio that would sort an overturned or unfinished run among the best stops.
-  sum.distance_ratio = !sum.stopped ? kNaN
-                       : sum.ideal_distance_m > 0.0 ? sum.stopping_distance_m / sum.ideal_distance_m
-                                                    : 0.0;
-  result.ledger = plant.Ledger();
-  sum.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return result;
+
+  Plant& plant;
+  ControlLoop& loop;
+  const Road& road;
+  const RunDef def;
+  const double h;
+  const std::chrono::steady_clock::time_point wall_start;
+  const long output_every;
+  const long max_steps;
+  const int control_every;
+  const double ts;
+
+  RunResult result;
+  RunSummary& sum = result.summary;
+  std::optional<QuarterTrace> trace;
+  std::optional<EcuSensors> ecu;
+  std::optional<SurfaceIdentifier> identifier;
+  PlantState s;
+  double x0 = 0.0;
+  double v_used = 0.0, omega_used = 0.0;
+  double v_at_tick = 0.0;  // true v at the last control instant (the accelerometer's mean)
+  SlipReferenceValue ref;
+  BrakeMeasurement m;
+  TraceRow prev;
+  double locked_for_s = 0.0;
+  SlipMetrics metrics;
+  bool in_window = true;
+  double slip_hist[3] = {kNaN, kNaN, kNaN};
+  double model_mid = kNaN;
+  double d_actual = kNaN;
+  double energy0_j = 0.0;
+  long step = 0;
+  bool done = false;
+  bool taken = false;
+  std::string failure;  // what a failed step threw: the session cannot go on
+};
+
+BrakingSession::BrakingSession(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def,
+                               TraceSink* sink)
+    : impl_(std::make_unique<Impl>(plant, loop, road, def, sink)) {}
+
+BrakingSession::~BrakingSession() = default;
+
+const BrakeMeasurement& BrakingSession::measurement() const { return impl_->m; }
+const PlantState& BrakingSession::state() const { return impl_->s; }
+bool BrakingSession::done() const { return impl_->done; }
+double BrakingSession::slip_error_sq_s() const { return impl_->metrics.sum_sq(); }
+const std::vector<TraceRow>& BrakingSession::trace() const { return impl_->result.trace; }
+
+void BrakingSession::Step() {
+  Impl& r = *impl_;
+  RequireSteppable(r.done, r.failure);
+  try {
+    for (int k = 0; k < r.control_every && !r.done; ++k) r.PhysicsStep();
+    if (r.done) {
+      r.Finish();
+    } else {
+      r.PrepareMeasurement();
+    }
+  } catch (const std::exception& e) {
+    r.failure = e.what();
+    throw;
+  }
+}
+
+const RunResult& BrakingSession::result() const {
+  RequireResult(impl_->done, impl_->taken);
+  return impl_->result;
+}
+
+RunResult BrakingSession::TakeResult() {
+  RequireResult(impl_->done, impl_->taken);
+  impl_->taken = true;
+  return std::move(impl_->result);
+}
+
+RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def,
+                     TraceSink* sink) {
+  BrakingSession session(plant, loop, road, def, sink);
+  while (!session.done()) session.Step();
+  return session.TakeResult();
 }
 
 size_t TraceTable::Column(const std::string& name) const {

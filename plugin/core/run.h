@@ -5,6 +5,7 @@
 #define BRAKELAB_PLUGIN_CORE_RUN_H_
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -171,10 +172,58 @@ struct RunResult {
   PlantLedger ledger;  // at the end of the run (not interpolated)
 };
 
-// Runs to the stop rule. The trace rows are kept in RunResult.trace, or, given a sink, handed to
-// it and not kept (memory then stays bounded however long the run); the summary is the same
-// either way, its metrics being computed from every physics step. Throws std::runtime_error if
-// the plant state turns non-finite or a run-time guard fails.
+// The quarter car's braking run one control period at a time (plugin/core/README.md, "The run,
+// one control period at a time"), for a caller that steps it itself: RunBraking is a loop over
+// Step, and the Python module's Simulation steps it with its own commands through the loop's
+// controller (controller/basic_controllers.h, ExternalBrake), so both give the same numbers.
+// The plant, loop and road are the caller's and must outlive the session; the session owns the
+// metrics, the ECU's sensors and the trace.
+class BrakingSession {
+ public:
+  // Validates `def` (ConfigError), resets the loop and records the first trace row (rows go to
+  // `sink` if given, RunBraking's contract).
+  BrakingSession(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def,
+                 TraceSink* sink = nullptr);
+  BrakingSession(const BrakingSession&) = delete;
+  BrakingSession& operator=(const BrakingSession&) = delete;
+  ~BrakingSession();
+
+  // What the controller is given at the control instant the next Step starts with: the ECU's
+  // sensors, or the true ω and v under sensors.oracle (docs/design.md §10), the reference λd,
+  // and the torque the actuator delivers.
+  const BrakeMeasurement& measurement() const;
+  const PlantState& state() const;
+  // The stop rule fired (v at sim.stop_speed_mps, or sim.max_time_s): result() is ready.
+  bool done() const;
+  // Advances one control period: the loop's controller computes once, at its first physics
+  // step, and the plant steps loop.steps_per_period() times, fewer if the stop rule fires.
+  // Throws std::logic_error once done or after a failed step; what RunBraking throws otherwise.
+  void Step();
+  // Σ (λ − λd)² h over the slip metrics' active window so far (docs/design.md §6): the integrand
+  // of slip_rms_error, for a caller that rates each period.
+  double slip_error_sq_s() const;
+  // The rows so far (empty if a sink takes them).
+  const std::vector<TraceRow>& trace() const;
+  // Once done: the summary, the trace (unless a sink took it) and the ledger; std::logic_error
+  // before.
+  const RunResult& result() const;
+  RunResult TakeResult();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The sessions' shared refusals (std::logic_error): a Step after the end or after a step that
+// threw (`failure`, its message), a result before the end or taken twice.
+void RequireSteppable(bool done, const std::string& failure);
+void RequireResult(bool done, bool taken);
+
+// Runs to the stop rule: BrakingSession stepped until done. The trace rows are kept in
+// RunResult.trace, or, given a sink, handed to it and not kept (memory then stays bounded
+// however long the run); the summary is the same either way, its metrics being computed from
+// every physics step. Throws std::runtime_error if the plant state turns non-finite or a
+// run-time guard fails.
 RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def,
                      TraceSink* sink = nullptr);
 
