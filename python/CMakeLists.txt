@@ -35,7 +35,7 @@ function(brakelab_python_pic target)
 endfunction()
 
 # NO_EXTRAS: no LTO (the libraries are not LTO objects; it only adds link time) and no strip.
-pybind11_add_module(brakelab_python MODULE NO_EXTRAS brakelab_module.cc)
+pybind11_add_module(brakelab_python MODULE NO_EXTRAS brakelab_module.cc simulation.cc)
 target_link_libraries(brakelab_python PRIVATE brakelab_app)
 brakelab_python_pic(brakelab_app)
 set_target_properties(brakelab_python PROPERTIES

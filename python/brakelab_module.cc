@@ -28,6 +28,7 @@
 #include "brakelab/app/version.h"
 #include "brakelab/plugin/core/metrics.h"
 #include "brakelab/plugin/core/run.h"
+#include "brakelab/python/module.h"
 #include "brakelab/scenes/registry.h"
 #include "brakelab/scenes/scene.h"
 #include "brakelab/scenes/scene_loader.h"
@@ -65,12 +66,14 @@ void CheckTraceColumnOrder() {
   }
 }
 
-// Bullet keeps process-wide counters that are not thread-safe (app/parallel_runs.h), so runs on
-// the Bullet plant take turns; the analytic plants touch no Bullet state and run concurrently.
+}  // namespace
+
 std::mutex& BulletMutex() {
   static std::mutex m;
   return m;
 }
+
+namespace {
 
 // A Python value as TOML text for a `--set key=value` override: bool before int (a Python bool
 // is an int), floats in repr's shortest round-trip form, strings quoted and escaped, lists and
@@ -135,7 +138,8 @@ std::string TomlValue(const py::handle& v, const std::string& key) {
                        py::str(py::type::of(v).attr("__name__")).cast<std::string>());
 }
 
-// `set={"tire.theta": 0.9, ...}` → {"tire.theta=0.9", ...}, in the dict's order.
+}  // namespace
+
 std::vector<std::string> Overrides(const py::object& set) {
   std::vector<std::string> out;
   if (set.is_none()) return out;
@@ -155,13 +159,20 @@ std::optional<PlantKind> ParsePlant(const std::optional<std::string>& plant) {
   throw py::value_error("plant: expected bullet or analytic, got '" + *plant + "'");
 }
 
+namespace {
+
 template <typename Struct, typename Field>
 py::object FieldValue(const Struct& s, const Field& field) {
   return std::visit([&](auto member) { return py::cast(s.*member); }, field);
 }
 
-// summary.json as a dict: every metric of the table that the run's vehicle reports (in table
-// order), the car's per-wheel records, and the scene and vehicle it ran.
+py::array ReadOnly(py::array a) {
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+}  // namespace
+
 py::dict SummaryDict(const RunSummary& s, const Scene& scene) {
   py::dict d;
   d["scene"] = scene.source;
@@ -183,76 +194,62 @@ py::dict SummaryDict(const RunSummary& s, const Scene& scene) {
   return d;
 }
 
-py::array ReadOnly(py::array a) {
-  a.attr("setflags")(py::arg("write") = false);
-  return a;
+TraceView ViewTrace(const std::shared_ptr<const RunResult>& result, bool car) {
+  auto keep = std::make_unique<std::shared_ptr<const RunResult>>(result);
+  py::capsule owner(keep.get(),
+                    [](void* p) { delete static_cast<std::shared_ptr<const RunResult>*>(p); });
+  keep.release();  // the capsule owns it now
+  const auto f64 = py::dtype::of<double>();
+  constexpr auto kD = static_cast<py::ssize_t>(sizeof(double));
+  TraceView v;
+  if (car) {
+    const TraceTable& t = result->table;
+    const auto rows = static_cast<py::ssize_t>(t.rows());
+    const auto cols = static_cast<py::ssize_t>(t.columns.size());
+    v.block = ReadOnly(py::array(f64, {rows, cols}, {cols * kD, kD}, t.values.data(), owner));
+    for (size_t j = 0; j < t.columns.size(); ++j) {
+      v.columns.push_back(t.columns[j]);
+      v.by_name[py::str(t.columns[j])] =
+          py::array(f64, {rows}, {cols * kD}, t.values.data() + j, v.block);
+    }
+  } else {
+    const std::vector<TraceRow>& tr = result->trace;
+    const auto rows = static_cast<py::ssize_t>(tr.size());
+    const auto* base = reinterpret_cast<const char*>(tr.data());
+    constexpr auto kRow = static_cast<py::ssize_t>(sizeof(TraceRow));
+    v.block = ReadOnly(
+        py::array(f64, {rows, static_cast<py::ssize_t>(kQuarterColumns)}, {kRow, kD}, base, owner));
+    for (const TraceColumn& c : kTraceColumns) {
+      v.columns.emplace_back(c.name);
+      v.by_name[py::str(c.name)] =
+          py::array(f64, {rows}, {kRow}, base + OffsetOf(c.member), v.block);
+    }
+  }
+  return v;
 }
 
-// One run's outputs. The trace arrays view the RunResult's own storage: the capsule that is the
-// block's base owns a reference to the result, so the arrays outlive this object safely.
-class PyRunResult {
- public:
-  PyRunResult(std::shared_ptr<const RunResult> result, const Scene& scene)
-      : summary_(SummaryDict(result->summary, scene)) {
-    auto keep = std::make_unique<std::shared_ptr<const RunResult>>(result);
-    py::capsule owner(keep.get(),
-                      [](void* p) { delete static_cast<std::shared_ptr<const RunResult>*>(p); });
-    keep.release();  // the capsule owns it now
-    const auto f64 = py::dtype::of<double>();
-    constexpr auto kD = static_cast<py::ssize_t>(sizeof(double));
-    if (result->summary.is_car()) {
-      const TraceTable& t = result->table;
-      const auto rows = static_cast<py::ssize_t>(t.rows());
-      const auto cols = static_cast<py::ssize_t>(t.columns.size());
-      block_ = ReadOnly(py::array(f64, {rows, cols}, {cols * kD, kD}, t.values.data(), owner));
-      for (size_t j = 0; j < t.columns.size(); ++j) {
-        columns_.push_back(t.columns[j]);
-        trace_[py::str(t.columns[j])] =
-            py::array(f64, {rows}, {cols * kD}, t.values.data() + j, block_);
-      }
-    } else {
-      const std::vector<TraceRow>& tr = result->trace;
-      const auto rows = static_cast<py::ssize_t>(tr.size());
-      const auto* base = reinterpret_cast<const char*>(tr.data());
-      constexpr auto kRow = static_cast<py::ssize_t>(sizeof(TraceRow));
-      block_ = ReadOnly(py::array(f64, {rows, static_cast<py::ssize_t>(kQuarterColumns)},
-                                  {kRow, kD}, base, owner));
-      for (const TraceColumn& c : kTraceColumns) {
-        columns_.emplace_back(c.name);
-        trace_[py::str(c.name)] = py::array(f64, {rows}, {kRow}, base + OffsetOf(c.member), block_);
-      }
-    }
+PyRunResult::PyRunResult(const std::shared_ptr<const RunResult>& result, const Scene& scene)
+    : summary_(SummaryDict(result->summary, scene)), trace_(ViewTrace(result, scene.is_car())) {}
+
+py::object PyRunResult::TraceFrame() const {
+  py::module_ pandas;
+  try {
+    pandas = py::module_::import("pandas");
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_ImportError)) throw;
+    PyErr_SetString(PyExc_ImportError,
+                    "Result.trace_frame() needs pandas (Debian: python3-pandas); Result.trace "
+                    "holds the same columns as NumPy arrays");
+    throw py::error_already_set();
   }
+  return pandas.attr("DataFrame")(trace_.by_name, py::arg("columns") = trace_.columns);
+}
 
-  const py::dict& summary() const { return summary_; }
-  const py::dict& trace() const { return trace_; }
-  const py::array& block() const { return block_; }
-  const std::vector<std::string>& columns() const { return columns_; }
-
-  // pandas is optional: imported here, not at module import.
-  py::object TraceFrame() const {
-    py::module_ pandas;
-    try {
-      pandas = py::module_::import("pandas");
-    } catch (py::error_already_set& e) {
-      if (!e.matches(PyExc_ImportError)) throw;
-      PyErr_SetString(PyExc_ImportError,
-                      "Result.trace_frame() needs pandas (Debian: python3-pandas); Result.trace "
-                      "holds the same columns as NumPy arrays");
-      throw py::error_already_set();
-    }
-    return pandas.attr("DataFrame")(trace_, py::arg("columns") = columns_);
-  }
-
- private:
-  py::dict summary_;
-  py::dict trace_;
-  py::array block_;
-  std::vector<std::string> columns_;
-};
+namespace {
 
 PyRunResult Run(const std::string& path, const std::optional<std::string>& plant,
-                const py::object& set) {
+                const py::object& set, const py::object& controller) {
+  if (!controller.is_none()) return RunWithController(path, plant, set, controller);
   const std::optional<PlantKind> kind = ParsePlant(plant);
   const std::vector<std::string> overrides = Overrides(set);
   Scene scene;
@@ -279,7 +276,7 @@ PyRunResult Run(const std::string& path, const std::optional<std::string>& plant
       }
     }
   }
-  return PyRunResult(std::move(result), scene);
+  return PyRunResult(result, scene);
 }
 
 // Splits a results.csv line as the sweep writes it (a quoted field doubles its quotes).
@@ -490,10 +487,12 @@ PYBIND11_MODULE(brakelab, m) {
       .def("trace_frame", &PyRunResult::TraceFrame,
            "the trace as a pandas.DataFrame (ImportError without pandas)");
 
-  m.def(
-      "run", &Run, py::arg("path"), py::kw_only(), py::arg("plant") = py::none(),
-      py::arg("set") = py::none(),
-      "Loads, validates and runs a scene, as `brakelab run`; the GIL is released while it steps.");
+  m.def("run", &Run, py::arg("path"), py::kw_only(), py::arg("plant") = py::none(),
+        py::arg("set") = py::none(), py::arg("controller") = py::none(),
+        "Loads, validates and runs a scene, as `brakelab run`; the GIL is released while it "
+        "steps. With controller=f, f(observation) gives the brake torque per wheel at every "
+        "control period instead of the scene's controller (Simulation.step's command).");
+  RegisterSimulation(m);
   m.def("sweep", &RunSweep, py::arg("path"), py::kw_only(), py::arg("jobs") = 0,
         py::arg("out") = "out/sweep", py::arg("set") = py::none(), py::arg("run_timeout_s") = 0.0,
         py::arg("retry_failed") = false,
