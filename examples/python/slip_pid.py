@@ -2,10 +2,10 @@
 """Tunes a slip PID written in Python on two surfaces, with the controller in the loop.
 
 Each candidate (kp, ki) brakes the quarter car of scenes/ecu_1khz.toml (1 kHz control) once on
-each surface through brakelab.run(scene, controller=pid) (python/README.md, "Controllers in the
-loop"); the gains with the lowest mean slip RMS error win. It prints every candidate and the
-winner's stops, and plots the winner's slip against λd on both surfaces when matplotlib is
-installed and --out is given.
+each surface, a brakelab.Simulation stepped with the PID's torque every control period
+(python/README.md, "Controllers in the loop"); the gains with the lowest mean slip RMS error
+win. It prints every candidate and the winner's stops, and plots the winner's slip against λd
+on both surfaces when matplotlib is installed and --out is given.
 
     PYTHONPATH=build/python python3 examples/python/slip_pid.py --plant analytic --out slip.png
 """
@@ -61,7 +61,8 @@ class SlipPid:
         if self.wheels == 1:
             v, omega, ref = [obs["v_mps"]], [obs["omega_radps"]], [obs["slip_ref"]]
         else:
-            v, omega, ref = obs["v_mps"].tolist(), obs["omega_radps"].tolist(), obs["slip_ref"].tolist()
+            v, omega = obs["v_mps"].tolist(), obs["omega_radps"].tolist()
+            ref = obs["slip_ref"].tolist()
         first = self.last_slip is None
         if first:
             self.last_slip = [0.0] * self.wheels
@@ -91,10 +92,14 @@ class SlipPid:
 
 
 def run_pid(scene, plant, surface, kp, ki):
-    """One stop on `surface` with the Python PID in the loop: the brakelab.Result."""
-    sets = {"road.surface": surface}
-    sim = brakelab.Simulation(scene, plant=plant, set=sets)  # for the PID's model and period
-    return brakelab.run(scene, plant=plant, set=sets, controller=SlipPid(sim, kp=kp, ki=ki))
+    """One stop on `surface` with the Python PID in the loop, period by period: the Result."""
+    sim = brakelab.Simulation(scene, plant=plant, set={"road.surface": surface})
+    pid = SlipPid(sim, kp=kp, ki=ki)
+    obs, _ = sim.reset()
+    while not sim.done:
+        command, signals = pid(obs)
+        obs, _, _, _, _ = sim.step(command, diagnostics=signals)
+    return sim.result()
 
 
 def main():
@@ -103,8 +108,9 @@ def main():
     ap.add_argument("--plant", default="bullet", choices=["bullet", "analytic"])
     ap.add_argument("--surfaces", default="dry_asphalt,snow",
                     help="two road.surface presets, comma-separated")
-    ap.add_argument("--kp", default="2000,4000,8000", help="candidate kp [N·m], comma-separated")
-    ap.add_argument("--ki", default="2e4,5e4,1e5", help="candidate ki [N·m/s], comma-separated")
+    ap.add_argument("--kp", default="2000,4000,8000,16000",
+                    help="candidate kp [N·m], comma-separated")
+    ap.add_argument("--ki", default="2e5,8e5,3.2e6", help="candidate ki [N·m/s], comma-separated")
     ap.add_argument("--out", help="figure file (PNG) of the winner's slip; needs matplotlib")
     args = ap.parse_args()
     surfaces = args.surfaces.split(",")
@@ -125,8 +131,8 @@ def main():
     results = {s: run_pid(args.scene, args.plant, s, kp, ki) for s in surfaces}
     for s, r in results.items():
         m = r.summary
-        print(f"  {s}: stop in {m['stopping_distance_m']:.3f} m (ideal {m['ideal_distance_m']:.3f} m, "
-              f"ratio {m['distance_ratio']:.4f}), slip RMS {m['slip_rms_error']:.5f}, "
+        print(f"  {s}: stop in {m['stopping_distance_m']:.3f} m "
+              f"(ideal {m['ideal_distance_m']:.3f} m, ratio {m['distance_ratio']:.4f}), slip RMS {m['slip_rms_error']:.5f}, "
               f"locked: {'yes' if m['wheel_locked'] else 'no'}")
 
     if not args.out:

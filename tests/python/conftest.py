@@ -4,6 +4,7 @@ ctest sets PYTHONPATH to the built module, BRAKELAB_SOURCE_DIR to the source tre
 BRAKELAB_BINARY to the built `brakelab` CLI, which every bit-for-bit comparison runs.
 """
 import csv
+import importlib.util
 import json
 import math
 import os
@@ -60,6 +61,15 @@ def same_value(ours, theirs):
     if isinstance(ours, bool) or isinstance(theirs, bool):
         return ours is theirs
     return ours == theirs
+
+
+def slip_pid_class():
+    """examples/python/slip_pid.py's SlipPid: the Python twin of controller.type = "pid"."""
+    path = SOURCE_DIR / "examples" / "python" / "slip_pid.py"
+    spec = importlib.util.spec_from_file_location("slip_pid", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.SlipPid
 
 
 @pytest.fixture(scope="session")

@@ -5,6 +5,7 @@ import sys
 import threading
 
 import numpy as np
+import pytest
 
 from conftest import CAR, QUARTER
 
@@ -97,3 +98,80 @@ def test_four_threads_at_once_on_both_plants_in_a_fresh_interpreter_all_finish()
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip() == str(sorted(
         (f"{plant}{i}", True) for plant in ("analytic", "bullet") for i in range(2))), p.stdout
+
+
+# Simulations stepped from Python (python/README.md, "Controllers in the loop").
+
+def step_to_the_end(brakelab, scene, plant, command):
+    sim = brakelab.Simulation(scene, plant=plant)
+    while not sim.done:
+        sim.step(command)
+    return sim.result().trace_block
+
+
+def test_simulations_stepped_in_four_threads_at_once_give_their_results_alone(brakelab):
+    cases = [(QUARTER, "bullet", 900.0), (QUARTER, "analytic", 1100.0),
+             (CAR, "bullet", [900.0, 900.0, 500.0, 500.0]),
+             (CAR, "analytic", [800.0, 800.0, 400.0, 400.0])]
+    alone = [step_to_the_end(brakelab, *c) for c in cases]
+    results = [None] * len(cases)
+
+    def work(i):
+        results[i] = step_to_the_end(brakelab, *cases[i])
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(len(cases))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(alone, results):
+        assert b is not None
+        np.testing.assert_array_equal(a, b)
+
+
+def test_a_python_thread_makes_progress_while_a_simulation_steps(brakelab):
+    # One step of 1 s (10 000 Bullet steps, long enough for the spinning thread to wake): with a
+    # 2 s switch interval it could not count once between `before` and `after` had the step held
+    # the GIL (as above).
+    sim = brakelab.Simulation(QUARTER, plant="bullet",
+                              set={"sim.control_period_s": 1.0, "sim.output_period_s": 1.0})
+    ticks = [0]
+    stop = threading.Event()
+
+    def spin():
+        while not stop.is_set():
+            ticks[0] += 1
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(2.0)
+    t = threading.Thread(target=spin)
+    t.start()
+    try:
+        before = ticks[0]
+        obs, *_ = sim.step(500.0)
+        after = ticks[0]
+    finally:
+        stop.set()
+        t.join()
+        sys.setswitchinterval(old)
+    assert obs["t_s"] == pytest.approx(1.0)
+    assert after - before > 0
+
+
+def test_a_second_call_on_a_simulation_in_use_raises_instead_of_racing_it(brakelab):
+    # The command's conversion runs inside step: a call it makes on the same simulation meets the
+    # guard a second thread's call would meet.
+    sim = brakelab.Simulation(QUARTER, plant="analytic")
+    raised = []
+
+    class Command:
+        def __array__(self, dtype=None):
+            try:
+                sim.state()
+            except RuntimeError as e:
+                raised.append(str(e))
+            return np.array(500.0)
+
+    sim.step(Command())
+    assert raised and "another thread is using this Simulation" in raised[0]
+    assert sim.time > 0.0  # the step itself went on
