@@ -224,7 +224,7 @@ class PySimulation {
         plant_(ParsePlant(plant)),
         overrides_(Overrides(set)),
         reward_(ParseReward(reward)) {
-    Load();
+    Load(std::nullopt);
     Build();
   }
 
@@ -239,18 +239,20 @@ class PySimulation {
   PySimulation(const PySimulation&) = delete;
   PySimulation& operator=(const PySimulation&) = delete;
 
-  // Gymnasium's reset: (observation, info). A seed is the sensors' noise seed (sensors.seed).
-  py::tuple Reset(const py::object& seed) {
+  // Gymnasium's reset: (observation, info). A seed is the sensors' noise seed (sensors.seed);
+  // Gymnasium's `options` are accepted empty (there are none).
+  py::tuple Reset(const py::object& seed, const py::object& options) {
     InUse use(in_use_, "reset");
+    if (!options.is_none() && !(py::isinstance<py::dict>(options) && py::len(options) == 0)) {
+      throw py::value_error("options: expected None or an empty dict (there are no reset options)");
+    }
     if (!seed.is_none()) {
       if (PyBool_Check(seed.ptr()) || !py::isinstance<py::int_>(seed)) {
         throw py::type_error("seed: expected None or an int, got " + TypeName(seed));
       }
-      seed_ = py::str(seed).cast<std::string>();
-      Load();
-      fresh_ = false;
+      Load(py::str(seed).cast<std::string>());
     }
-    if (!fresh_) Build();
+    if (!fresh_ || !session_) Build();
     return py::make_tuple(Observation(), Info());
   }
 
@@ -313,11 +315,11 @@ class PySimulation {
     InUse use(in_use_, "state");
     py::dict d;
     if (!scene_.is_car()) {
-      const PlantState& s = session_->quarter_state();
+      const PlantState& s = Session().quarter_state();
       for (const auto& f : kQuarterStateFields) d[f.name] = s.*f.member;
       return d;
     }
-    const CarState& s = session_->car_state();
+    const CarState& s = Session().car_state();
     for (const auto& f : kCarBodyFields) d[f.name] = s.*f.member;
     d["support_lost"] = s.support_lost;
     for (const auto& f : kCarWheelFields) {
@@ -363,13 +365,14 @@ class PySimulation {
   py::dict Trace() {
     if (done_) return Result().trace();
     InUse use(in_use_, "trace");
+    SceneSession& session = Session();
     auto so_far = std::make_shared<RunResult>();
     {
       py::gil_scoped_release release;
       if (scene_.is_car()) {
-        so_far->table = session_->car_trace();
+        so_far->table = session.car_trace();
       } else {
-        so_far->trace = session_->quarter_trace();
+        so_far->trace = session.quarter_trace();
       }
     }
     return ViewTrace(so_far, scene_.is_car()).by_name;
@@ -382,25 +385,35 @@ class PySimulation {
   }
 
  private:
-  // Loads the scene as `brakelab run` does (SceneError before anything is built), with the seed.
-  void Load() {
+  // Loads the scene as `brakelab run` does, with a new seed if given, else the last one (a
+  // SceneError leaves the simulation as it was). The run is built by Build.
+  void Load(const std::optional<std::string>& seed) {
     std::vector<std::string> overrides = overrides_;
-    if (seed_) overrides.push_back("sensors.seed=" + *seed_);
+    if (seed || seed_) overrides.push_back("sensors.seed=" + seed.value_or(seed_.value_or("")));
     Scene scene;
     {
       py::gil_scoped_release release;
       scene = LoadScene(path_, overrides);
     }
     if (plant_) scene.plant = *plant_;  // as --plant: after the scene was checked
+    if (seed) seed_ = seed;
     std::unique_lock<std::mutex> turn(BulletMutex(), std::defer_lock);
     if (session_ && scene_.plant == PlantKind::kBullet) turn.lock();
     session_.reset();  // built from the old scene
     scene_ = std::move(scene);
   }
 
+  SceneSession& Session() {
+    if (!session_) throw std::runtime_error("the run could not be built: reset() builds it again");
+    return *session_;
+  }
+
   // (Re)builds the run from the scene: the plant at rest at its initial speed, the first
   // observation.
   void Build() {
+    result_.reset();
+    py_result_.reset();
+    done_ = fresh_ = false;
     {
       py::gil_scoped_release release;
       std::unique_lock<std::mutex> turn(BulletMutex(), std::defer_lock);
@@ -408,8 +421,6 @@ class PySimulation {
       session_.reset();
       session_ = std::make_unique<SceneSession>(scene_, CommandSource::kExternal);
     }
-    result_.reset();
-    py_result_.reset();
     fresh_ = true;
     Sync();
   }
@@ -421,31 +432,31 @@ class PySimulation {
                                " at t = " + std::to_string(time_s_) +
                                " s); reset() starts it again");
     }
+    SceneSession& session = Session();
     fresh_ = false;
     {
       py::gil_scoped_release release;
       std::unique_lock<std::mutex> turn(BulletMutex(), std::defer_lock);
       if (scene_.plant == PlantKind::kBullet) turn.lock();
       const auto n = static_cast<size_t>(wheels());
-      session_->Step(std::span<const double>(c.torque_nm.data(), n),
-                     c.has_diagnostics
-                         ? std::span<const ControllerDiagnostics>(c.diagnostics.data(), n)
-                         : std::span<const ControllerDiagnostics>());
-      if (session_->done()) {
-        result_ = std::make_shared<const RunResult>(session_->TakeResult());
-      }
+      session.Step(std::span<const double>(c.torque_nm.data(), n),
+                   c.has_diagnostics
+                       ? std::span<const ControllerDiagnostics>(c.diagnostics.data(), n)
+                       : std::span<const ControllerDiagnostics>());
+      if (session.done()) result_ = std::make_shared<const RunResult>(session.TakeResult());
     }
     Sync();
   }
 
   // The values Python reads between calls, from the session.
   void Sync() {
-    done_ = session_->done();
-    time_s_ = session_->time_s();
-    slip_error_sq_s_ = session_->slip_error_sq_s();
-    const std::span<const BrakeMeasurement> m = session_->measurements();
+    SceneSession& session = Session();
+    done_ = session.done();
+    time_s_ = session.time_s();
+    slip_error_sq_s_ = session.slip_error_sq_s();
+    const std::span<const BrakeMeasurement> m = session.measurements();
     std::copy(m.begin(), m.end(), measurements_.begin());
-    if (done_ && !result_) result_ = std::make_shared<const RunResult>(session_->TakeResult());
+    if (done_ && !result_) result_ = std::make_shared<const RunResult>(session.TakeResult());
   }
 
   py::dict Info() const {
@@ -495,6 +506,7 @@ void RegisterSimulation(py::module_& m) {
            py::arg("set") = py::none(), py::arg("reward") = py::none(),
            "Loads and checks the scene as brakelab.run does and builds its run, ready to step.")
       .def("reset", &PySimulation::Reset, py::kw_only(), py::arg("seed") = py::none(),
+           py::arg("options") = py::none(),
            "Starts the run again: (observation, info). seed: the sensors' noise seed.")
       .def("step", &PySimulation::Step, py::arg("command"), py::kw_only(),
            py::arg("diagnostics") = py::none(),

@@ -252,3 +252,23 @@ def test_an_exception_in_the_controller_reaches_the_caller_unchanged(brakelab):
 
     with pytest.raises(Stop, match="enough"):
         brakelab.run(QUARTER, plant="analytic", controller=controller)
+
+
+def test_reset_takes_gymnasiums_options_only_empty(brakelab):
+    sim = brakelab.Simulation(QUARTER, plant="analytic")
+    obs, info = sim.reset(seed=None, options={})
+    assert obs["t_s"] == 0.0
+    with pytest.raises(ValueError, match="options: expected None or an empty dict"):
+        sim.reset(options={"noise": 0.1})
+
+
+def test_a_refused_seed_leaves_the_simulation_as_it_was(brakelab):
+    sim = brakelab.Simulation(SENSORS, plant="analytic", set={"sim.max_time_s": 0.2})
+    sim.reset(seed=3)
+    run_out(sim, 300.0)
+    three = sim.result().trace_block.copy()
+    with pytest.raises(brakelab.SceneError):
+        sim.reset(seed=-1)
+    sim.reset()  # still seed 3
+    run_out(sim, 300.0)
+    np.testing.assert_array_equal(sim.result().trace_block, three)
