@@ -136,8 +136,7 @@ TippingAngles TippingAnglesOf(const CarDef& car) {
   return {std::atan2(0.5 * car.track_width_m, h), std::atan2(a, h), std::atan2(b, h)};
 }
 
-bool PastTippingAngle(const CarDef& car, const CarState& s) {
-  const TippingAngles t = TippingAnglesOf(car);
+bool PastTippingAngle(const TippingAngles& t, const CarState& s) {
   return std::abs(s.roll_rad) > t.roll_rad || s.pitch_rad > t.pitch_nose_down_rad ||
          -s.pitch_rad > t.pitch_nose_up_rad;
 }
@@ -353,7 +352,7 @@ struct CarBrakingSession::Impl {
     AppendRow(s, body, in, row);
     // An overturned car ends the run where it happened (docs/design.md §9, "Lift-off and
     // overturning"): nothing after it is a braking result.
-    if (s.support_lost || PastTippingAngle(car, s)) {
+    if (s.support_lost || PastTippingAngle(tipping, s)) {
       overturned = true;
       prev_row = row;
       done = true;
@@ -444,6 +443,7 @@ struct CarBrakingSession::Impl {
   const std::array<ControlLoop*, kCarWheels> loops;
   const CarRunDef car_run;
   const CarDef car;
+  const TippingAngles tipping = TippingAnglesOf(car);  // once: three arctangents
   const RunDef def;
   Driver driver;
   const double h;

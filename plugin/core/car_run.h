@@ -38,7 +38,10 @@ struct TippingAngles {
   double roll_rad = 0.0, pitch_nose_down_rad = 0.0, pitch_nose_up_rad = 0.0;
 };
 TippingAngles TippingAnglesOf(const CarDef& car);
-bool PastTippingAngle(const CarDef& car, const CarState& s);
+bool PastTippingAngle(const TippingAngles& t, const CarState& s);
+inline bool PastTippingAngle(const CarDef& car, const CarState& s) {
+  return PastTippingAngle(TippingAnglesOf(car), s);
+}
 
 // What the car's run adds to the quarter car's RunDef: the driver (open-loop steering or the lane
 // keeper) and the ABS's axle strategy.
