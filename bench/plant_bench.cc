@@ -274,12 +274,14 @@ BENCHMARK(BM_CarDryAbs)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 // scenes/car_dry_100kmh.toml from file to summary on each plant, the trace dropped (DiscardTrace):
 // the analytic car with its body dynamics (the default) and with the quasi-static transfer.
-void CarScene(benchmark::State& state, const char* plant, const char* load_transfer) {
+void CarScene(benchmark::State& state, const char* plant, const char* load_transfer,
+              const char* analytic_step = "adaptive") {
   double simulated_s = 0.0;
   for (auto _ : state) {
     const Scene scene = LoadScene(BRAKELAB_SOURCE_DIR "/scenes/car_dry_100kmh.toml",
                                   {std::string("sim.plant=\"") + plant + "\"",
-                                   std::string("vehicle.load_transfer=\"") + load_transfer + "\""});
+                                   std::string("vehicle.load_transfer=\"") + load_transfer + "\"",
+                                   std::string("sim.analytic_car_step=\"") + analytic_step + "\""});
     auto p = BuildCarPlant(scene);
     std::array<std::unique_ptr<ControlLoop>, kCarWheels> owned;
     std::array<ControlLoop*, kCarWheels> loops{};
@@ -298,6 +300,9 @@ void CarScene(benchmark::State& state, const char* plant, const char* load_trans
 BENCHMARK_CAPTURE(CarScene, bullet, "bullet", "dynamic")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(CarScene, analytic, "analytic", "dynamic")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(CarScene, analytic_quasi_static, "analytic", "quasi_static")
+    ->Unit(benchmark::kMillisecond);
+// The fine reference (RK4 at 1e-4 s every step): the baseline the adaptive step is quoted against.
+BENCHMARK_CAPTURE(CarScene, analytic_fixed, "analytic", "dynamic", "fixed")
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
