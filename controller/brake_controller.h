@@ -34,6 +34,26 @@ struct ControllerDiagnostics {
   double theta_hat = 0.0, delta_hat = 0.0, d_hat = 0.0;
 };
 
+// The signals' names, the one list a controller from outside names them by (a C plug-in's
+// diagnostics, controller/controller_plugin.h; a Python controller's, python/README.md).
+struct DiagnosticSignal {
+  const char* name;
+  double ControllerDiagnostics::*member;
+};
+inline constexpr DiagnosticSignal kDiagnosticSignals[] = {
+    {"slip", &ControllerDiagnostics::slip},
+    {"slip_rate", &ControllerDiagnostics::slip_rate},
+    {"e1", &ControllerDiagnostics::e1},
+    {"e2", &ControllerDiagnostics::e2},
+    {"s", &ControllerDiagnostics::s},
+    {"f", &ControllerDiagnostics::f},
+    {"g", &ControllerDiagnostics::g},
+    {"u", &ControllerDiagnostics::u},
+    {"theta_hat", &ControllerDiagnostics::theta_hat},
+    {"delta_hat", &ControllerDiagnostics::delta_hat},
+    {"d_hat", &ControllerDiagnostics::d_hat},
+};
+
 // Commands a controller returned that are not a brake torque: not finite, negative, or above the
 // brake's maximum. Only a C plug-in can return one; the host holds the previous command in their
 // place (controller/README.md, "C plug-ins": the rule).

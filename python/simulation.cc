@@ -41,21 +41,6 @@ constexpr Field<BrakeMeasurement> kObservationFields[] = {
     {"slip_ref_accel", &BrakeMeasurement::slip_ref_accel},
 };
 
-// A controller's internal signals for the trace (ControllerDiagnostics).
-constexpr Field<ControllerDiagnostics> kDiagnosticFields[] = {
-    {"slip", &ControllerDiagnostics::slip},
-    {"slip_rate", &ControllerDiagnostics::slip_rate},
-    {"e1", &ControllerDiagnostics::e1},
-    {"e2", &ControllerDiagnostics::e2},
-    {"s", &ControllerDiagnostics::s},
-    {"f", &ControllerDiagnostics::f},
-    {"g", &ControllerDiagnostics::g},
-    {"u", &ControllerDiagnostics::u},
-    {"theta_hat", &ControllerDiagnostics::theta_hat},
-    {"delta_hat", &ControllerDiagnostics::delta_hat},
-    {"d_hat", &ControllerDiagnostics::d_hat},
-};
-
 // The plants' true states (PlantState, plugin/core/plant.h; CarState, plugin/core/car_state.h).
 constexpr Field<PlantState> kQuarterStateFields[] = {
     {"t_s", &PlantState::t_s},
@@ -173,13 +158,13 @@ Commands ParseCommands(const py::handle& command, const py::handle& diagnostics,
   }
   for (const auto& [k, v] : py::reinterpret_borrow<py::dict>(diagnostics)) {
     const std::string key = py::str(k).cast<std::string>();
-    const Field<ControllerDiagnostics>* field = nullptr;
-    for (const auto& f : kDiagnosticFields) {
+    const DiagnosticSignal* field = nullptr;
+    for (const DiagnosticSignal& f : kDiagnosticSignals) {
       if (key == f.name) field = &f;
     }
     if (!field) {
       std::string names;
-      for (const auto& f : kDiagnosticFields)
+      for (const DiagnosticSignal& f : kDiagnosticSignals)
         names += (names.empty() ? "" : ", ") + std::string(f.name);
       throw py::value_error("diagnostics: unknown signal '" + key + "'; expected one of " + names);
     }

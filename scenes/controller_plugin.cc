@@ -150,24 +150,11 @@ class PluginController final : public BrakeController {
     const double* values = nullptr;
     const int n = library_->table().diagnostics(instance_.get(), &names, &values);
     if (n <= 0 || !names || !values) return;
-    const std::array<std::pair<const char*, double ControllerDiagnostics::*>, 11> fields = {{
-        {"slip", &ControllerDiagnostics::slip},
-        {"slip_rate", &ControllerDiagnostics::slip_rate},
-        {"e1", &ControllerDiagnostics::e1},
-        {"e2", &ControllerDiagnostics::e2},
-        {"s", &ControllerDiagnostics::s},
-        {"f", &ControllerDiagnostics::f},
-        {"g", &ControllerDiagnostics::g},
-        {"u", &ControllerDiagnostics::u},
-        {"theta_hat", &ControllerDiagnostics::theta_hat},
-        {"delta_hat", &ControllerDiagnostics::delta_hat},
-        {"d_hat", &ControllerDiagnostics::d_hat},
-    }};
     diag_.valid = true;
     for (int i = 0; i < n; ++i) {
       if (!names[i]) continue;
-      for (const auto& [name, field] : fields) {
-        if (std::strcmp(names[i], name) == 0) diag_.*field = values[i];
+      for (const DiagnosticSignal& signal : kDiagnosticSignals) {
+        if (std::strcmp(names[i], signal.name) == 0) diag_.*signal.member = values[i];
       }
     }
   }

@@ -12,6 +12,7 @@
 
 #include "brakelab/controller/speed_estimator.h"
 #include "brakelab/controller/surface_identifier.h"
+#include "brakelab/plugin/core/session_step.h"
 #include "brakelab/plugin/core/slip_metrics.h"
 
 namespace brakelab {
@@ -249,7 +250,7 @@ struct CarBrakingSession::Impl {
     if (done) {
       Finish();
     } else {
-      PrepareMeasurements();
+      PrepareMeasurement();
     }
   }
 
@@ -268,7 +269,7 @@ struct CarBrakingSession::Impl {
 
   // At a control instant, before the controllers compute: the ECU samples its sensors, the
   // identifiers update, and each wheel's measurement is assembled.
-  void PrepareMeasurements() {
+  void PrepareMeasurement() {
     if (ecu) {
       ecu->Sample(s.t_s, (s.speed_mps - v_at_tick) / ts, ts);
       v_at_tick = s.speed_mps;
@@ -498,32 +499,11 @@ double CarBrakingSession::slip_error_sq_s() const {
   return sum_sq;
 }
 
-void CarBrakingSession::Step() {
-  Impl& r = *impl_;
-  RequireSteppable(r.done, r.failure);
-  try {
-    for (int k = 0; k < r.control_every && !r.done; ++k) r.PhysicsStep();
-    if (r.done) {
-      r.Finish();
-    } else {
-      r.PrepareMeasurements();
-    }
-  } catch (const std::exception& e) {
-    r.failure = e.what();
-    throw;
-  }
-}
+void CarBrakingSession::Step() { StepOneControlPeriod(*impl_); }
 
-const RunResult& CarBrakingSession::result() const {
-  RequireResult(impl_->done, impl_->taken);
-  return impl_->result;
-}
+const RunResult& CarBrakingSession::result() const { return FinishedResult(*impl_); }
 
-RunResult CarBrakingSession::TakeResult() {
-  RequireResult(impl_->done, impl_->taken);
-  impl_->taken = true;
-  return std::move(impl_->result);
-}
+RunResult CarBrakingSession::TakeResult() { return TakeFinishedResult(*impl_); }
 
 RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWheels>& loops,
                         const CarRunDef& car_run, const CarDef& car, const Road& road,

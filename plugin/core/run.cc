@@ -13,6 +13,7 @@
 #include "brakelab/controller/speed_estimator.h"
 #include "brakelab/controller/surface_identifier.h"
 #include "brakelab/controller/validate.h"
+#include "brakelab/plugin/core/session_step.h"
 #include "brakelab/plugin/core/slip_metrics.h"
 
 namespace brakelab {
@@ -107,20 +108,6 @@ class QuarterTrace {
   TraceSink* sink_;
   double last_t_s_ = kNaN;
 };
-
-}  // namespace
-
-void RequireSteppable(bool done, const std::string& failure) {
-  if (!failure.empty()) throw std::logic_error("the run failed earlier: " + failure);
-  if (done) throw std::logic_error("the run has ended: nothing is left to step");
-}
-
-void RequireResult(bool done, bool taken) {
-  if (!done) throw std::logic_error("the run has not ended: its result is not ready");
-  if (taken) throw std::logic_error("the run's result was already taken");
-}
-
-namespace {
 
 [[noreturn]] void FailGuard(const std::string& plant, double t_s, const std::string& what) {
   std::ostringstream os;
@@ -387,32 +374,11 @@ bool BrakingSession::done() const { return impl_->done; }
 double BrakingSession::slip_error_sq_s() const { return impl_->metrics.sum_sq(); }
 const std::vector<TraceRow>& BrakingSession::trace() const { return impl_->result.trace; }
 
-void BrakingSession::Step() {
-  Impl& r = *impl_;
-  RequireSteppable(r.done, r.failure);
-  try {
-    for (int k = 0; k < r.control_every && !r.done; ++k) r.PhysicsStep();
-    if (r.done) {
-      r.Finish();
-    } else {
-      r.PrepareMeasurement();
-    }
-  } catch (const std::exception& e) {
-    r.failure = e.what();
-    throw;
-  }
-}
+void BrakingSession::Step() { StepOneControlPeriod(*impl_); }
 
-const RunResult& BrakingSession::result() const {
-  RequireResult(impl_->done, impl_->taken);
-  return impl_->result;
-}
+const RunResult& BrakingSession::result() const { return FinishedResult(*impl_); }
 
-RunResult BrakingSession::TakeResult() {
-  RequireResult(impl_->done, impl_->taken);
-  impl_->taken = true;
-  return std::move(impl_->result);
-}
+RunResult BrakingSession::TakeResult() { return TakeFinishedResult(*impl_); }
 
 RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def,
                      TraceSink* sink) {

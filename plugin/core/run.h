@@ -214,11 +214,6 @@ class BrakingSession {
   std::unique_ptr<Impl> impl_;
 };
 
-// The sessions' shared refusals (std::logic_error): a Step after the end or after a step that
-// threw (`failure`, its message), a result before the end or taken twice.
-void RequireSteppable(bool done, const std::string& failure);
-void RequireResult(bool done, bool taken);
-
 // Runs to the stop rule: BrakingSession stepped until done. The trace rows are kept in
 // RunResult.trace, or, given a sink, handed to it and not kept (memory then stays bounded
 // however long the run); the summary is the same either way, its metrics being computed from

@@ -45,10 +45,12 @@ def test_two_bullet_runs_in_two_threads_both_finish_with_the_sequential_results(
         np.testing.assert_array_equal(alone.trace_block, r.trace_block)
 
 
-def test_a_python_thread_makes_progress_while_a_run_steps(brakelab):
-    # With a 2 s switch interval (the run takes a fraction of it), a thread that holds the GIL
-    # keeps it for the whole call: had the run held it, the spinning thread could not count once
-    # between `before` and `after`.
+def ticks_during(call):
+    """Runs call() while another thread counts; returns (call's value, the count meanwhile).
+
+    With a 2 s switch interval (the call takes a fraction of it), a thread that holds the GIL
+    keeps it for the whole call: had the call held it, the counting thread could not count once.
+    """
     ticks = [0]
     stop = threading.Event()
 
@@ -62,14 +64,19 @@ def test_a_python_thread_makes_progress_while_a_run_steps(brakelab):
     t.start()
     try:
         before = ticks[0]
-        r = brakelab.run(QUARTER, plant="bullet")
+        value = call()
         after = ticks[0]
     finally:
         stop.set()
         t.join()
         sys.setswitchinterval(old)
+    return value, after - before
+
+
+def test_a_python_thread_makes_progress_while_a_run_steps(brakelab):
+    r, ticks = ticks_during(lambda: brakelab.run(QUARTER, plant="bullet"))
     assert r.summary["stopped"]
-    assert after - before > 0
+    assert ticks > 0
 
 
 # Each thread's first call in a fresh interpreter: numpy is not imported yet, so the module's
@@ -130,32 +137,12 @@ def test_simulations_stepped_in_four_threads_at_once_give_their_results_alone(br
 
 
 def test_a_python_thread_makes_progress_while_a_simulation_steps(brakelab):
-    # One step of 1 s (10 000 Bullet steps, long enough for the spinning thread to wake): with a
-    # 2 s switch interval it could not count once between `before` and `after` had the step held
-    # the GIL (as above).
+    # One step of 1 s (10 000 Bullet steps), long enough for the counting thread to wake.
     sim = brakelab.Simulation(QUARTER, plant="bullet",
                               set={"sim.control_period_s": 1.0, "sim.output_period_s": 1.0})
-    ticks = [0]
-    stop = threading.Event()
-
-    def spin():
-        while not stop.is_set():
-            ticks[0] += 1
-
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(2.0)
-    t = threading.Thread(target=spin)
-    t.start()
-    try:
-        before = ticks[0]
-        obs, *_ = sim.step(500.0)
-        after = ticks[0]
-    finally:
-        stop.set()
-        t.join()
-        sys.setswitchinterval(old)
+    (obs, *_), ticks = ticks_during(lambda: sim.step(500.0))
     assert obs["t_s"] == pytest.approx(1.0)
-    assert after - before > 0
+    assert ticks > 0
 
 
 def test_a_second_call_on_a_simulation_in_use_raises_instead_of_racing_it(brakelab):
