@@ -13,7 +13,8 @@ scene's load to the finished result, in this process:
 
 The variants run interleaved, `--repeats` times each; the table gives the median wall time with
 the spread (min–max), the wall time per control period, the real-time factor (simulated time /
-wall time) and the ratio to cpp_pid (cpp_constant for step_constant). Both PIDs make the same run
+wall time) and the ratio to cpp_pid (cpp_constant for step_constant), then the same by the
+process's CPU time, which other processes on a shared machine disturb less. Both PIDs make the same run
 bit for bit (tests/python/test_controller_loop.py), so the difference is the loop's overhead.
 
     PYTHONPATH=build/python python3 python/step_overhead.py --repeats 7
@@ -96,24 +97,28 @@ def main():
     args = ap.parse_args()
     for plant in args.plant or ["analytic", "bullet"]:
         walls = {name: [] for name in VARIANTS}
+        cpus = {name: [] for name in VARIANTS}
         summaries = {}
         for _ in range(args.repeats):
             for name, (setup, _) in VARIANTS.items():
                 run = setup(plant)  # a fresh PID each time: SlipPid keeps its state
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 summaries[name] = run()
                 walls[name].append(time.perf_counter() - t0)
-        print(f"{plant} plant, {args.repeats} repeats: median wall [min, max], per control period, "
-              "real-time factor, ratio to its baseline")
+                cpus[name].append(time.process_time() - c0)
+        print(f"{plant} plant, {args.repeats} repeats: median wall time [min, max] and per "
+              "control period, the real-time factor by it, the ratio to the variant's baseline; "
+              "the same by CPU time")
         for name, (_, baseline) in VARIANTS.items():
             s = summaries[name]
             periods = s["physics_steps"]  # the scene's control period is its physics step
-            w = statistics.median(walls[name])
+            w, c = statistics.median(walls[name]), statistics.median(cpus[name])
             ratio = w / statistics.median(walls[baseline]) if baseline else 1.0
-            print(f"  {name:14s} {w * 1e3:7.1f} ms [{min(walls[name]) * 1e3:6.1f}, "
-                  f"{max(walls[name]) * 1e3:6.1f}]  {w / periods * 1e6:6.1f} µs  "
-                  f"{s['stopping_time_s'] / w:6.1f} × real time  {ratio:5.2f} ×")
-
+            cpu_ratio = c / statistics.median(cpus[baseline]) if baseline else 1.0
+            print(f"  {name:14s} {w * 1e3:6.1f} ms [{min(walls[name]) * 1e3:5.1f}, "
+                  f"{max(walls[name]) * 1e3:5.1f}] {w / periods * 1e6:5.1f} µs "
+                  f"{s['stopping_time_s'] / w:5.1f} × real time {ratio:4.2f} × | "
+                  f"CPU {c / periods * 1e6:5.1f} µs {s['stopping_time_s'] / c:5.1f} × {cpu_ratio:4.2f} ×")
 
 if __name__ == "__main__":
     main()
