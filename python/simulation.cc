@@ -123,8 +123,8 @@ struct Commands {
 // Reads `n` numbers from `value` (a number for one wheel, else a sequence or array of shape
 // (n,)) into `out`. `name` and `expected` make the refusals: TypeError for what is not numbers,
 // ValueError for a wrong shape.
-void ReadPerWheel(const py::handle& value, int n, const std::string& name,
-                  const std::string& expected, double* out) {
+void ReadPerWheel(const py::handle& value, int n, const std::string& name, const char* expected,
+                  double* out) {
   if (value.is_none() || PyBool_Check(value.ptr())) {
     throw py::type_error(name + ": expected " + expected + ", got " + TypeName(value));
   }
@@ -146,11 +146,11 @@ void ReadPerWheel(const py::handle& value, int n, const std::string& name,
 
 Commands ParseCommands(const py::handle& command, const py::handle& diagnostics, int n) {
   Commands c;
-  const std::string torques =
-      n == 1 ? "a brake torque in N·m (a float)"
-             : "4 brake torques in N·m, one per wheel (fl, fr, rl, rr): a sequence or an array "
-               "of shape (4,)";
-  ReadPerWheel(command, n, "command", torques, c.torque_nm.data());
+  ReadPerWheel(command, n, "command",
+               n == 1 ? "a brake torque in N·m (a float)"
+                      : "4 brake torques in N·m, one per wheel (fl, fr, rl, rr): a sequence or "
+                        "an array of shape (4,)",
+               c.torque_nm.data());
   if (diagnostics.is_none()) return c;
   if (!py::isinstance<py::dict>(diagnostics)) {
     throw py::type_error("diagnostics: expected a dict of signal name: value, got " +
