@@ -41,21 +41,6 @@ constexpr Field<BrakeMeasurement> kObservationFields[] = {
     {"slip_ref_accel", &BrakeMeasurement::slip_ref_accel},
 };
 
-// A controller's internal signals for the trace (ControllerDiagnostics).
-constexpr Field<ControllerDiagnostics> kDiagnosticFields[] = {
-    {"slip", &ControllerDiagnostics::slip},
-    {"slip_rate", &ControllerDiagnostics::slip_rate},
-    {"e1", &ControllerDiagnostics::e1},
-    {"e2", &ControllerDiagnostics::e2},
-    {"s", &ControllerDiagnostics::s},
-    {"f", &ControllerDiagnostics::f},
-    {"g", &ControllerDiagnostics::g},
-    {"u", &ControllerDiagnostics::u},
-    {"theta_hat", &ControllerDiagnostics::theta_hat},
-    {"delta_hat", &ControllerDiagnostics::delta_hat},
-    {"d_hat", &ControllerDiagnostics::d_hat},
-};
-
 // The plants' true states (PlantState, plugin/core/plant.h; CarState, plugin/core/car_state.h).
 constexpr Field<PlantState> kQuarterStateFields[] = {
     {"t_s", &PlantState::t_s},
@@ -138,8 +123,8 @@ struct Commands {
 // Reads `n` numbers from `value` (a number for one wheel, else a sequence or array of shape
 // (n,)) into `out`. `name` and `expected` make the refusals: TypeError for what is not numbers,
 // ValueError for a wrong shape.
-void ReadPerWheel(const py::handle& value, int n, const std::string& name,
-                  const std::string& expected, double* out) {
+void ReadPerWheel(const py::handle& value, int n, const std::string& name, const char* expected,
+                  double* out) {
   if (value.is_none() || PyBool_Check(value.ptr())) {
     throw py::type_error(name + ": expected " + expected + ", got " + TypeName(value));
   }
@@ -161,11 +146,11 @@ void ReadPerWheel(const py::handle& value, int n, const std::string& name,
 
 Commands ParseCommands(const py::handle& command, const py::handle& diagnostics, int n) {
   Commands c;
-  const std::string torques =
-      n == 1 ? "a brake torque in N·m (a float)"
-             : "4 brake torques in N·m, one per wheel (fl, fr, rl, rr): a sequence or an array "
-               "of shape (4,)";
-  ReadPerWheel(command, n, "command", torques, c.torque_nm.data());
+  ReadPerWheel(command, n, "command",
+               n == 1 ? "a brake torque in N·m (a float)"
+                      : "4 brake torques in N·m, one per wheel (fl, fr, rl, rr): a sequence or "
+                        "an array of shape (4,)",
+               c.torque_nm.data());
   if (diagnostics.is_none()) return c;
   if (!py::isinstance<py::dict>(diagnostics)) {
     throw py::type_error("diagnostics: expected a dict of signal name: value, got " +
@@ -173,13 +158,13 @@ Commands ParseCommands(const py::handle& command, const py::handle& diagnostics,
   }
   for (const auto& [k, v] : py::reinterpret_borrow<py::dict>(diagnostics)) {
     const std::string key = py::str(k).cast<std::string>();
-    const Field<ControllerDiagnostics>* field = nullptr;
-    for (const auto& f : kDiagnosticFields) {
+    const DiagnosticSignal* field = nullptr;
+    for (const DiagnosticSignal& f : kDiagnosticSignals) {
       if (key == f.name) field = &f;
     }
     if (!field) {
       std::string names;
-      for (const auto& f : kDiagnosticFields)
+      for (const DiagnosticSignal& f : kDiagnosticSignals)
         names += (names.empty() ? "" : ", ") + std::string(f.name);
       throw py::value_error("diagnostics: unknown signal '" + key + "'; expected one of " + names);
     }
