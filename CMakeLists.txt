@@ -13,7 +13,7 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
-# Options (README, "Use from your project"). Tests and benchmarks are on by default only when
+# Options (docs/embedding.md, "Use from your project"). Tests and benchmarks are on by default only when
 # brakelab is the top-level project, not when a parent project add_subdirectory()s it.
 # BRAKELAB_BUILD_TESTS / BRAKELAB_BUILD_BENCH are the old names: given on the command line they
 # set the new ones (and are then dropped from the cache, so the new names stay in charge).
@@ -64,7 +64,7 @@ find_package(Threads REQUIRED)
 include(brakelab_install)
 # Every #include in the tree is "brakelab/<folder>/<file>.h", as it is for a consumer of the
 # installed package. In the build tree, <build>/include/brakelab is a link to the source root, so
-# one spelling works in both places (README, "Use from your project").
+# one spelling works in both places (docs/embedding.md, "Use from your project").
 set(BRAKELAB_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
 file(MAKE_DIRECTORY ${BRAKELAB_INCLUDE_DIR})
 if(NOT IS_SYMLINK ${BRAKELAB_INCLUDE_DIR}/brakelab)

@@ -32,7 +32,7 @@ std::optional<Scene> LoadOrReport(const std::string& path,
 }
 
 // --plant picks the plant after the scene, its own sim.plant included, has been checked: as an
-// override it would replace a bad sim.plant unseen (issue 11, row 12).
+// override it would replace a bad sim.plant unseen, and the bad value would never be reported.
 std::optional<Scene> LoadWithPlant(const std::string& path,
                                    const std::vector<std::string>& overrides,
                                    const std::optional<std::string>& plant, std::ostream& err) {

@@ -1,7 +1,7 @@
-// The `--out` folder of every command that writes (README "Hardening"): its problems are found
-// before anything runs, and one process at a time uses it. sweep, merge, run, compare and render
-// hold an exclusive flock(2) on DIR/.brakelab.lock for as long as they use DIR; a second process
-// is refused (exit 2) with the holder's PID, which the holder writes into the lock file.
+// The `--out` folder of every command that writes (docs/running.md "Hardening"): its problems are
+// found before anything runs, and one process at a time uses it. sweep, merge, run, compare and
+// render hold an exclusive flock(2) on DIR/.brakelab.lock for as long as they use DIR; a second
+// process is refused (exit 2) with the holder's PID, which the holder writes into the lock file.
 #ifndef BRAKELAB_APP_OUT_DIR_H_
 #define BRAKELAB_APP_OUT_DIR_H_
 

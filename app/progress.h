@@ -9,7 +9,7 @@ namespace brakelab {
 
 class ProgressBar {
  public:
-  // `done` is what was already finished before this session (resume), counted but not timed.
+  // `done` is what an earlier, interrupted run already finished (resume), counted but not timed.
   ProgressBar(std::string what, long total, long done = 0);
   void Update(long done);
   void Finish();

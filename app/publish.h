@@ -1,9 +1,9 @@
-// Crash-safe outputs (README "Hardening"). Every output file is written under a temporary name
-// beside its final one (DIR/.NAME.tmp.PID), fsynced, and renamed into place, then DIR is fsynced.
-// Files that belong together (a run's trace.csv and summary.json) are published as one unit: the
-// old marker (summary.json) is removed first and the new one renamed last, so at no moment does
-// DIR hold a summary.json beside a trace.csv that is not its own. A folder without summary.json
-// holds a run that is being written or was interrupted.
+// Crash-safe outputs (docs/running.md "Hardening"). Every output file is written under a temporary
+// name beside its final one (DIR/.NAME.tmp.PID), fsynced, and renamed into place, then DIR is
+// fsynced. Files that belong together (a run's trace.csv and summary.json) are published as one
+// unit: the old marker (summary.json) is removed first and the new one renamed last, so at no
+// moment does DIR hold a summary.json beside a trace.csv that is not its own. A folder without
+// summary.json holds a run that is being written or was interrupted.
 //
 // Temporary files are removed on every exit path that runs code: by destructors on an exception
 // or an early return, and by a SIGINT/SIGTERM handler that unlinks the registered paths (unlink is

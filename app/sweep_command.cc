@@ -220,7 +220,7 @@ std::optional<std::vector<std::string>> SplitCsv(const std::string& line) {
 
 constexpr const char* kStatuses[] = {"ok", "failed"};
 
-// What a results row must be to count as a run (issue 11, row 14): the header's field count, a
+// What a results row must be to count as a run: the header's field count, a
 // run id that is an integer of the sweep (and, resuming, of this shard, with that run's axis
 // values), and a known status. Anything else (a garbled or foreign line) is dropped.
 struct RowCheck {
@@ -378,7 +378,8 @@ int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err)
   const bool car = SweepIsCar(sw);
   const std::string header = Header(sw),
                     manifest_text = ManifestText(sw, opts.shard_k, opts.shard_m);
-  // One sweep at a time in DIR (issue 11, row 1), from before it reads the folder to the end.
+  // One sweep at a time in DIR (two at once would both compute every run), from before it reads
+  // the folder to the end.
   const auto lock = ClaimOutDir(dir, err);
   if (!lock) return kExitBadInput;
 
@@ -593,7 +594,7 @@ int MergeCommand(const std::string& out_dir, const std::vector<std::string>& sha
     return kExitBadInput;
   }
   const fs::path dir(out_dir);
-  // Merging into an input would overwrite it with the merge (issue 11, row 2).
+  // Merging into an input would overwrite it with the merge, losing its rows.
   for (const std::string& d : shard_dirs) {
     if (SameFolder(dir, d)) {
       err << "error: merge: --out " << out_dir << " is also an input (" << d

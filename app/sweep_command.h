@@ -1,4 +1,4 @@
-// `brakelab sweep` and `brakelab merge` (README "Sweeps").
+// `brakelab sweep` and `brakelab merge` (docs/running.md "Sweeps").
 #ifndef BRAKELAB_APP_SWEEP_COMMAND_H_
 #define BRAKELAB_APP_SWEEP_COMMAND_H_
 

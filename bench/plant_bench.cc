@@ -1,4 +1,4 @@
-// Cost per physics step of each plant, and the constant-torque scene end to end (issue #2 targets:
+// Cost per physics step of each plant, and the constant-torque scene end to end (the targets:
 // Bullet quarter-car step ≤ 1.25× the bare-Bullet step; that scene ≥ 50× real time). The 4-wheel
 // Bullet car per world step against bare Bullet with its bodies and joints, in both step schemes,
 // and an ABS stop of the car from 100 km/h (the car_dry_100kmh target: ≥ 40× real time).

@@ -1,4 +1,4 @@
-// Render + encode throughput at 1280x720, 60 fps (issue 9 target: ≥ 60 frames per wall second
+// Render + encode throughput at 1280x720, 60 fps (the target: ≥ 60 frames per wall second
 // for a car scene; the quarter car's figure beside it). Wall time (UseRealTime): llvmpipe and x264
 // work on their own threads; the CPU time Google Benchmark reports is this thread's only, so
 // measure the whole process's with `perf stat -e task-clock` or /usr/bin/time (bench/README.md).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sweep throughput (issue #5): runs/s of the paper-scene sweep (scenes/sweeps/paper_1000.toml) on
+# Sweep throughput: runs/s of the paper-scene sweep (scenes/sweeps/paper_1000.toml) on
 # each plant at --jobs 1 and --jobs 2, and the parallel efficiency rate(2) / (2 rate(1)), by
 # whole-process timing.
 #

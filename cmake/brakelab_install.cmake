@@ -1,4 +1,4 @@
-# Helpers that make one folder's library part of the installed CMake package (README, "Use from
+# Helpers that make one folder's library part of the installed CMake package (docs/embedding.md, "Use from
 # your project"). Each folder keeps its own add_library(); this adds the brakelab:: alias, the
 # headers as a FILE_SET and the install rules.
 #

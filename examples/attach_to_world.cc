@@ -1,4 +1,4 @@
-// Attach the brakelab quarter car to your own Bullet world (the README's sample).
+// Attach the brakelab quarter car to your own Bullet world (docs/embedding.md's sample).
 // Build: part of the default build (target attach_to_world). Run: ./build/attach_to_world
 #include <btBulletDynamicsCommon.h>
 

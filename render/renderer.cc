@@ -200,7 +200,7 @@ in vec4 v_col;
 out vec4 frag;
 void main() { frag = v_col; })";
 // HUD in pixels. `depth` places world labels (distance markers) at their anchor's depth, so the
-// depth test hides a label behind the car (the issue's "20 m drawn over the body").
+// depth test hides a label behind the car (rather than drawing "20 m" over the body).
 // The HUD's vertices carry their colour and depth, so a whole HUD is a few draws (HudBatch).
 constexpr const char* kHudVs = R"(#version 330 core
 layout(location = 0) in vec3 pos;

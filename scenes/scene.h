@@ -116,7 +116,7 @@ std::unique_ptr<Plant> BuildPlant(const Scene& scene);        // the quarter car
 std::unique_ptr<CarPlant> BuildCarPlant(const Scene& scene);  // the car
 
 // Physical bounds of a scene (scenes/README.md, "Bounds", gives each reason). Past them a value is
-// not a vehicle braking on a road, and the run would return finite-looking nonsense (issue 11).
+// not a vehicle braking on a road, and the run would return finite-looking nonsense.
 inline constexpr double kMaxGravityMps2 = 100.0;  // 10 g: no road vehicle brakes in more
 inline constexpr double kMaxTheta = 2.0;       // θ μmax ≤ 2.3 (dry asphalt), past racing slicks
 inline constexpr double kMaxMassKg = 1e4;      // a quarter of a 40 t truck
@@ -124,7 +124,8 @@ inline constexpr double kMaxCarMassKg = 4e4;   // the car: a 40 t truck, the EU'
 inline constexpr double kMaxSpeedMps = 150.0;  // 540 km/h, above any road car's top speed
 inline constexpr double kMaxTorqueNm = 1e5;    // 3× a heavy truck's wheel brake (~30 kN·m)
 // The most physics steps one run may take (sim.max_time_s / sim.physics_step_s): 3 min of the
-// analytic plant, 40 min of Bullet at this project's VM's cost per step (README "Performance").
+// analytic plant, 40 min of Bullet at this project's VM's cost per step (docs/performance.md, "The
+// quarter car").
 inline constexpr double kMaxPhysicsSteps = 1e9;
 // The lowest stop speed: a run must end (v only approaches 0 under a sliding brake), and the
 // distance still to go from 0.01 m/s, v²/(2 θ μ g), is below 0.4 mm even on ice at θ = 0.3.

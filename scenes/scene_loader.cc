@@ -124,7 +124,7 @@ void ApplyOverride(toml::table& root, const std::string& text) {
 // A rule between two keys is reported on the key its factory names (vehicle.wheel_mass_kg must be
 // below vehicle.mass_kg). When the scene never wrote that key but wrote the other one, the other
 // is at fault: `--set vehicle.mass_kg=0x10` (16 kg) is blamed on vehicle.mass_kg at its value, not
-// on the default wheel mass at 1:1 (issue 11).
+// on the default wheel mass at 1:1, which the user never wrote.
 std::optional<SceneError> BlameTheKeyThatWasSet(const std::string& key, const Scene& sc,
                                                 const std::map<std::string, Pos>& pos) {
   auto num = [](double x) {

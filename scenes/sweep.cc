@@ -408,7 +408,7 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file,
     }
   }
 
-  // A --set on a key the sweep varies would be replaced in every run, silently (issue 11).
+  // A --set on a key the sweep varies would be replaced in every run, silently.
   for (const std::string& o : overrides) {
     for (const std::string& key : OverrideKeys(o)) {
       for (size_t i = 0; i < sw.columns.size(); ++i) {
@@ -425,7 +425,7 @@ Sweep LoadSweepFromString(std::string_view text, const std::string& file,
   }
 
   // Every axis must name a scene key, and every one of its values must have the key's type
-  // (README "Sweeps": a value of the wrong type refuses the whole file). The base scene is
+  // (docs/running.md "Sweeps": a value of the wrong type refuses the whole file). The base scene is
   // loaded with the first value of each TOML type an axis holds (integer, float, string,
   // boolean): at most four loads per axis. Only those are input errors here; a value out of
   // range (a random draw below zero, say) belongs to its run, which fails and is recorded.

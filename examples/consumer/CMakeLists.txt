@@ -1,4 +1,4 @@
-# A program of your own that uses installed brakelab (README, "Use from your project"): configure
+# A program of your own that uses installed brakelab (docs/embedding.md, "Use from your project"): configure
 # with -DCMAKE_PREFIX_PATH=<brakelab's install prefix> (not needed for the .deb's /usr).
 cmake_minimum_required(VERSION 3.25)
 project(brakelab_consumer LANGUAGES CXX)

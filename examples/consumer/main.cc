@@ -1,7 +1,7 @@
-// A program of its own that uses installed brakelab (README, "Use from your project"): it builds
-// its own Bullet world, attaches the brakelab quarter car and the 4-wheel car, brakes both with a
-// constant torque and checks the deceleration against the closed form. Exit code 0 when both
-// agree. tests/package/ builds it against a fresh install prefix and runs it.
+// A program of its own that uses installed brakelab (docs/embedding.md, "Use from your project"):
+// it builds its own Bullet world, attaches the brakelab quarter car and the 4-wheel car, brakes
+// both with a constant torque and checks the deceleration against the closed form. Exit code 0 when
+// both agree. tests/package/ builds it against a fresh install prefix and runs it.
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>

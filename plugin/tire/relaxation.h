@@ -38,7 +38,7 @@ void ValidateRelaxationDef(const RelaxationDef& def);  // throws ConfigError nam
 //   κ_t     = (vx − ωR + (d − |vx|) κ') / d  = κ' + σκ dκ'/dt / d
 //   tan α_t = (vy      + (d − |vx|) z ) / d  = z  + σα dz/dt  / d
 // At or above the floor (d = |vx|) the state's weight is exactly 0 and this is the instantaneous
-// slip of controller/slip.h bit for bit; below it, a spring (x') in parallel with today's floored
+// slip of controller/slip.h bit for bit; below it, a spring (x') in parallel with the plain floored
 // damper ((vx − ωR)/v_floor), which in steady state (x' = its steady value) equals the kinematic
 // slip (vx − ωR)/|vx| at any speed > 0: a locked wheel (κ' = 1) reads κ_t = 1 down to the stop.
 inline double TireSlipRatio(double vx_mps, double rolling_speed_mps, double kappa_state,

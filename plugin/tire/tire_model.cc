@@ -11,7 +11,7 @@ TireForce TireModel::Force(const TireSlip& in) const {
   const double s_long = in.slip_ratio * std::cos(in.slip_angle_rad);
   const double s_side = std::sin(in.slip_angle_rad);
   if (s_side == 0.0) {
-    // Exactly today's pure-longitudinal force (no rounding through the resultant).
+    // Exactly the pure-longitudinal force μ(κ) Fz (no rounding through the resultant).
     f.fx_n = in.fz_n * Mu(in.slip_ratio);
     return f;
   }

@@ -29,7 +29,7 @@ struct TireSlip {
 
 // The force the road puts on the tire at the patch, in the same heading frame.
 struct TireForce {
-  double fx_n = 0.0;   // braking-positive, as today's Fx: > 0 acts backwards (along −x)
+  double fx_n = 0.0;   // braking-positive, as Fx everywhere: > 0 acts backwards (along −x)
   double fy_n = 0.0;   // along +y (left): opposes lateral sliding, so < 0 for α > 0
   double mz_nm = 0.0;  // self-aligning moment about +z (0 for models without one)
 };

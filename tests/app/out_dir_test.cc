@@ -121,7 +121,7 @@ TEST(Publication, RemovesItsTemporaryFilesAndKeepsTheOldOutputsWhenNotCommitted)
   EXPECT_EQ(RegisteredTempPaths(), 0);
 }
 
-// Issue 11, row 9: a process stopped in the middle of publishing must never leave a summary
+// A process stopped in the middle of publishing must never leave a summary
 // beside a trace that is not its own, nor a temporary file. A child publishes generation after
 // generation (each file says its generation) and is stopped by SIGINT or SIGTERM at 40 moments;
 // after each, a summary.json that exists names the generation of the trace.csv beside it.

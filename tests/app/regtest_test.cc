@@ -432,7 +432,7 @@ TEST(RegtestCommand, RefusesAMissingSuiteBeforeWritingAnything) {
   EXPECT_FALSE(fs::exists(o.out_dir));
 }
 
-// `compare` on a car scene writes the car's figures (issue 8): speed, slip per wheel, yaw rate
+// `compare` on a car scene writes the car's figures: speed, slip per wheel, yaw rate
 // and path, each as data and script.
 TEST(CompareCommand, WritesTheCarFiguresForACarScene) {
   CompareOptions o;
@@ -470,7 +470,7 @@ RunResult CarTable(const std::vector<std::string>& columns) {
   return r;
 }
 
-// The estimate figures appear with their columns (issue 10 item 5) and not without them.
+// The estimate figures appear with their columns and not without them.
 TEST(EstimateFigures, AreWrittenOnlyForTracesWithTheEstimateColumns) {
   const fs::path with = FreshDir("estimates_with"), without = FreshDir("estimates_without");
   fs::create_directories(with);

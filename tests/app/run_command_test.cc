@@ -212,7 +212,7 @@ TEST(CompareCommand, RefusesAControllerGivenTwiceBeforeRunningAnything) {
 }  // namespace
 }  // namespace brakelab
 
-// Issue 11: --out problems before the run, the folder lock, --plant over a bad sim.plant, and the
+// --out problems before the run, the folder lock, --plant over a bad sim.plant, and the
 // publication of trace.csv and summary.json as one unit.
 namespace brakelab {
 namespace {
@@ -225,7 +225,7 @@ RunOptions LockedWheel(const fs::path& out) {
   return o;
 }
 
-// Row 13: rc 1 after the whole simulation, with std::filesystem's raw message.
+// Found before the run, not as rc 1 after the whole simulation with std::filesystem's raw message.
 TEST(RunCommand, RefusesAnOutThatIsARegularFileBeforeRunning) {
   const fs::path d = FreshDir("out_is_file");
   fs::create_directories(d);
@@ -266,7 +266,7 @@ TEST(RunCommand, RefusesAnOutFolderInUseByAnotherProcessWithItsPid) {
   EXPECT_FALSE(fs::exists(d / "trace.csv"));
 }
 
-// Row 12: `--plant analytic` replaced a bad sim.plant before anyone looked at it.
+// `--plant analytic` must not replace a bad sim.plant before it is checked.
 TEST(RunCommand, ChecksTheScenesOwnPlantEvenWhenPlantIsGiven) {
   const fs::path d = FreshDir("plant_foo");
   fs::create_directories(d);

@@ -235,11 +235,11 @@ TEST(SweepCommand, ParsesShardsOneBased) {
 }  // namespace
 }  // namespace brakelab
 
-// Issue 11: sweeps and merges that cannot lose data, and their messages.
+// Sweeps and merges that cannot lose data, and their messages.
 namespace brakelab {
 namespace {
 
-// Row 1: two sweeps into one folder at the same moment. Each run takes about half a second
+// Two sweeps into one folder at the same moment. Each run takes about half a second
 // (2e6 analytic steps), so the first sweep holds the folder for seconds while the second, started
 // a few microseconds later, reaches the lock: exactly one is refused, naming the other's PID,
 // and the other computes every run exactly once.
@@ -318,7 +318,7 @@ TEST(SweepCommand, RefusesAnOutFolderInUseBeforeReadingOrWritingIt) {
   EXPECT_FALSE(fs::exists(d / "out" / "sweep.manifest"));
 }
 
-// Row 2: merging into a finished sweep's folder replaced its rows (12 → 4).
+// Merging into a finished sweep's folder must not replace its rows (12 by 4).
 TEST(MergeCommand, RefusesAnOutThatHoldsResultsAndLeavesThemAlone) {
   const fs::path d = Fresh("merge_full");
   const auto sweep = WriteSweep(d, "\"tire.theta\" = {from = 0.4, to = 1.0, steps = 4}\n");
@@ -355,7 +355,7 @@ TEST(MergeCommand, RefusesAnOutThatIsOneOfItsInputsUnderAnotherName) {
   EXPECT_EQ(Lines(d / "shard2" / "results.csv"), before);
 }
 
-// Row 14: a garbage line in place of run 0's row replaced run 0 on resume.
+// A garbage line in place of run 0's row must not stand in for run 0 on resume.
 TEST(SweepCommand, DropsARowThatIsNotThisSweepsWithAWarningAndRunsItsRunAgain) {
   const fs::path d = Fresh("garbage");
   const auto sweep = WriteSweep(d, "\"tire.theta\" = [0.6, 0.8, 1.0]\n");
@@ -410,7 +410,7 @@ TEST(SweepCommand, SaysTheManifestIsMissingRatherThanAnotherSweep) {
                           (out / "sweep.manifest").string() + " or use a new --out\n");
 }
 
-// Row 13: an --out that is a regular file is found before any run.
+// An --out that is a regular file is found before any run.
 TEST(SweepCommand, RefusesAnOutThatIsARegularFileBeforeRunning) {
   const fs::path d = Fresh("out_file");
   const auto sweep = WriteSweep(d, "\"tire.theta\" = [0.5]\n");
@@ -421,7 +421,8 @@ TEST(SweepCommand, RefusesAnOutThatIsARegularFileBeforeRunning) {
   EXPECT_EQ(so.str(), "");
 }
 
-// Row 15 and two of the messages: --run-timeout nan was accepted, 0 printed DBL_MAX.
+// --run-timeout nan and 0 are refused with a plain message (not accepted, not printed as
+// DBL_MAX).
 TEST(BrakelabBinary, RefusesARunTimeoutOfNanOrZeroWithAPlainMessage) {
   const fs::path d = Fresh("timeout_arg");
   const auto sweep = WriteSweep(d, "\"tire.theta\" = [0.5]\n");

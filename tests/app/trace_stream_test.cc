@@ -1,4 +1,4 @@
-// `brakelab run` streams its trace (issue 11, row 8; docs/design.md §6 "Trace"): the rows go to
+// `brakelab run` streams its trace (docs/design.md "Metrics", "Trace"): the rows go to
 // the temporary trace.csv as the run produces them, in bounded memory, and the published files
 // are byte for byte those of the in-memory run that compare, render and the Python module use.
 #include <gtest/gtest.h>

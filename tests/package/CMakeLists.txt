@@ -1,5 +1,5 @@
 # tests/package/: the installed CMake package, a separate consumer project built against it and
-# the Debian packages (README, "Use from your project"). Each test installs into its own
+# the Debian packages (docs/embedding.md, "Use from your project"). Each test installs into its own
 # temporary directory. They need a complete build (`cmake --build`, as scripts/build does); they
 # are disabled, so reported as not run, in sanitizer builds (BRAKELAB_PACKAGE_TESTS).
 add_test(NAME package.consumer

@@ -1,4 +1,4 @@
-// The 4-wheel car in the renderer (issue 9): backends agree, reference stills, the trace is
+// The 4-wheel car in the renderer: backends agree, reference stills, the trace is
 // untouched by rendering, the wheels are drawn where the trace puts them, and a distance label
 // behind a vehicle is hidden by the depth test.
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
-// Randomised robustness (issue #5): 2000 random scenarios on the analytic plant and 200 on
+// Randomised robustness: 2000 random scenarios on the analytic plant and 200 on
 // Bullet, over v0 1–60 m/s, θ 0.3–1.2, every surface, μ-jumps and every controller. Each run must
 // end (stop or max_time), keep every physical value finite, keep |Fx| ≤ θ μmax Fz, and never spin
-// the wheel backwards. Widened by issue 11 (WideRobustness, below): 2000 analytic and 400 Bullet
+// the wheel backwards. Widened (WideRobustness, below): 2000 analytic and 400 Bullet
 // scenes at and past the physical bounds and the step-stability limit, each refused at load with
 // a position or run to physically sane results. Seeded: the same scenarios every time. Split into
 // shards for ctest -j.
@@ -109,7 +109,7 @@ TEST_P(Robustness, BulletPlantSurvives25RandomScenarios) {
 
 INSTANTIATE_TEST_SUITE_P(Shard, Robustness, ::testing::Range(0, 8));  // 8 × 250 and 8 × 25
 
-// Issue 11's widened ranges: the physical bounds (gravity, θ, mass, speed, torque) up to and past
+// The widened ranges: the physical bounds (gravity, θ, mass, speed, torque) up to and past
 // their limits in scenes/scene.h, wheels down to 1e-4 kg·m² with steps either side of the
 // explicit step's stability limit, stop speeds near 0 and speeds near the stop speed, on both
 // plants. Each scene goes through LoadScene as `--set` overrides, as a user's would: it is
@@ -167,7 +167,7 @@ WideScenario DrawWide(std::mt19937_64& rng, PlantKind plant, long step_budget) {
     w.overrides.push_back(key + "=" + value);
   };
   // A magnitude up to its bound (exactly at it 1 time in 20) or, 1 time in 12, past it: up to
-  // 10 times the bound, or 1e300 (issue 11, row 6).
+  // 10 times the bound, or 1e300.
   // Within the bound, values go up to `top` (the bound unless narrowed for Bullet).
   auto bounded = [&](const std::string& key, double lo, double bound, bool log_scale,
                      double top = 0.0) {

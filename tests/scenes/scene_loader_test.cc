@@ -219,7 +219,7 @@ TEST(SceneLoader, AcceptsEveryShippedScene) {
 }  // namespace
 }  // namespace brakelab
 
-// Issue 11: misleading messages, physical bounds, the step cap and the edge semantics. Each test
+// Misleading messages, physical bounds, the step cap and the edge semantics. Each test
 // asserts the message and its position.
 namespace brakelab {
 namespace {
@@ -399,7 +399,7 @@ TEST(SceneLoader, BoundsTheInitialSpeedInsteadOfBlamingThePhysicsStep) {
             "(scenes/README.md, Bounds), got 1e308");
 }
 
-// Row 6: gravity, θ and mass of 1e300 gave a stopping distance of −3.8e295.
+// Gravity, θ and mass of 1e300 would give a stopping distance of −3.8e295.
 TEST(SceneLoader, RefusesMagnitudesBeyondThePhysicalBounds) {
   struct Case {
     const char* text;
@@ -441,7 +441,7 @@ TEST(SceneLoader, AcceptsValuesAtTheBounds) {
   EXPECT_EQ(s.brake.max_torque_nm, kMaxTorqueNm);
 }
 
-// Row 7: a step of 1e-12 s passed `validate` and then needed 3e13 steps.
+// A step of 1e-12 s would pass `validate` and then need 3e13 steps.
 TEST(SceneLoader, RefusesARunOfMoreStepsThanTheCap) {
   const SceneError e = Refused("[sim]\nphysics_step_s = 1e-12\ncontrol_period_s = 1e-7\n");
   EXPECT_EQ(std::string(e.what()),
@@ -454,7 +454,7 @@ TEST(SceneLoader, RefusesARunOfMoreStepsThanTheCap) {
             "(sim.physics_step_s = 0.0001 s, its default)");
 }
 
-// Row 10: a scene at or below the stop speed "stopped no (max_time_s)" after 0 steps.
+// A scene at or below the stop speed would end "stopped no (max_time_s)" after 0 steps.
 TEST(SceneLoader, RefusesASceneThatStartsAtOrBelowItsStopSpeed) {
   const SceneError e = Refused("[vehicle]\ninitial_speed_mps = 0.5\n");
   EXPECT_EQ(std::string(e.what()),

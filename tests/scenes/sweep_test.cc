@@ -158,12 +158,13 @@ TEST(Sweep, EveryShippedSweepLoads) {
 }  // namespace
 }  // namespace brakelab
 
-// Issue 11: every axis value's type is checked before any run, and a --set on a varied key is
+// Every axis value's type is checked before any run, and a --set on a varied key is
 // refused.
 namespace brakelab {
 namespace {
 
-// Row 11: only the first value was checked, so "fast" failed its run instead of the file.
+// Every value is checked, not only the first, so "fast" refuses the file instead of failing
+// its run.
 TEST(Sweep, RefusesAValueOfTheWrongTypeAfterTheFirstAtThatValue) {
   const SceneError e = Refused(
       "base = \"ecu_1khz.toml\"\n[axes]\n\"vehicle.initial_speed_mps\" = [10.0, \"fast\"]\n");
@@ -208,7 +209,7 @@ TEST(Sweep, LeavesAValueThatBreaksARuleWithABaseKeyToItsRun) {
   EXPECT_EQ(LoadSweepRunScene(sw, sw.runs[1]).run.stop_speed_mps, 0.5);
 }
 
-// Row 15: the drawn θ silently replaced `--set tire.theta=0.3` in every run.
+// The drawn θ would silently replace `--set tire.theta=0.3` in every run.
 TEST(Sweep, RefusesASetOnADrawnKeyNamingTheKeyAndTheAxis) {
   const SceneError e = Refused(
       "base = \"ecu_1khz.toml\"\nsamples = 10\n[distributions]\n"
