@@ -61,7 +61,8 @@ void WriteRunOutputs(const std::filesystem::path& dir, const RunResult& result,
                      const Scene& scene) {
   std::filesystem::create_directories(dir);
   Publication pub(dir, "summary.json");
-  pub.Write("trace.csv", TraceCsv(result));
+  pub.Write(TraceFileName(scene.trace_format), TraceFile(result, scene.trace_format));
+  for (const std::string& other : OtherTraceFileNames(scene.trace_format)) pub.Remove(other);
   pub.Write("summary.json", SummaryJson(result, scene));
   pub.Commit();
 }
@@ -215,20 +216,23 @@ int RunCommand(const RunOptions& opts, std::ostream& out, std::ostream& err) {
   if (!lock) return kExitBadInput;
 
   // The trace streams into its temporary file as the run goes (bounded memory, docs/design.md
-  // §6 "Trace"); trace.csv and summary.json are then published as one unit (app/publish.h). A
-  // failed or interrupted run leaves the folder as it was.
+  // §6 "Trace"); the trace (trace.csv or trace.npy) and summary.json are then published as one
+  // unit (app/publish.h). A failed or interrupted run leaves the folder as it was.
   // A C plug-in runs in a worker process (app/parallel_runs.h), which streams the trace into the
   // same temporary file: a plug-in that crashes, aborts or calls exit() ends the worker, and this
   // process reports it and removes the file (controller/README.md, "C plug-ins").
   const std::string plugin = PluginLibraryPath(*scene);
   RunResult result;
+  const std::string trace_name = TraceFileName(scene->trace_format);
   try {
     Publication pub(opts.out_dir, "summary.json");
-    const std::filesystem::path trace_path = pub.TempPath("trace.csv");
+    const std::filesystem::path trace_path = pub.TempPath(trace_name);
+    for (const std::string& other : OtherTraceFileNames(scene->trace_format)) pub.Remove(other);
     const auto run = [&] {
-      CsvTraceWriter trace(trace_path);
-      RunResult r = RunScene(*scene, &trace);
-      trace.Close();
+      const std::unique_ptr<TraceFileWriter> trace =
+          MakeTraceWriter(scene->trace_format, trace_path);
+      RunResult r = RunScene(*scene, trace.get());
+      trace->Close();
       return r;
     };
     try {
@@ -245,7 +249,7 @@ int RunCommand(const RunOptions& opts, std::ostream& out, std::ostream& err) {
     return kExitRunFailed;
   }
   out << "scene                " << scene->source << "\n" << SummaryText(result);
-  out << "wrote                " << (std::filesystem::path(opts.out_dir) / "trace.csv").string()
+  out << "wrote                " << (std::filesystem::path(opts.out_dir) / trace_name).string()
       << ", summary.json\n";
   err << EnvelopeWarnings(result.summary);
   return kExitOk;

@@ -26,7 +26,8 @@ struct RunOptions {
   std::string out_dir = "out";
 };
 
-// Loads, validates, runs, and writes DIR/trace.csv and DIR/summary.json. Bad input is refused
+// Loads, validates, runs, and writes DIR/trace.csv (or DIR/trace.npy, sim.trace_format) and
+// DIR/summary.json. Bad input is refused
 // before anything runs and nothing is written. Messages go to `err`, the summary to `out`.
 int RunCommand(const RunOptions& opts, std::ostream& out, std::ostream& err);
 
@@ -40,9 +41,9 @@ struct CompareOptions {
   int jobs = 0;         // --jobs: controllers run in parallel worker processes (0: one per core)
 };
 
-// Runs each controller on the same scene. Writes DIR/comparison.csv, DIR/NAME/{trace.csv,
-// summary.json} per controller, the figures (app/figures.h: the paper's Figures 2–6 for the
-// quarter car, DIR/figN_*.{dat,gp,png}; speed, slip per wheel, yaw rate and path for the car,
+// Runs each controller on the same scene. Writes DIR/comparison.csv, DIR/NAME/{trace.csv or
+// trace.npy, summary.json} per controller, the figures (app/figures.h: the paper's Figures 2–6 for
+// the quarter car, DIR/figN_*.{dat,gp,png}; speed, slip per wheel, yaw rate and path for the car,
 // DIR/car_*; the estimates where the trace has them), and prints the comparison table on `out`.
 int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& err);
 
@@ -60,8 +61,9 @@ std::optional<std::vector<Scene>> ControllerVariants(const Scene& base,
 std::optional<std::vector<std::string>> RunFolders(const std::vector<std::string>& names,
                                                    std::ostream& err);
 
-// Writes DIR/trace.csv and DIR/summary.json of one run as one unit (app/publish.h): summary.json
-// is renamed last.
+// Writes DIR/trace.csv (or trace.npy, the scene's sim.trace_format; the other format's file is
+// removed) and DIR/summary.json of one run as one unit (app/publish.h): summary.json is renamed
+// last.
 void WriteRunOutputs(const std::filesystem::path& dir, const RunResult& result, const Scene& scene);
 
 // Checks a scene without running it; prints "ok: PATH" or the error.

@@ -45,8 +45,8 @@ int main(int argc, char** argv) {
 
   RunOptions run;
   std::string plant;
-  CLI::App* run_cmd =
-      app.add_subcommand("run", "Run one braking scene and write trace.csv and summary.json");
+  CLI::App* run_cmd = app.add_subcommand(
+      "run", "Run one braking scene and write its trace (trace.csv or trace.npy) and summary.json");
   run_cmd->add_option("scene", run.scene_path, "Scene file (TOML)")->required();
   run_cmd->add_option("--plant", plant, "Plant: bullet (default) or analytic");
   run_cmd

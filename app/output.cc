@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -68,13 +69,127 @@ void AppendCsvRow(std::string& out, std::span<const double> values) {
   out += '\n';
 }
 
+int CreateTraceFile(const std::filesystem::path& path) {
+  const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
+  }
+  return fd;
+}
+
+[[noreturn]] void WriteFailed(const std::filesystem::path& path) {
+  throw std::runtime_error("write failed: " + path.string() + ": " + std::strerror(errno));
+}
+
+// The .npy field type of a double in this machine's byte order, which is how the values are
+// written (their bytes as they are in memory).
+constexpr const char* kNpyDouble = std::endian::native == std::endian::big ? ">f8" : "<f8";
+
+// Appends the doubles' bytes, as they are in memory, to `out`.
+void AppendNpyRow(std::string& out, std::span<const double> values) {
+  out.append(reinterpret_cast<const char*>(values.data()), values.size_bytes());
+}
+
+// The header dict's text before the row count; kNpyDictTail follows the count (NpyHeader).
+std::string NpyDictHead(const std::vector<std::string>& names) {
+  std::string d = "{'descr': [";
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (i) d += ", ";
+    d += "('" + names[i] + "', '" + kNpyDouble + "')";
+  }
+  return d + "], 'fortran_order': False, 'shape': (";
+}
+constexpr std::string_view kNpyDictTail = ",), }";
+constexpr std::string_view kNpyMagic("\x93NUMPY\x01\x00", 8);  // format version 1.0
+constexpr size_t kNpyAlign = 64;  // the data starts on this boundary (NumPy's own alignment)
+constexpr size_t kNpyMaxHeaderLen = 65535;  // version 1.0 stores the length in 2 bytes
+constexpr size_t kMaxRowCountDigits = 20;   // of a 64-bit count
+
 }  // namespace
 
-CsvTraceWriter::CsvTraceWriter(std::filesystem::path path) : path_(std::move(path)) {
-  fd_ = open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) {
-    throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(errno));
+std::string NpyHeader(const std::vector<std::string>& names, std::uint64_t rows) {
+  for (const std::string& n : names) {
+    if (n.find_first_of("'\\") != std::string::npos)
+      throw std::runtime_error("trace column name '" + n + "' cannot be an .npy field name");
   }
+  const std::string head = NpyDictHead(names);
+  // Sized for the longest count, so that the count can be rewritten without moving the data.
+  const size_t unpadded = kNpyMagic.size() + 2 + head.size() + kMaxRowCountDigits +
+                          kNpyDictTail.size() + 1;  // + the closing newline
+  const size_t total = (unpadded + kNpyAlign - 1) / kNpyAlign * kNpyAlign;
+  const size_t header_len = total - kNpyMagic.size() - 2;
+  if (header_len > kNpyMaxHeaderLen)
+    throw std::runtime_error("trace of " + std::to_string(names.size()) +
+                             " columns: its .npy header exceeds 65535 bytes");
+  std::string out(kNpyMagic);
+  out += static_cast<char>(header_len & 0xff);  // little-endian, as the format requires
+  out += static_cast<char>(header_len >> 8);
+  out += head;
+  out += std::to_string(rows);
+  out += kNpyDictTail;
+  out.resize(total - 1, ' ');
+  out += '\n';
+  return out;
+}
+
+std::string TraceFileName(TraceFormat format) {
+  return format == TraceFormat::kNpy ? "trace.npy" : "trace.csv";
+}
+
+std::vector<std::string> OtherTraceFileNames(TraceFormat format) {
+  std::vector<std::string> names;
+  for (const TraceFormat f : {TraceFormat::kCsv, TraceFormat::kNpy}) {
+    if (f != format) names.push_back(TraceFileName(f));
+  }
+  return names;
+}
+
+std::unique_ptr<TraceFileWriter> MakeTraceWriter(TraceFormat format, std::filesystem::path path) {
+  if (format == TraceFormat::kNpy) return std::make_unique<NpyTraceWriter>(std::move(path));
+  return std::make_unique<CsvTraceWriter>(std::move(path));
+}
+
+NpyTraceWriter::NpyTraceWriter(std::filesystem::path path)
+    : path_(std::move(path)), fd_(CreateTraceFile(path_)) {
+  buffer_.reserve(kBufferBytes + 4096);
+}
+
+NpyTraceWriter::~NpyTraceWriter() {
+  if (fd_ >= 0) close(fd_);
+}
+
+void NpyTraceWriter::Columns(const std::vector<std::string>& names) {
+  names_ = names;
+  buffer_ = NpyHeader(names_, 0);  // the count is rewritten by Close
+}
+
+void NpyTraceWriter::Row(std::span<const double> values) {
+  if (names_.empty()) throw std::runtime_error("trace row before its columns: " + path_.string());
+  if (values.size() != names_.size()) throw std::runtime_error("trace row of another width");
+  AppendNpyRow(buffer_, values);
+  ++rows_;
+  if (buffer_.size() >= kBufferBytes) Flush();
+}
+
+void NpyTraceWriter::Flush() {
+  if (fd_ < 0) throw std::runtime_error("write to a closed trace: " + path_.string());
+  if (!WriteAll(fd_, buffer_.data(), buffer_.size())) WriteFailed(path_);
+  buffer_.clear();
+}
+
+void NpyTraceWriter::Close() {
+  if (names_.empty()) Columns({});
+  Flush();
+  const std::string header = NpyHeader(names_, rows_);
+  if (pwrite(fd_, header.data(), header.size(), 0) != static_cast<ssize_t>(header.size()))
+    WriteFailed(path_);
+  const int fd = fd_;
+  fd_ = -1;
+  if (close(fd) != 0) WriteFailed(path_);
+}
+
+CsvTraceWriter::CsvTraceWriter(std::filesystem::path path)
+    : path_(std::move(path)), fd_(CreateTraceFile(path_)) {
   filling_.reserve(kBlockValues);
   worker_ = std::thread([this] { Work(); });
 }
@@ -157,9 +272,7 @@ void CsvTraceWriter::Stop() {
 
 void CsvTraceWriter::Flush(std::string& text) {
   if (fd_ < 0) throw std::runtime_error("write to a closed trace: " + path_.string());
-  if (!WriteAll(fd_, text.data(), text.size())) {
-    throw std::runtime_error("write failed: " + path_.string() + ": " + std::strerror(errno));
-  }
+  if (!WriteAll(fd_, text.data(), text.size())) WriteFailed(path_);
   text.clear();
 }
 
@@ -170,9 +283,7 @@ void CsvTraceWriter::Close() {
   if (error_) std::rethrow_exception(error_);
   const int fd = fd_;
   fd_ = -1;
-  if (close(fd) != 0) {
-    throw std::runtime_error("write failed: " + path_.string() + ": " + std::strerror(errno));
-  }
+  if (close(fd) != 0) WriteFailed(path_);
 }
 
 std::string TraceCsv(const std::vector<TraceRow>& trace) {
@@ -203,6 +314,29 @@ std::string TraceCsv(const TraceTable& table) {
 
 std::string TraceCsv(const RunResult& result) {
   return result.summary.is_car() ? TraceCsv(result.table) : TraceCsv(result.trace);
+}
+
+std::string TraceNpy(const RunResult& result) {
+  if (result.summary.is_car()) {
+    const TraceTable& t = result.table;
+    std::string out = NpyHeader(t.columns, t.rows());
+    AppendNpyRow(out, std::span<const double>(t.values).first(t.rows() * t.columns.size()));
+    return out;
+  }
+  std::vector<std::string> names;
+  for (const TraceColumn& c : kTraceColumns) names.push_back(c.name);
+  std::string out = NpyHeader(names, result.trace.size());
+  out.reserve(out.size() + result.trace.size() * sizeof(double) * names.size());
+  double values[std::size(kTraceColumns)];
+  for (const TraceRow& r : result.trace) {
+    for (size_t i = 0; i < std::size(kTraceColumns); ++i) values[i] = r.*kTraceColumns[i].member;
+    AppendNpyRow(out, values);
+  }
+  return out;
+}
+
+std::string TraceFile(const RunResult& result, TraceFormat format) {
+  return format == TraceFormat::kNpy ? TraceNpy(result) : TraceCsv(result);
 }
 
 std::string ControllerParamsJson(const Scene& scene) {

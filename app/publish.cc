@@ -180,6 +180,8 @@ void Publication::Write(const std::string& name, const std::string& contents) {
   }
 }
 
+void Publication::Remove(const std::string& name) { removed_.push_back(name); }
+
 void Publication::Commit() {
   for (const auto& [name, f] : files_) f.Sync();
   // The old marker goes first: from here until the new one is in place, the folder says "no
@@ -189,6 +191,13 @@ void Publication::Commit() {
     if (ec)
       throw std::runtime_error("cannot remove " + (dir_ / marker_).string() + ": " + ec.message());
     SyncDir(dir_);
+  }
+  for (const std::string& name : removed_) {
+    if (fs::remove(dir_ / name, ec) || ec) {
+      if (ec)
+        throw std::runtime_error("cannot remove " + (dir_ / name).string() + ": " + ec.message());
+      SyncDir(dir_);
+    }
   }
   for (auto& [name, f] : files_) {
     if (name != marker_) f.RenameIntoPlace();

@@ -69,6 +69,10 @@ class Publication {
   std::filesystem::path TempPath(const std::string& name);
   // Writes `name` whole.
   void Write(const std::string& name, const std::string& contents);
+  // Removes `name` from the folder on Commit, while the old marker is gone and before any new
+  // file is renamed in: a file of the previous outputs that these do not replace (a trace of the
+  // other sim.trace_format), which must not stay beside the new marker.
+  void Remove(const std::string& name);
   // fsyncs every file; removes the old marker (and fsyncs the folder), renames the other files,
   // then the marker; fsyncs the folder. Throws std::runtime_error (the temporary files are then
   // removed by the destructor).
@@ -78,6 +82,7 @@ class Publication {
   std::filesystem::path dir_;
   std::string marker_;
   std::vector<std::pair<std::string, TempFile>> files_;
+  std::vector<std::string> removed_;
 };
 
 }  // namespace brakelab

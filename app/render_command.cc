@@ -88,7 +88,10 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
       fs::create_directories(run_dir);
       // One unit, summary last (app/publish.h).
       pubs.push_back(std::make_unique<Publication>(run_dir, "summary.json"));
-      pubs.back()->Write("trace.csv", TraceCsv(results[i]));
+      pubs.back()->Write(TraceFileName(scenes[i].trace_format),
+                         TraceFile(results[i], scenes[i].trace_format));
+      for (const std::string& other : OtherTraceFileNames(scenes[i].trace_format))
+        pubs.back()->Remove(other);
       pubs.back()->Write("summary.json", SummaryJson(results[i], scenes[i]));
       RenderLane lane;
       lane.label = folders.empty() ? results[i].summary.controller : folders[i];

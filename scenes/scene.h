@@ -63,6 +63,10 @@ struct ControllerSpec {
 };
 
 enum class PlantKind { kBullet, kAnalytic };
+// sim.trace_format: the file a run's trace is written to (app/output.h): trace.csv, shortest
+// round-trip text, or trace.npy, NumPy's binary format (scenes/README.md, "Format").
+enum class TraceFormat { kCsv, kNpy };
+inline constexpr const char* kTraceFormatNames[] = {"csv", "npy"};  // in the enum's order
 enum class VehicleType { kQuarterCar, kCar };  // vehicle.type: "quarter_car" (default) | "car"
 
 // A rectangle of road with its own surface, over the segments (road.left_surface /
@@ -96,6 +100,7 @@ struct Scene {
   // sim.wheel_substeps: the wheel loop at physics_step_s / this; the car's default is 10
   int wheel_substeps = 1;
   RunDef run;
+  TraceFormat trace_format = TraceFormat::kCsv;
   bool is_car() const { return vehicle_type == VehicleType::kCar; }
 };
 

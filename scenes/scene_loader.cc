@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <set>
@@ -527,6 +528,10 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("max_time_s", sc.run.max_time_s);
     r.Number("output_period_s", sc.run.output_period_s);
     r.Number("metrics_end_speed_mps", sc.run.metrics_end_speed_mps);
+    std::string trace_format = kTraceFormatNames[0];
+    r.String("trace_format", trace_format,
+             std::vector<std::string>(std::begin(kTraceFormatNames), std::end(kTraceFormatNames)));
+    sc.trace_format = trace_format == kTraceFormatNames[1] ? TraceFormat::kNpy : TraceFormat::kCsv;
     double& gravity = sc.is_car() ? sc.car.gravity_mps2 : sc.vehicle.gravity_mps2;
     r.Number("gravity_mps2", gravity);
     r.Finish();

@@ -24,6 +24,24 @@ TEST(SceneLoader, RefusesAnUnknownKeyAndSuggestsTheClosest) {
       << e.what();
 }
 
+TEST(SceneLoader, WritesTheTraceAsCsvUnlessTheSceneAsksForNpy) {
+  EXPECT_EQ(LoadSceneFromString("", "s.toml").trace_format, TraceFormat::kCsv);
+  EXPECT_EQ(LoadSceneFromString("[sim]\ntrace_format = \"npy\"\n", "s.toml").trace_format,
+            TraceFormat::kNpy);
+  EXPECT_EQ(LoadSceneFromString("", "s.toml", {"sim.trace_format=csv"}).trace_format,
+            TraceFormat::kCsv);
+}
+
+TEST(SceneLoader, RefusesATraceFormatOtherThanCsvOrNpyAtItsKey) {
+  const SceneError e = Refused("[sim]\ntrace_format = \"parquet\"\n");
+  EXPECT_EQ(e.key(), "sim.trace_format");
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_NE(std::string(e.what()).find("expected one of csv, npy, got 'parquet'"),
+            std::string::npos)
+      << e.what();
+  EXPECT_EQ(Refused("[sim]\ntrace_format = 1\n").key(), "sim.trace_format");
+}
+
 TEST(SceneLoader, NamesTheSegmentPathOfABadCoefficient) {
   const SceneError e = Refused(
       "[[road.segments]]\nsurface = \"dry_asphalt\"\n[[road.segments]]\nstart_m = 10.0\n"
