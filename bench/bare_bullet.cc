@@ -152,9 +152,78 @@ struct BareCar {
   }
 };
 
+// btRaycastVehicle at the same CarDef defaults: the whole 1093.3 kg on one chassis body (its
+// wheels are rays, without mass), CG 0.574 m above the road, hubs at x = +1.156 / -1.422 m and
+// y = +-0.6935 m, radius 0.344 m, corner springs of 22 000 N/m and dampers of 1700 N·s/m (Bullet
+// scales its per-corner stiffness and damping by the chassis mass: k/m, c/m), rest length at
+// the static deflection, a 400 N·m brake on each wheel (setBrake takes the impulse at the
+// contact per step: T h / R). The ground is a plane the rays hit; the chassis collides with nothing.
+struct RaycastCar {
+  static constexpr double kMassKg = 1093.3, kRadiusM = 0.344, kCgHeightM = 0.574;
+  static constexpr double kStiffnessNpm = 22000.0, kDampingNspm = 1700.0, kGravity = 9.81;
+  double h;
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
+  btBoxShape chassis_shape{btVector3(1.789, 0.6935, 0.25)};
+  std::unique_ptr<btRigidBody> ground, chassis;
+  btDefaultVehicleRaycaster raycaster{&world};
+  btRaycastVehicle::btVehicleTuning tuning;
+  std::unique_ptr<btRaycastVehicle> vehicle;
+
+  RaycastCar(double step_s, int solver_iterations) : h(step_s) {
+    world.setGravity(btVector3(0, 0, -kGravity));
+    world.getSolverInfo().m_numIterations = solver_iterations;
+    ground = std::make_unique<btRigidBody>(
+        btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &ground_shape));
+    world.addRigidBody(ground.get());
+    const double v0 = 100.0 / 3.6;
+    btRigidBody::btRigidBodyConstructionInfo cci(kMassKg, nullptr, &chassis_shape,
+                                                 btVector3(207.3, 1565.8, 1791.6));
+    cci.m_startWorldTransform.setIdentity();
+    cci.m_startWorldTransform.setOrigin(btVector3(0, 0, kCgHeightM));
+    chassis = std::make_unique<btRigidBody>(cci);
+    chassis->setActivationState(DISABLE_DEACTIVATION);
+    chassis->setLinearVelocity(btVector3(v0, 0, 0));
+    world.addRigidBody(chassis.get(), btBroadphaseProxy::DefaultFilter, 0);
+    tuning.m_suspensionStiffness = kStiffnessNpm / kMassKg;
+    tuning.m_suspensionCompression = kDampingNspm / kMassKg;
+    tuning.m_suspensionDamping = kDampingNspm / kMassKg;
+    tuning.m_frictionSlip = 1.0;
+    tuning.m_maxSuspensionTravelCm = 30.0;
+    tuning.m_maxSuspensionForce = 1e5;
+    vehicle = std::make_unique<btRaycastVehicle>(tuning, chassis.get(), &raycaster);
+    vehicle->setCoordinateSystem(1, 2, 0);  // right y, up z, forward x
+    world.addAction(vehicle.get());
+    const double xs[4] = {1.156, 1.156, -1.422, -1.422}, ys[4] = {0.6935, -0.6935, 0.6935, -0.6935};
+    const double static_deflection_m = kMassKg * kGravity / 4 / kStiffnessNpm;
+    const double rest_m = 0.3;  // from the hub's ride height up to the mount at rest
+    for (int i = 0; i < 4; ++i) {
+      // Mount point in the chassis frame: rest length + deflection above the hub at rest.
+      const btVector3 mount(xs[i], ys[i], kRadiusM + rest_m - kCgHeightM);
+      btWheelInfo& w = vehicle->addWheel(mount, btVector3(0, 0, -1), btVector3(0, -1, 0),
+                                         rest_m + static_deflection_m, kRadiusM, tuning, i < 2);
+      w.m_deltaRotation = 0;
+      vehicle->setBrake(400.0 / kRadiusM * h, i);  // the most rolling impulse a step: T h / R
+    }
+  }
+  ~RaycastCar() {
+    world.removeAction(vehicle.get());
+    world.removeRigidBody(chassis.get());
+    world.removeRigidBody(ground.get());
+  }
+};
+
 }  // namespace
 
-// Declared in plant_bench.cc (bench/bare_bullet.h keeps the quarter car's baseline only).
+std::function<void()> MakeRaycastCarStepper(double step_s, int solver_iterations) {
+  auto car = std::make_shared<RaycastCar>(step_s, solver_iterations);
+  return [car] { car->world.stepSimulation(car->h, 1, car->h); };
+}
+
 std::function<void()> MakeBareBulletCarStepper(double step_s, int solver_iterations) {
   auto car = std::make_shared<BareCar>(step_s, solver_iterations);
   return [car] { car->world.stepSimulation(car->h, 1, car->h); };

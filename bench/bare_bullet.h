@@ -3,6 +3,7 @@
 #ifndef BRAKELAB_BENCH_BARE_BULLET_H_
 #define BRAKELAB_BENCH_BARE_BULLET_H_
 
+#include <functional>
 #include <memory>
 
 namespace brakelab::bench {
@@ -17,6 +18,17 @@ class BareBulletWorld {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// The 4-wheel car's baselines, no brakelab code either (bare_bullet.cc), each a function that
+// advances its world by one step of `step_s` with `solver_iterations` sequential-impulse
+// iterations:
+// - MakeBareBulletCarStepper: plugin/bullet_car.cc's five bodies and four btHinge2Constraints
+//   (the car's bodies and joints, no tire or spring force);
+// - MakeRaycastCarStepper: a btRaycastVehicle of the same mass, wheelbase, track, CG, wheel
+//   radius and corner springs and dampers (Bullet's own reduced vehicle: one body, four
+//   suspension rays, its friction model), braking at 400 N·m a wheel.
+std::function<void()> MakeBareBulletCarStepper(double step_s, int solver_iterations);
+std::function<void()> MakeRaycastCarStepper(double step_s, int solver_iterations);
 
 }  // namespace brakelab::bench
 
