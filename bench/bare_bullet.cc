@@ -83,26 +83,16 @@ namespace {
 // at 0, travel free, spin free with its motor as a 400 N·m brake), nothing colliding, Bullet's
 // implicit gyroscopic solve on every body. No action, no tire or spring force: the car falls
 // freely, which costs Bullet the same (it has no contacts either way).
-struct BareCar {
+struct BareCar : GroundWorld {
   double h;
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
   btBoxShape chassis_shape{btVector3(1.789, 0.6935, 0.25)};
   btSphereShape wheel_shape{0.344};
-  std::unique_ptr<btRigidBody> ground, chassis;
+  std::unique_ptr<btRigidBody> chassis;
   std::unique_ptr<btRigidBody> wheels[4];
   std::unique_ptr<btHinge2Constraint> joints[4];
 
-  BareCar(double step_s, int solver_iterations) : h(step_s) {
-    world.setGravity(btVector3(0, 0, -9.81));
-    world.getSolverInfo().m_numIterations = solver_iterations;
-    ground = std::make_unique<btRigidBody>(
-        btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &ground_shape));
-    world.addRigidBody(ground.get());
+  BareCar(double step_s, int solver_iterations)
+      : GroundWorld(9.81, solver_iterations), h(step_s) {
     const double v0 = 100.0 / 3.6;
     btRigidBody::btRigidBodyConstructionInfo cci(1013.3, nullptr, &chassis_shape,
                                                  btVector3(207.3, 1565.8, 1791.6));
@@ -148,7 +138,6 @@ struct BareCar {
     for (auto& j : joints) world.removeConstraint(j.get());
     for (auto& w : wheels) world.removeRigidBody(w.get());
     world.removeRigidBody(chassis.get());
-    world.removeRigidBody(ground.get());
   }
 };
 
@@ -158,28 +147,18 @@ struct BareCar {
 // scales its per-corner stiffness and damping by the chassis mass: k/m, c/m), rest length at
 // the static deflection, a 400 N·m brake on each wheel (setBrake takes the impulse at the
 // contact per step: T h / R). The ground is a plane the rays hit; the chassis collides with nothing.
-struct RaycastCar {
+struct RaycastCar : GroundWorld {
   static constexpr double kMassKg = 1093.3, kRadiusM = 0.344, kCgHeightM = 0.574;
   static constexpr double kStiffnessNpm = 22000.0, kDampingNspm = 1700.0, kGravity = 9.81;
   double h;
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
   btBoxShape chassis_shape{btVector3(1.789, 0.6935, 0.25)};
-  std::unique_ptr<btRigidBody> ground, chassis;
+  std::unique_ptr<btRigidBody> chassis;
   btDefaultVehicleRaycaster raycaster{&world};
   btRaycastVehicle::btVehicleTuning tuning;
   std::unique_ptr<btRaycastVehicle> vehicle;
 
-  RaycastCar(double step_s, int solver_iterations) : h(step_s) {
-    world.setGravity(btVector3(0, 0, -kGravity));
-    world.getSolverInfo().m_numIterations = solver_iterations;
-    ground = std::make_unique<btRigidBody>(
-        btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &ground_shape));
-    world.addRigidBody(ground.get());
+  RaycastCar(double step_s, int solver_iterations)
+      : GroundWorld(kGravity, solver_iterations), h(step_s) {
     const double v0 = 100.0 / 3.6;
     btRigidBody::btRigidBodyConstructionInfo cci(kMassKg, nullptr, &chassis_shape,
                                                  btVector3(207.3, 1565.8, 1791.6));
@@ -213,7 +192,6 @@ struct RaycastCar {
   ~RaycastCar() {
     world.removeAction(vehicle.get());
     world.removeRigidBody(chassis.get());
-    world.removeRigidBody(ground.get());
   }
 };
 

@@ -3,6 +3,8 @@
 #ifndef BRAKELAB_BENCH_BARE_BULLET_H_
 #define BRAKELAB_BENCH_BARE_BULLET_H_
 
+#include <btBulletDynamicsCommon.h>
+
 #include <functional>
 #include <memory>
 
@@ -17,6 +19,26 @@ class BareBulletWorld {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+// A Bullet world (sequential impulses) with gravity -g along z and a static ground plane z = 0:
+// the world every car bench attaches its vehicle to. Bullet only, like the baselines.
+struct GroundWorld {
+  GroundWorld(double gravity_mps2, int solver_iterations) {
+    world.setGravity(btVector3(0, 0, -gravity_mps2));
+    world.getSolverInfo().m_numIterations = solver_iterations;
+    world.addRigidBody(&ground);
+  }
+  ~GroundWorld() { world.removeRigidBody(&ground); }
+  GroundWorld(const GroundWorld&) = delete;
+  GroundWorld& operator=(const GroundWorld&) = delete;
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
+  btRigidBody ground{btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &ground_shape)};
 };
 
 // The 4-wheel car's baselines, no brakelab code either (bare_bullet.cc), each a function that

@@ -26,30 +26,17 @@ constexpr double kSimulatedS = 2.0;   // per measurement: the car is still braki
 
 // The BulletCar at CarDef's defaults on dry asphalt, 400 N·m on every brake; Bullet at `step_s`,
 // the wheels in 10 substeps at 1e-3 s (the car's scheme) and in 1 at 1e-4 s.
-struct BrakelabCar {
+struct BrakelabCar : bench::GroundWorld {
   double h;
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
-  btRigidBody ground{btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &ground_shape)};
   std::unique_ptr<BulletCar> car;
-  explicit BrakelabCar(double step_s) : h(step_s) {
-    world.setGravity(btVector3(0, 0, -CarDef{}.gravity_mps2));
-    world.getSolverInfo().m_numIterations = kSolverIterations;
-    world.addRigidBody(&ground);
+  explicit BrakelabCar(double step_s)
+      : GroundWorld(CarDef{}.gravity_mps2, kSolverIterations), h(step_s) {
     BulletCarOptions o;
     o.wheel_substeps = step_s >= 1e-3 ? 10 : 1;
     BurckhardtDef d;
     d.c = *BurckhardtPreset("dry_asphalt");
     car = BulletCar::Attach(world, CarDef{}, Road::Uniform(std::make_shared<BurckhardtTire>(d)), o);
     for (int i = 0; i < kCarWheels; ++i) car->SetBrakeTorque(i, 400.0);
-  }
-  ~BrakelabCar() {
-    car.reset();
-    world.removeRigidBody(&ground);
   }
 };
 
