@@ -1,11 +1,17 @@
 #include "brakelab/app/render_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <ostream>
+#include <thread>
 
 #include "brakelab/app/commands.h"
 #include "brakelab/app/out_dir.h"
@@ -16,9 +22,67 @@
 #include "brakelab/plugin/core/run.h"
 #include "brakelab/render/renderer.h"
 #include "brakelab/render/video_writer.h"
+#include "brakelab/scenes/registry.h"
 #include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
+namespace {
+
+// A quarter-car run's rows as its thread produces them (the pipelined trace, render/README.md
+// "Pipelined"): the drawing thread takes them over as the frames need them.
+class SharedTrace final : public TraceSink {
+ public:
+  void Columns(const std::vector<std::string>&) override {}
+  void Row(std::span<const double> values) override {
+    TraceRow r;
+    for (size_t i = 0; i < std::size(kTraceColumns); ++i) r.*kTraceColumns[i].member = values[i];
+    const std::lock_guard lock(mutex_);
+    arrived_.push_back(r);
+    changed_.notify_all();
+  }
+  // The run ended: with its result, or with its error.
+  void Finish(RunResult result, std::exception_ptr error) {
+    const std::lock_guard lock(mutex_);
+    result_ = std::move(result);
+    error_ = error;
+    done_ = true;
+    changed_.notify_all();
+  }
+  // Appends the rows that arrived to `trace`, first waiting until `trace` holds a row past t_s or
+  // the run has ended. Returns whether the run has ended (its error rethrown) and whether rows
+  // were appended.
+  bool Take(std::vector<TraceRow>& trace, double t_s, bool& grew) {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] {
+      return done_ || (!arrived_.empty() && arrived_.back().t_s > t_s) ||
+             (!trace.empty() && trace.back().t_s > t_s);
+    });
+    grew = !arrived_.empty();
+    trace.insert(trace.end(), arrived_.begin(), arrived_.end());
+    arrived_.clear();
+    if (error_) std::rethrow_exception(error_);
+    return done_;
+  }
+  RunResult& result() { return result_; }  // once Take returned true
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<TraceRow> arrived_;
+  RunResult result_;
+  std::exception_ptr error_;
+  bool done_ = false;
+};
+
+// Joins its threads on every way out of the scope.
+struct Joined {
+  std::vector<std::thread> threads;
+  ~Joined() {
+    for (std::thread& t : threads) t.join();
+  }
+};
+
+}  // namespace
 
 int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& err) {
   namespace fs = std::filesystem;
@@ -66,41 +130,74 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
   const auto lock = ClaimOutDir(opts.out_dir, err);
   if (!lock) return kExitBadInput;
 
-  // Physics first, exactly as `run` does it: the renderer only reads the finished traces.
-  std::vector<RunResult> results;
-  try {
-    results = RunScenes(scenes, opts.jobs);
-  } catch (const std::exception& e) {
-    err << "error: run failed: " << e.what() << "\n";
-    return kExitRunFailed;
+  // The quarter car's runs are drawn while they run (the pipelined trace, render/README.md
+  // "Pipelined"): each lane's run on its own thread, each frame drawn once every lane's trace has
+  // passed its time. The car's runs (cheap at the car's 1 ms step) and any run of a C plug-in
+  // (which runs in a worker process, app/parallel_runs.h) run first, as `run` does them.
+  const bool pipelined = std::none_of(scenes.begin(), scenes.end(), [](const Scene& s) {
+    return s.is_car() || !PluginLibraryPath(s).empty();
+  });
+  std::vector<RunResult> results(scenes.size());
+  std::vector<std::vector<TraceRow>> traces(scenes.size());  // pipelined: the rows drawn from
+  std::vector<std::unique_ptr<SharedTrace>> shared;
+  Joined runs;  // declared after what its threads write, so joined before those go
+  if (pipelined) {
+    for (size_t i = 0; i < scenes.size(); ++i) {
+      shared.push_back(std::make_unique<SharedTrace>());
+      runs.threads.emplace_back([&scene = scenes[i], &sink = *shared.back()] {
+        try {
+          sink.Finish(RunScene(scene, &sink), nullptr);
+        } catch (...) {
+          sink.Finish({}, std::current_exception());
+        }
+      });
+    }
+  } else {
+    try {
+      results = RunScenes(scenes, opts.jobs);
+    } catch (const std::exception& e) {
+      err << "error: run failed: " << e.what() << "\n";
+      return kExitRunFailed;
+    }
   }
+  // Takes the rows every lane has produced, until each holds a row past t_s or its run ended;
+  // returns whether every run has ended. Throws RunFailure.
+  std::vector<bool> ended(scenes.size(), !pipelined);
+  const auto take = [&](double t_s, bool& grew) {
+    grew = false;
+    bool all = true;
+    for (size_t i = 0; i < shared.size(); ++i) {
+      if (!ended[i]) {
+        bool g = false;
+        try {
+          ended[i] = shared[i]->Take(traces[i], t_s, g);
+        } catch (const std::exception& e) {
+          throw RunFailure(i, e.what());
+        }
+        if (ended[i]) results[i] = std::move(shared[i]->result());
+        grew |= g;
+      }
+      all &= ended[i];
+    }
+    return all;
+  };
 
   try {
     const fs::path dir(opts.out_dir);
     fs::create_directories(dir);
     std::vector<RenderLane> lanes;
-    // Each lane's trace and summary are written to temporary files now and published with the
-    // video, after it is encoded: an interrupted render leaves the folder as it was, not new
-    // traces beside the previous video.
-    std::vector<std::unique_ptr<Publication>> pubs;
     for (size_t i = 0; i < scenes.size(); ++i) {
-      const fs::path run_dir = folders.empty() ? dir : dir / folders[i];
-      fs::create_directories(run_dir);
-      // One unit, summary last (app/publish.h).
-      pubs.push_back(std::make_unique<Publication>(run_dir, "summary.json"));
-      pubs.back()->Write(TraceFileName(scenes[i].trace_format),
-                         TraceFile(results[i], scenes[i].trace_format));
-      for (const std::string& other : OtherTraceFileNames(scenes[i].trace_format))
-        pubs.back()->Remove(other);
-      pubs.back()->Write("summary.json", SummaryJson(results[i], scenes[i]));
       RenderLane lane;
-      lane.label = folders.empty() ? results[i].summary.controller : folders[i];
+      // (The controller's name, as the run's summary will give it.)
+      lane.label = !folders.empty() ? folders[i]
+                   : pipelined      ? BuildController(scenes[i])->Name()
+                                    : results[i].summary.controller;
       if (scenes[i].is_car()) {
         lane.table = &results[i].table;
         lane.car = scenes[i].car;
         lane.wheel_radius_m = scenes[i].car.wheel_radius_m;
       } else {
-        lane.trace = &results[i].trace;
+        lane.trace = pipelined ? &traces[i] : &results[i].trace;
         lane.wheel_radius_m = scenes[i].vehicle.wheel_radius_m;
       }
       lanes.push_back(std::move(lane));
@@ -123,10 +220,21 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
           {p.bounds.x_min_m, p.bounds.x_max_m, p.bounds.y_min_m, p.bounds.y_max_m,
            base.tire_model == "tabulated" ? "tabulated" : SurfaceLabel(p.surface)});
     }
+    if (pipelined) {
+      // The chart's range is the brakes' (known before the runs end), not the runs' peak.
+      for (const Scene& sc : scenes) {
+        def.torque_range_nm = std::max(def.torque_range_nm, sc.brake.max_torque_nm);
+      }
+    }
     auto context = CreateGlContext(backend, opts.width, opts.height);
+    bool grew = false;
+    bool all_ended = take(0.0, grew);  // the first rows: the renderer needs a row per lane
     Renderer renderer(*context, def, lanes);
-    const double end = renderer.EndTime() + opts.hold_s;
-    const long n = static_cast<long>(std::ceil(end * opts.fps));
+    // The frame count, once every run has ended: until the last vehicle stops, plus the hold.
+    const auto frame_count = [&] {
+      return static_cast<long>(std::ceil((renderer.EndTime() + opts.hold_s) * opts.fps));
+    };
+    long n = all_ended ? frame_count() : -1;
     // The video's temporary file is removed by the SIGINT/SIGTERM handler, as every temporary
     // file of app/publish.h is: registered before the writer creates it.
     const struct TempSlot {
@@ -135,19 +243,46 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
     } video_slot{RegisterTempPath(VideoWriter::TempPathFor(dir / "video.mp4"))};
     VideoWriter video(dir / "video.mp4", opts.width, opts.height, opts.fps);
     if (opts.frames) fs::create_directories(dir / "frames");
-    ProgressBar bar("render", n);
+    std::optional<ProgressBar> bar;
+    if (n >= 0) bar.emplace("render", n);
     const Clock::time_point frames_started = Clock::now();
-    for (long k = 0; k < n; ++k) {
-      const auto& img = renderer.Render(static_cast<double>(k) / opts.fps);
+    for (long k = 0; n < 0 || k < n; ++k) {
+      const double t = static_cast<double>(k) / opts.fps;
+      if (!all_ended) {
+        all_ended = take(t, grew);
+        if (grew) renderer.TraceGrew();
+        if (all_ended) {
+          n = frame_count();
+          bar.emplace("render", n, k);
+          if (k >= n) break;
+        }
+      }
+      const auto& img = renderer.Render(t);
       video.AddFrame(img.data());
       if (opts.frames) {
         char name[32];
         std::snprintf(name, sizeof name, "frame_%05ld.png", k);
         WritePng(dir / "frames" / name, opts.width, opts.height, img.data());
       }
-      bar.Update(k + 1);
+      if (bar) bar->Update(k + 1);
     }
-    bar.Finish();
+    if (bar) bar->Finish();
+    // Each lane's trace and summary, to temporary files published with the video, after it is
+    // encoded: an interrupted render leaves the folder as it was, not new traces beside the
+    // previous video.
+    std::vector<std::unique_ptr<Publication>> pubs;
+    for (size_t i = 0; i < scenes.size(); ++i) {
+      if (pipelined) results[i].trace = traces[i];
+      const fs::path run_dir = folders.empty() ? dir : dir / folders[i];
+      fs::create_directories(run_dir);
+      // One unit, summary last (app/publish.h).
+      pubs.push_back(std::make_unique<Publication>(run_dir, "summary.json"));
+      pubs.back()->Write(TraceFileName(scenes[i].trace_format),
+                         TraceFile(results[i], scenes[i].trace_format));
+      for (const std::string& other : OtherTraceFileNames(scenes[i].trace_format))
+        pubs.back()->Remove(other);
+      pubs.back()->Write("summary.json", SummaryJson(results[i], scenes[i]));
+    }
     // Then into place, in an order that never pairs an old video with new traces or a new video
     // with old ones: the old video goes first, the lanes' files next, the new video last. A
     // folder without video.mp4 holds an interrupted render.
@@ -185,6 +320,9 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
     }
   } catch (const GlContextError& e) {
     err << "error: " << e.what() << "\n";
+    return kExitRunFailed;
+  } catch (const RunFailure& e) {
+    err << "error: run failed: " << e.what() << "\n";
     return kExitRunFailed;
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";

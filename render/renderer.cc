@@ -439,30 +439,15 @@ struct Renderer::Impl {
       }
       cars.push_back(nullptr);
       if (!lane.trace || lane.trace->empty()) throw std::invalid_argument("renderer: empty trace");
-      const auto& tr = *lane.trace;
-      std::vector<double> a(tr.size(), 0.0);
-      for (size_t i = 1; i < tr.size(); ++i) {
-        a[i] = a[i - 1] +
-               0.5 * (tr[i].omega_radps + tr[i - 1].omega_radps) * (tr[i].t_s - tr[i - 1].t_s);
-      }
-      angles.push_back(std::move(a));
-      // Skid marks where the wheel is locked (ωR < 0.05 v) or slip passes 0.3.
-      std::vector<std::pair<double, double>> sk;
-      bool on = false;
-      for (const TraceRow& r : tr) {
-        const bool skid = (r.omega_radps * lane.wheel_radius_m < 0.05 * r.v_mps) || r.slip > 0.3;
-        if (skid && !on) sk.push_back({r.x_m, r.x_m});
-        if (skid) sk.back().second = r.x_m;
-        on = skid;
-      }
-      skids.push_back(std::move(sk));
-      for (const TraceRow& r : tr) peak_torque_nm = std::max(peak_torque_nm, r.brake_torque_nm);
+      angles.emplace_back();
+      skids.emplace_back();
+      PrepareQuarter(angles.size() - 1);
     }
     for (const RenderLane& lane : lanes) {
       if (lane.is_car() != car_scene)
         throw std::invalid_argument("renderer: the lanes mix the quarter car and the car");
     }
-    torque_axis_nm = NiceCeiling(peak_torque_nm);
+    torque_axis_nm = NiceCeiling(def.torque_range_nm > 0 ? def.torque_range_nm : peak_torque_nm);
     // Patches over all x that together cover the car's strip (split-μ's two halves) hide the
     // segments entirely: those are not drawn.
     std::vector<std::pair<double, double>> spans;
@@ -516,6 +501,31 @@ struct Renderer::Impl {
     gl.DeleteRenderbuffers(1, &color_rb);
     gl.DeleteRenderbuffers(1, &depth_rb);
     gl.DeleteFramebuffers(1, &fbo);
+  }
+
+  // A quarter-car lane's wheel angle per row (∫ω dt, trapezoidal) and skid marks (where the
+  // wheel is locked, ωR < 0.05 v, or slip passes 0.3), from its trace as it is now: each row's
+  // values depend only on the rows before it, so a trace that grew gives the values the whole
+  // trace gives for the rows it has (TraceGrew).
+  void PrepareQuarter(size_t k) {
+    const RenderLane& lane = lanes[k];
+    const auto& tr = *lane.trace;
+    std::vector<double>& a = angles[k];
+    a.assign(tr.size(), 0.0);
+    for (size_t i = 1; i < tr.size(); ++i) {
+      a[i] = a[i - 1] +
+             0.5 * (tr[i].omega_radps + tr[i - 1].omega_radps) * (tr[i].t_s - tr[i - 1].t_s);
+    }
+    std::vector<std::pair<double, double>>& sk = skids[k];
+    sk.clear();
+    bool on = false;
+    for (const TraceRow& r : tr) {
+      const bool skid = (r.omega_radps * lane.wheel_radius_m < 0.05 * r.v_mps) || r.slip > 0.3;
+      if (skid && !on) sk.push_back({r.x_m, r.x_m});
+      if (skid) sk.back().second = r.x_m;
+      on = skid;
+    }
+    for (const TraceRow& r : tr) peak_torque_nm = std::max(peak_torque_nm, r.brake_torque_nm);
   }
 
   // The car's spin angles, body proportions, skid marks and path (CPU side; UploadCar sends
@@ -1659,6 +1669,14 @@ struct Renderer::Impl {
 Renderer::Renderer(GlContext& context, const RenderDef& def, std::vector<RenderLane> lanes)
     : impl_(std::make_unique<Impl>(context, def, std::move(lanes))) {}
 Renderer::~Renderer() = default;
+
+void Renderer::TraceGrew() {
+  Impl& m = *impl_;
+  if (m.car_scene) throw std::logic_error("Renderer::TraceGrew: the car's traces cannot grow");
+  if (!(m.def.torque_range_nm > 0))
+    throw std::logic_error("Renderer::TraceGrew: needs RenderDef::torque_range_nm");
+  for (size_t k = 0; k < m.lanes.size(); ++k) m.PrepareQuarter(k);
+}
 
 double Renderer::EndTime() const {
   double t = 0.0;

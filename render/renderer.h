@@ -57,6 +57,10 @@ struct RenderDef {
   std::vector<RoadPatchStripe> patches;  // in the scene's order (later ones on top)
   bool forces = true;   // tire force vectors at the car's contact patches (wheel frame)
   bool markers = true;  // distance posts, lines and labels
+  // The quarter car's torque chart reaches the round number at or above this [N·m] (the brakes'
+  // range, known before the run); 0: above the traces' peak, which only a finished trace has. A
+  // trace drawn while its run goes on (TraceGrew) needs it given.
+  double torque_range_nm = 0.0;
 };
 
 // The state of one lane at a frame time, interpolated from its trace (the quarter car).
@@ -96,6 +100,12 @@ class Renderer {
   LaneFrame Sample(size_t lane, double t_s) const;
   CarFrame SampleCar(size_t lane, double t_s) const;
   double EndTime() const;  // latest trace time over all lanes
+
+  // The quarter car's lanes' traces have grown (rows appended; the vectors may have moved): the
+  // renderer rebuilds what it derives from them. A frame at t is then the frame the whole traces
+  // give at t, once every lane's trace holds a row past t or is whole (tested), provided
+  // RenderDef::torque_range_nm is given. Throws std::logic_error for the car or without the axis.
+  void TraceGrew();
 
   // Where the world point (x, y, z) [m] of `lane`'s view landed in the last Render: pixel
   // column, pixel row (top row 0) and window depth in [0, 1]. For tests.

@@ -272,6 +272,46 @@ TEST(Renderer, GivesTheSameImageOnOsMesaAndEgl) {
   EXPECT_EQ(img_a, img_b);
 }
 
+// The pipelined trace (render/README.md, "Pipelined"): a renderer whose trace grows as the run
+// goes draws each frame as the renderer of the whole trace draws it, once the trace holds a row
+// past the frame's time. The locked wheel's run exercises the skid marks, the wheel's angle and
+// the strip charts, each built from the rows so far.
+TEST(Renderer, DrawsAGrowingTraceAsTheWholeTraceDrawsIt) {
+  auto ctx = ContextOrSkip(320, 180);
+  SKIP_WITHOUT_GL(ctx);
+  const RunResult run = LockedRun();
+  RenderDef def = Def(320, 180, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "grow", true);
+  def.torque_range_nm = 3000.0;
+  const double end = run.trace.back().t_s;
+  const std::vector<double> times = {0.0, 0.05, 0.4, 0.5 * end, end - 0.01, end + 0.5};
+  std::vector<std::vector<std::uint8_t>> whole;
+  {
+    Renderer r(*ctx, def, QuarterLane(run));
+    for (double t : times) whole.push_back(r.Render(t));
+  }
+  RunResult growing;
+  growing.trace.assign(run.trace.begin(), run.trace.begin() + 1);
+  Renderer r(*ctx, def, QuarterLane(growing));
+  for (size_t k = 0; k < times.size(); ++k) {
+    // The rows up to and including the first one past the frame's time.
+    size_t n = growing.trace.size();
+    while (n < run.trace.size() && run.trace[n - 1].t_s <= times[k]) ++n;
+    growing.trace.assign(run.trace.begin(), run.trace.begin() + n);
+    r.TraceGrew();
+    EXPECT_TRUE(r.Render(times[k]) == whole[k]) << "at t = " << times[k] << " s";
+  }
+  EXPECT_EQ(growing.trace.size(), run.trace.size());  // the last frames saw the whole trace
+}
+
+TEST(Renderer, RefusesToGrowATraceWithoutTheTorqueChartsRange) {
+  auto ctx = ContextOrSkip(160, 90);
+  SKIP_WITHOUT_GL(ctx);
+  const RunResult run = LockedRun();
+  Renderer r(*ctx, Def(160, 90, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "t", true),
+             QuarterLane(run));
+  EXPECT_THROW(r.TraceGrew(), std::logic_error);
+}
+
 TEST(RenderCommand, RefusesAnUnknownBackendWithoutWritingAnything) {
   const fs::path out = fs::temp_directory_path() / "brakelab_render_test_bad_gl";
   fs::remove_all(out);
