@@ -7,29 +7,18 @@
 
 namespace brakelab::bench {
 
-struct BareBulletWorld::Impl {
+struct BareBulletWorld::Impl : GroundWorld {
+  Impl(double step_s, int solver_iterations) : GroundWorld(9.8, solver_iterations), h(step_s) {}
   double h;
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
   btSphereShape wheel_shape{0.33};
   btBoxShape chassis_shape{btVector3(0.6, 0.3, 0.2)};
-  std::unique_ptr<btRigidBody> ground, wheel, chassis;
+  std::unique_ptr<btRigidBody> wheel, chassis;
   std::unique_ptr<btHingeConstraint> hinge;
 };
 
 BareBulletWorld::BareBulletWorld(double step_s, int solver_iterations)
-    : impl_(std::make_unique<Impl>()) {
+    : impl_(std::make_unique<Impl>(step_s, solver_iterations)) {
   Impl& w = *impl_;
-  w.h = step_s;
-  w.world.setGravity(btVector3(0, 0, -9.8));
-  w.world.getSolverInfo().m_numIterations = solver_iterations;
-  w.ground = std::make_unique<btRigidBody>(
-      btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &w.ground_shape));
-  w.world.addRigidBody(w.ground.get());
   btRigidBody::btRigidBodyConstructionInfo wci(20.0, nullptr, &w.wheel_shape,
                                                btVector3(0.325, 0.65, 0.325));
   wci.m_startWorldTransform.setIdentity();
@@ -66,7 +55,6 @@ BareBulletWorld::~BareBulletWorld() {
   w.world.removeConstraint(w.hinge.get());
   w.world.removeRigidBody(w.chassis.get());
   w.world.removeRigidBody(w.wheel.get());
-  w.world.removeRigidBody(w.ground.get());
 }
 
 void BareBulletWorld::Step() { impl_->world.stepSimulation(impl_->h, 1, impl_->h); }
