@@ -123,8 +123,8 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("!--no-markers", rnd.markers, "No distance posts and labels");
   render_cmd
       ->add_option("--jobs", rnd.jobs,
-                   "Lanes' runs at once, each in a worker process "
-                   "(default: one per core)")
+                   "The car's lanes' runs at once, each in a worker process "
+                   "(default: one per core); the quarter car's run while drawn")
       ->check(CLI::Range(1, 1024));
 
   RegtestOptions reg;

@@ -23,7 +23,10 @@ struct RenderOptions {
   bool forces = true;           // the car's tire force arrows (--no-forces)
   bool markers = true;          // distance posts and labels (--no-markers)
   double hold_s = 1.0;          // seconds of the final state after the last stop
-  int jobs = 0;                 // lanes' runs in parallel worker processes (0: one per core)
+  // The car's lanes' runs in parallel worker processes (0: one per core), before the frames; the
+  // quarter car's run on threads of this process while the frames are drawn (render/README.md,
+  // "Pipelined"), unless a lane runs a C plug-in.
+  int jobs = 0;
 };
 
 int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& err);
