@@ -1,5 +1,5 @@
 #!/bin/sh
-# Whole-process timing of the rows (bench/README.md, "Whole process"): 10 paired rounds,
+# Whole-process timing of `brakelab run` (bench/README.md, "Whole process"): 10 paired rounds,
 # each running every command once in turn, medians with their range, wall and CPU (user + sys).
 # Usage: bench/whole_process.sh [BASELINE_BINARY]   (from the source root; build/brakelab is timed,
 # and BASELINE_BINARY beside it when given). BRAKELAB_LOAD=1 keeps one core busy meanwhile.
