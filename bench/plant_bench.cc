@@ -150,27 +150,16 @@ namespace {
 // A Bullet world with the car (CarDef defaults: 100 km/h on dry asphalt), as a user builds it.
 struct CarBench {
   double h;
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  btStaticPlaneShape ground_shape{btVector3(0, 0, 1), 0};
-  btRigidBody ground{btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &ground_shape)};
+  bench::GroundWorld ground;  // declared first: the car leaves the world before it goes
   std::unique_ptr<BulletCar> car;
-  CarBench(double step_s, int substeps, int solver_iterations) : h(step_s) {
-    world.setGravity(btVector3(0, 0, -CarDef{}.gravity_mps2));
-    world.getSolverInfo().m_numIterations = solver_iterations;
-    world.addRigidBody(&ground);
+  CarBench(double step_s, int substeps, int solver_iterations)
+      : h(step_s), ground(CarDef{}.gravity_mps2, solver_iterations) {
     BulletCarOptions o;
     o.wheel_substeps = substeps;
-    car = BulletCar::Attach(world, CarDef{}, DryAsphalt(), o);
+    car = BulletCar::Attach(ground.world, CarDef{}, DryAsphalt(), o);
   }
-  ~CarBench() {
-    car.reset();
-    world.removeRigidBody(&ground);
-  }
-  void Step() { world.stepSimulation(h, 1, h); }
+  ~CarBench() { car.reset(); }
+  void Step() { ground.world.stepSimulation(h, 1, h); }
 };
 
 // The world steps of 2 s of simulated time at `step_s`, per iteration.
