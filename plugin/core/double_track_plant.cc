@@ -60,12 +60,7 @@ DoubleTrackPlant::DoubleTrackPlant(const CarDef& def, Road road, double step_s,
   // kAdaptive's rates (docs/design.md §9, "Step control in the analytic car"): the steepest
   // initial slope of any surface the car may meet, and a bound on the unsprung corner's
   // eigenvalues, |λ| ≤ sqrt((k_s + k_t)/m_w) + (c_s + c_t)/m_w.
-  for (const RoadSegment& seg : road_.segments()) {
-    mu_slope_max_ = std::max(mu_slope_max_, seg.tire->MuSlope(0.0));
-  }
-  for (const RoadPatch& p : road_.patches()) {
-    mu_slope_max_ = std::max(mu_slope_max_, p.tire->MuSlope(0.0));
-  }
+  mu_slope_max_ = road_.SteepestInitialSlope();
   const double mw = def.wheel_mass_kg;
   body_rate_max_ =
       std::sqrt((def.suspension_stiffness_npm + def.tire_vertical_stiffness_npm) / mw) +
@@ -254,7 +249,7 @@ void DoubleTrackPlant::Advance(const std::array<double, kCarWheels>& brake_torqu
     Step(h_);
     return;
   }
-  if (!last_valid_ || !(last_guess_.x == accel_.x && last_guess_.y == accel_.y)) {
+  if (!CacheHolds()) {
     Evaluate(y_, accel_, last_);
     last_guess_ = accel_;
     last_valid_ = true;
@@ -331,7 +326,7 @@ void DoubleTrackPlant::Step(double h) {
     return Derivative(stage_, y, t_s);
   };
   // The start is the last step's end when δ, the relaxation states and the guess are unchanged.
-  if (!(last_valid_ && last_guess_.x == accel_.x && last_guess_.y == accel_.y)) {
+  if (!CacheHolds()) {
     Evaluate(y_, accel_, last_);
     last_guess_ = accel_;
   }
@@ -367,8 +362,10 @@ void DoubleTrackPlant::Step(double h) {
 }
 
 CarState DoubleTrackPlant::State() const {
-  const bool cached = last_valid_ && last_guess_.x == accel_.x && last_guess_.y == accel_.y;
-  const Eval e = cached ? last_ : Evaluate(y_, accel_);
+  Eval fresh;
+  const bool cached = CacheHolds();
+  if (!cached) Evaluate(y_, accel_, fresh);
+  const Eval& e = cached ? last_ : fresh;
   CarState s;
   s.t_s = t_;
   s.x_m = y_[0];

@@ -184,6 +184,10 @@ class DoubleTrackPlant final : public CarPlant {
   // The evaluation at the end of the last step, with the inputs it was made with: State() reads
   // it, and the next step starts from it when its inputs are the same (Evaluate is a pure
   // function of them), so a step costs four evaluations, not five.
+  // last_ is Evaluate(y_, accel_) at the current δ and relaxation states.
+  bool CacheHolds() const {
+    return last_valid_ && last_guess_.x == accel_.x && last_guess_.y == accel_.y;
+  }
   Eval last_;
   Eval stage_;  // Step's scratch for the inner stages
   Accel last_guess_;

@@ -139,9 +139,7 @@ void ValidateRunDef(const RunDef& def, double physics_step_s) {
 
 void ValidateStepStability(double normal_load_n, double wheel_inertia_kgm2, double radius_m,
                            double slip_speed_floor_mps, const Road& road, double physics_step_s) {
-  double slope = 0.0;  // the steepest μ'(0) of any surface the wheel may meet
-  for (const RoadSegment& seg : road.segments()) slope = std::max(slope, seg.tire->MuSlope(0.0));
-  for (const RoadPatch& p : road.patches()) slope = std::max(slope, p.tire->MuSlope(0.0));
+  const double slope = road.SteepestInitialSlope();  // of any surface the wheel may meet
   const double k =
       normal_load_n * slope * radius_m * radius_m / (wheel_inertia_kgm2 * slip_speed_floor_mps);
   if (!(physics_step_s * k <= kExplicitStabilityLimit)) {

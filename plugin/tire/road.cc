@@ -1,5 +1,6 @@
 #include "brakelab/plugin/tire/road.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -53,6 +54,13 @@ const TireModel& Road::PatchOrSegmentAt(double x_m, double y_m) const {
     if (it->Contains(x_m, y_m)) return *it->tire;
   }
   return TireAt(x_m);
+}
+
+double Road::SteepestInitialSlope() const {
+  double slope = 0.0;
+  for (const RoadSegment& seg : segments_) slope = std::max(slope, seg.tire->MuSlope(0.0));
+  for (const RoadPatch& p : patches_) slope = std::max(slope, p.tire->MuSlope(0.0));
+  return slope;
 }
 
 const RoadSegment& Road::SegmentAt(double x_m) const { return segments_[SegmentIndexAt(x_m)]; }

@@ -59,6 +59,9 @@ class Road {
   }
 
   const std::vector<RoadPatch>& patches() const { return patches_; }
+  // The largest μ'(0) of any surface on the road (segments and patches): the stiffest the
+  // wheel-spin loop can be anywhere on it (plugin/core/README.md, "Step stability").
+  double SteepestInitialSlope() const;
   bool has_patches() const { return !patches_.empty(); }
 
   const std::vector<RoadSegment>& segments() const { return segments_; }
