@@ -515,6 +515,12 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("brake_torque_frequency_hz", d.frequency_hz);
     r.Finish();
   }
+  if (const toml::table* t = top.Table("metrics")) {
+    KeyReader r(*t, "metrics.", file, pos);
+    r.Number("lock_min_speed_mps", sc.run.lock.min_speed_mps);
+    r.Number("lock_min_duration_s", sc.run.lock.min_duration_s);
+    r.Finish();
+  }
   if (const toml::table* t = top.Table("sim")) {
     KeyReader r(*t, "sim.", file, pos);
     std::string plant = "bullet";

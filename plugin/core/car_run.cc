@@ -20,8 +20,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDeg = 180.0 / std::numbers::pi;
-constexpr double kLockSpeedFraction = 0.05;  // docs/design.md §6: ωR < 0.05 v ...
-constexpr double kLockMinDuration_s = 0.05;  // ... for more than 50 ms
 // A braked wheel never turns against its hub's motion; Bullet's brake motor, a velocity
 // constraint solved in 6 iterations, holds a sliding wheel at ω = 0 to a few mm/s of rim speed.
 constexpr double kBackwardsRimSpeedMps = 0.01;
@@ -374,12 +372,9 @@ struct CarBrakingSession::Impl {
     }
     for (int i = 0; i < kCarWheels; ++i) {
       const CarWheelState& w = s.wheels[i];
-      if (w.omega_radps * car.wheel_radius_m < kLockSpeedFraction * w.hub_speed_mps) {
-        locked_for[i] += h;
-        if (locked_for[i] > kLockMinDuration_s) sum.wheels[i].locked = true;
-      } else {
-        locked_for[i] = 0.0;
-      }
+      // The regulations' threshold is the vehicle's speed; the 5 % is of the wheel's own.
+      sum.wheels[i].locked = lock[i].Add(def.lock, h, w.omega_radps * car.wheel_radius_m,
+                                         w.hub_speed_mps, s.speed_mps);
     }
     prev_row = row;
     if (step % output_every == 0) trace->Add(row);
@@ -468,7 +463,8 @@ struct CarBrakingSession::Impl {
   std::array<BrakeMeasurement, kCarWheels> m{};
   std::vector<double> prev_row, row;
   std::array<SlipMetrics, kCarWheels> metrics;
-  std::array<double, kCarWheels> locked_for{}, fz_sum{}, airborne_for{};
+  std::array<LockDetector, kCarWheels> lock{};
+  std::array<double, kCarWheels> fz_sum{}, airborne_for{};
   bool overturned = false;
   bool in_window = true;
   double distance = 0.0, prev_speed = 0.0;

@@ -27,9 +27,12 @@ const MetricDef kMetricTable[] = {
      &RunSummary::stopping_time_s, kAll, "stopping time", 3},
     {"ideal_distance_m", "m", "(v0² − v_stop²)/(2 g μmax), segment by segment: the physical limit",
      &RunSummary::ideal_distance_m, kInSweep | kInText, "ideal distance", 3},
-    {"distance_ratio", "-", "stopping_distance_m / ideal_distance_m (1 is the limit); NaN if the run did not stop",
+    {"distance_ratio", "-",
+     "stopping_distance_m / ideal_distance_m (1 is the limit); NaN if the run did not stop",
      &RunSummary::distance_ratio, kAll, "distance ratio", 4},
-    {"wheel_locked", "", "ωR < 0.05 v for more than 50 ms above the stop speed",
+    {"wheel_locked", "",
+     "ωR < 0.05 v for longer than metrics.lock_min_duration_s (0.1 s) while v > "
+     "metrics.lock_min_speed_mps (15 km/h): FMVSS 135's and R13-H's lock; the car: any wheel",
      &RunSummary::wheel_locked, kAll, "wheel locked", 0},
     {"peak_brake_torque_nm", "N·m", "largest brake torque capacity commanded",
      &RunSummary::peak_brake_torque_nm, kAll, "peak brake torque", 1},
@@ -66,7 +69,9 @@ const MetricDef kMetricTable[] = {
 
 const WheelMetricDef kWheelMetricTable[] = {
     {"name", "", "fl, fr, rl, rr", &WheelSummary::name},
-    {"locked", "", "ωR < 0.05 v_hub for more than 50 ms above the stop speed",
+    {"locked", "",
+     "ωR < 0.05 v_hub for longer than metrics.lock_min_duration_s while the car's v > "
+     "metrics.lock_min_speed_mps",
      &WheelSummary::locked},
     {"slip_rms_error", "-", "RMS of κ − λd over the active window", &WheelSummary::slip_rms_error},
     {"peak_brake_torque_nm", "N·m", "largest brake torque capacity commanded",

@@ -19,9 +19,6 @@
 namespace brakelab {
 namespace {
 
-constexpr double kLockSpeedFraction = 0.05;  // docs/design.md §6: ωR < 0.05 v ...
-constexpr double kLockMinDuration_s = 0.05;  // ... for more than 50 ms
-
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 TraceRow MakeRow(const PlantState& s, double slip_ref, double v_est, const ControllerDiagnostics& d,
@@ -117,6 +114,11 @@ class QuarterTrace {
 
 }  // namespace
 
+void ValidateLockRule(const LockRule& rule) {
+  RequireNonNegative(rule.min_speed_mps, "metrics.lock_min_speed_mps");
+  RequirePositive(rule.min_duration_s, "metrics.lock_min_duration_s");
+}
+
 void ValidateRunDef(const RunDef& def, double physics_step_s) {
   RequireNonNegative(def.stop_speed_mps, "sim.stop_speed_mps");
   RequirePositive(def.max_time_s, "sim.max_time_s");
@@ -124,6 +126,7 @@ void ValidateRunDef(const RunDef& def, double physics_step_s) {
   ValidateSlipReferenceDef(def.reference);
   ValidateSensorDef(def.sensors);
   RequireNonNegative(def.metrics_end_speed_mps, "sim.metrics_end_speed_mps");
+  ValidateLockRule(def.lock);
   RequirePositive(def.gravity_mps2, "sim.gravity_mps2");
   // Both counts below become integers in RunBraking; the bounds keep those conversions
   // defined for any finite input (a run of 1e15 steps would take years anyway).
@@ -291,14 +294,7 @@ struct BrakingSession::Impl {
       done = true;
       return;
     }
-    // docs/design.md §6 lock: ωR < 0.05 v sustained for more than 50 ms while above the stop
-    // speed.
-    if (s.rolling_speed_mps < kLockSpeedFraction * s.v_mps) {
-      locked_for_s += h;
-      if (locked_for_s > kLockMinDuration_s) sum.wheel_locked = true;
-    } else {
-      locked_for_s = 0.0;
-    }
+    sum.wheel_locked = lock.Add(def.lock, h, s.rolling_speed_mps, s.v_mps, s.v_mps);
     prev = row;
     if (step % output_every == 0) trace->Add(row);
     if (step >= max_steps) done = true;
@@ -347,7 +343,7 @@ struct BrakingSession::Impl {
   SlipReferenceValue ref;
   BrakeMeasurement m;
   TraceRow prev;
-  double locked_for_s = 0.0;
+  LockDetector lock;
   SlipMetrics metrics;
   bool in_window = true;
   double slip_hist[3] = {kNaN, kNaN, kNaN};

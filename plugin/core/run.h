@@ -19,6 +19,40 @@
 
 namespace brakelab {
 
+// A locked wheel as the braking regulations define it (docs/design.md §6, "Lock detection"):
+// ωR < 0.05 v for longer than min_duration_s while the vehicle is faster than min_speed_mps.
+// FMVSS 135 (S7) allows no lockup "for more than 0.1 seconds" above 15 km/h, and UN R13-H
+// (Annex 3) permits lock below 15 km/h, so those are the defaults.
+struct LockRule {
+  double min_speed_mps = 15.0 / 3.6;  // metrics.lock_min_speed_mps
+  double min_duration_s = 0.1;        // metrics.lock_min_duration_s
+};
+void ValidateLockRule(const LockRule& rule);  // throws ConfigError naming metrics.<key>
+
+// Counts one wheel's lock under a LockRule, physics step by physics step.
+class LockDetector {
+ public:
+  static constexpr double kSpeedFraction = 0.05;  // "locked": ωR below 5 % of v
+  // `rim_speed_mps` = ωR, `wheel_speed_mps` the wheel centre's ground speed, `vehicle_speed_mps`
+  // the speed the rule's threshold applies to. Returns whether the wheel has counted as locked.
+  bool Add(const LockRule& rule, double h, double rim_speed_mps, double wheel_speed_mps,
+           double vehicle_speed_mps) {
+    if (vehicle_speed_mps > rule.min_speed_mps &&
+        rim_speed_mps < kSpeedFraction * wheel_speed_mps) {
+      locked_for_s_ += h;
+      if (locked_for_s_ > rule.min_duration_s) locked_ = true;
+    } else {
+      locked_for_s_ = 0.0;
+    }
+    return locked_;
+  }
+  bool locked() const { return locked_; }
+
+ private:
+  double locked_for_s_ = 0.0;
+  bool locked_ = false;
+};
+
 struct RunDef {
   double stop_speed_mps = 0.5;    // sim.stop_speed_mps: the run and the metric clock stop here
   double max_time_s = 30.0;       // sim.max_time_s: hard stop
@@ -26,6 +60,7 @@ struct RunDef {
   SlipReferenceDef reference;     // [reference]: λd(t) given to the controller, slip metrics
   SensorDef sensors;              // [sensors]: oracle, or the ECU's sensor models and v estimate
   double metrics_end_speed_mps = 2.0;  // sim.metrics_end_speed_mps: end of the slip-metric window
+  LockRule lock;                       // [metrics]: when a wheel counts as locked
   double gravity_mps2 = 9.8;           // for the ideal distance
 };
 
@@ -110,7 +145,7 @@ struct RunSummary {
   double stopping_time_s = 0.0;
   double ideal_distance_m = 0.0;
   double distance_ratio = 0.0;
-  bool wheel_locked = false;  // ωR < 0.05 v for more than 50 ms above the stop speed
+  bool wheel_locked = false;  // LockRule: ωR < 0.05 v for > 0.1 s above 15 km/h
   double peak_brake_torque_nm = 0.0;
   // Slip tracking over the active window: brake onset until v < metrics_end_speed_mps.
   double slip_rms_error = 0.0;      // RMS of λ − λd

@@ -18,6 +18,33 @@ using testing::Brake;
 using testing::FreeRoll;
 using testing::Which;
 
+// The regulations' lock (docs/design.md §6, "Lock detection"): a wheel locked from the start
+// counts only once the vehicle has been faster than 15 km/h with ωR < 0.05 v for over 0.1 s.
+TEST(RunBraking, CountsALockAboveFifteenKilometresPerHour) {
+  EXPECT_TRUE(Brake(Which::kAnalytic, MakeLockBrake({3000.0})).result.summary.wheel_locked);
+}
+
+TEST(RunBraking, DoesNotCountALockBelowFifteenKilometresPerHour) {
+  QuarterCarDef car;
+  car.initial_speed_mps = 14.0 / 3.6;
+  const auto o = Brake(Which::kAnalytic, MakeLockBrake({3000.0}), car);
+  EXPECT_FALSE(o.result.summary.wheel_locked);
+  EXPECT_EQ(o.result.trace.back().omega_radps, 0.0);  // it did lock, below the threshold
+}
+
+TEST(RunBraking, DoesNotCountALockThatEndsWithinTheMinimumDuration) {
+  // From 15 km/h + 0.5 m/s at the dry-asphalt lock decel (μ(1) g ≈ 7.4 m/s²) the threshold is
+  // crossed within ~70 ms of a lock that starts at once: under the 0.1 s the rule asks for.
+  QuarterCarDef car;
+  car.initial_speed_mps = 15.0 / 3.6 + 0.5;
+  EXPECT_FALSE(Brake(Which::kAnalytic, MakeLockBrake({3000.0}), car).result.summary.wheel_locked);
+  RunDef shorter;
+  shorter.lock.min_duration_s = 0.02;
+  EXPECT_TRUE(
+      Brake(Which::kAnalytic, MakeLockBrake({3000.0}), car, testing::PresetRoad(), 1e-4, shorter)
+          .result.summary.wheel_locked);
+}
+
 TEST(RunBraking, InterpolatesTheStopSpeedCrossingExactly) {
   const auto o = Brake(Which::kAnalytic, MakeConstantBrake({1000.0}));
   ASSERT_TRUE(o.result.summary.stopped);

@@ -156,6 +156,23 @@ TEST(EcuScene, RefusesANonBooleanObserver) {
             "bad.toml:3:12: sensors.observer: expected a boolean, got an integer");
 }
 
+TEST(EcuScene, RefusesANonPositiveLockDurationAtTheKey) {
+  try {
+    LoadSceneFromString("[metrics]\nlock_min_duration_s = 0.0\n", "bad.toml");
+    FAIL() << "accepted";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key(), "metrics.lock_min_duration_s");
+    EXPECT_EQ(e.line(), 2);
+  }
+}
+
+TEST(EcuScene, ReadsTheLockRuleFromTheMetricsTable) {
+  const Scene s = LoadSceneFromString(
+      "[metrics]\nlock_min_speed_mps = 1.0\nlock_min_duration_s = 0.2\n", "m.toml");
+  EXPECT_EQ(s.run.lock.min_speed_mps, 1.0);
+  EXPECT_EQ(s.run.lock.min_duration_s, 0.2);
+}
+
 TEST(EcuScene, RefusesANegativeHoldSpeed) {
   const SceneError e = testing::RefusalOf(
       [&] {
