@@ -19,6 +19,9 @@ struct BrakeMeasurement {
   double slip_ref = 0.0;         // reference slip λd at t (slip_reference.h)
   double slip_ref_rate = 0.0;    // λd'
   double slip_ref_accel = 0.0;   // λd''
+  // 1 while the ECU holds this wheel's brake (a speed-estimator release, then its re-apply,
+  // control_loop.h): the controller is paused and its command unused; else 0.
+  double held = 0.0;
 };
 
 // Internal signals of a model-based controller, for traces, figures and the Lyapunov test.

@@ -6,6 +6,9 @@
 #include "brakelab/controller/validate.h"
 
 namespace brakelab {
+namespace {
+constexpr double kReapplyBand = 0.01;  // "back at its ratio": ω/v within 1 % of it
+}  // namespace
 
 int StepsPerControlPeriod(double control_period_s, double physics_step_s) {
   RequirePositive(physics_step_s, "sim.physics_step_s");
@@ -34,15 +37,39 @@ void ControlLoop::Reset() {
   actuator_.Reset();
   step_ = 0;
   command_nm_ = 0.0;
+  released_ = reapplying_ = false;
+  ratio_before_ = last_ratio_ = 0.0;
+  reapplied_s_ = 0.0;
+}
+
+void ControlLoop::Release(bool released, double reapply_min_s) {
+  if (released && !released_) ratio_before_ = last_ratio_;
+  if (!released && released_) {
+    reapplying_ = true;
+    reapplied_s_ = 0.0;
+    reapply_min_s_ = reapply_min_s;
+  }
+  released_ = released;
 }
 
 double ControlLoop::Advance(BrakeMeasurement m) {
-  if (step_ % steps_per_period_ == 0) {
+  if (step_ % steps_per_period_ == 0 && !paused()) {
     m.brake_torque_nm = actuator_.torque_nm();
     command_nm_ = controller_->Compute(m, def_.control_period_s);
   }
   ++step_;
-  return actuator_.Advance(command_nm_, def_.physics_step_s);
+  return actuator_.Advance(released_ ? 0.0 : command_nm_, def_.physics_step_s);
+}
+
+bool ControlLoop::Prepare(const BrakeMeasurement& m) {
+  const double ratio = m.v_mps > 0.0 ? m.omega_radps / m.v_mps : 0.0;
+  if (reapplying_) {
+    reapplied_s_ += def_.control_period_s;
+    reapplying_ = (ratio > ratio_before_ * (1.0 + kReapplyBand) || reapplied_s_ < reapply_min_s_) &&
+                  reapplied_s_ < kMaxReapply_s;
+  }
+  if (!paused()) last_ratio_ = ratio;
+  return paused();
 }
 
 }  // namespace brakelab

@@ -34,6 +34,22 @@ class ControlLoop {
   // (its brake_torque_nm is filled in here). Returns the brake torque to hold for this step.
   double Advance(BrakeMeasurement m);
 
+  // While released, the ECU holds this wheel's brake off (the speed estimator's re-anchoring,
+  // speed_estimator.h): the actuator follows 0 and the controller is not computed, so its state
+  // and its last command wait, unchanged, for the release to end. Then the loop re-applies that
+  // last command, the controller still paused, for at least `reapply_min_s` and until the wheel
+  // is back at the speed ratio ω/v it had before (within 1 %), but never longer than
+  // kMaxReapply_s: the controller resumes where it left off, once the ECU's wheel-speed estimate
+  // has settled, instead of answering a slip step it did not cause. The re-applied torque was
+  // the slip equilibrium before the release, so the wheel returns to that slip by itself.
+  void Release(bool released, double reapply_min_s = 0.0);
+  // At a control instant, before Advance, with the measurement the controller is to get: ends a
+  // re-apply once its conditions hold. Returns whether the controller is paused this period
+  // (released or re-applying): BrakeMeasurement::held.
+  bool Prepare(const BrakeMeasurement& m);
+  bool paused() const { return released_ || reapplying_; }
+  static constexpr double kMaxReapply_s = 0.05;
+
   double command_nm() const { return command_nm_; }
   double torque_nm() const { return actuator_.torque_nm(); }
   const BrakeController& controller() const { return *controller_; }
@@ -46,6 +62,11 @@ class ControlLoop {
   int steps_per_period_;
   long step_ = 0;
   double command_nm_ = 0.0;
+  bool released_ = false, reapplying_ = false;
+  double ratio_before_ = 0.0;  // ω/v of the last measurement before the release
+  double last_ratio_ = 0.0;
+  double reapplied_s_ = 0.0;
+  double reapply_min_s_ = 0.0;
 };
 
 }  // namespace brakelab

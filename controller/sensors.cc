@@ -18,13 +18,22 @@ void ValidateSensorDef(const SensorDef& def) {
   RequireNonNegative(def.accel_noise_mps2, "sensors.accel_noise_mps2");
   RequireFinite(def.accel_bias_mps2, "sensors.accel_bias_mps2");
   RequireNonNegative(def.accel_resolution_mps2, "sensors.accel_resolution_mps2");
+  RequireNonNegative(def.accel_bias_bound_mps2, "sensors.accel_bias_bound_mps2");
+  RequireInRange(def.decel_uncertainty, 0.0, 1.0, "sensors.decel_uncertainty");
   RequireNonNegative(def.accel_margin_mps2, "sensors.accel_margin_mps2");
   RequirePositive(def.max_decel_mps2, "sensors.max_decel_mps2");
   RequireNonNegative(def.max_accel_mps2, "sensors.max_accel_mps2");
+  RequireInRange(def.release_error, 0.0, 1.0, "sensors.release_error");
+  RequirePositive(def.release_max_s, "sensors.release_max_s");
+  RequireNonNegative(def.release_min_speed_mps, "sensors.release_min_speed_mps");
+  RequireNonNegative(def.release_gap_s, "sensors.release_gap_s");
+  RequireNonNegative(def.yaw_rate_noise_radps, "sensors.yaw_rate_noise_radps");
+  RequireFinite(def.yaw_rate_bias_radps, "sensors.yaw_rate_bias_radps");
   if (def.seed < 0) throw ConfigError("sensors.seed", "an integer >= 0");
   RequirePositive(def.observer_bandwidth_radps, "sensors.observer_bandwidth_radps");
   RequirePositive(def.wheel_inertia_kgm2, "controller.model_wheel_inertia_kgm2");
   RequirePositive(def.wheel_radius_m, "controller.model_wheel_radius_m");
+  RequirePositive(def.mass_kg, "controller.model_mass_kg");
 }
 
 double GaussianNoise::Next() {

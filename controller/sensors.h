@@ -21,16 +21,37 @@ struct SensorDef {
   double accel_noise_mps2 = 0.0;        // sensors.accel_noise_mps2: white noise σ on a_x
   double accel_bias_mps2 = 0.0;         // sensors.accel_bias_mps2: constant offset on a_x
   double accel_resolution_mps2 = 0.0;   // sensors.accel_resolution_mps2: a_x quantum (0: none)
-  double accel_margin_mps2 = 0.1;       // sensors.accel_margin_mps2: slope band δ around a_x
-  double max_decel_mps2 = 12.0;         // sensors.max_decel_mps2: slope limit without a_x
-  double max_accel_mps2 = 2.0;          // sensors.max_accel_mps2: upward slope limit without a_x
-  std::int64_t seed = 1;                // sensors.seed: noise generator seed
+  // sensors.accel_bias_bound_mps2: the accelerometer's offset specification β, |b̂| ≤ β
+  double accel_bias_bound_mps2 = 0.5;
+  // The estimator's deceleration model (speed_estimator.h): its uncertainty w = u |â| + δ.
+  double decel_uncertainty = 0.05;  // sensors.decel_uncertainty: u (nominal mass and inertia)
+  double accel_margin_mps2 = 0.02;  // sensors.accel_margin_mps2: δ
+  double max_decel_mps2 = 12.0;     // sensors.max_decel_mps2: |dv̂/dt| never exceeds it
+  double max_accel_mps2 = 2.0;      // sensors.max_accel_mps2: the fastest a braked wheel lifts v̂
+  // Re-anchoring by release: once the drift bound B exceeds release_error · v̂, one wheel's brake
+  // is held off for at most release_max_s, never below release_min_speed_mps, and with at least
+  // release_gap_s between releases.
+  double release_error = 0.05;         // sensors.release_error: ε
+  double release_max_s = 0.08;         // sensors.release_max_s
+  double release_min_speed_mps = 8.0;  // sensors.release_min_speed_mps
+  double release_gap_s = 0.1;          // sensors.release_gap_s
+  // The car's yaw-rate sensor (the ECU maps each wheel's speed to the CG with it).
+  double yaw_rate_noise_radps = 0.0;  // sensors.yaw_rate_noise_radps: white noise σ
+  double yaw_rate_bias_radps = 0.0;   // sensors.yaw_rate_bias_radps: constant offset
+  std::int64_t seed = 1;              // sensors.seed: noise generator seed
   // sensors.observer: the ECU's ω is the tone-wheel angle observer's (wheel_observer.h) instead of
-  // the period reading; sensors.observer_bandwidth_radps: its error poles ωo.
-  bool observer = false;
+  // the period reading; sensors.observer_bandwidth_radps: its error poles ωo. The observer runs
+  // either way: its tyre term is the ECU's force estimate for the speed estimator.
+  bool observer = true;
   double observer_bandwidth_radps = 300.0;
-  double wheel_radius_m = 0.33;      // not a key: the ECU's nominal radius (the scene fills it)
-  double wheel_inertia_kgm2 = 0.65;  // not a key: the ECU's nominal J (the scene fills it)
+  // Not keys: the ECU's nominal vehicle, which the scene fills from the vehicle and the
+  // controller's nominal model.
+  double wheel_radius_m = 0.33;                    // R
+  double wheel_inertia_kgm2 = 0.65;                // J
+  double mass_kg = 342.0;                          // m̂
+  std::vector<double> normal_load_n{342.0 * 9.8};  // F̂z per wheel
+  std::vector<double> wheel_x_m{0.0};              // wheel centres from the CG, x forward
+  std::vector<double> wheel_y_m{0.0};              // y to the left
 };
 
 void ValidateSensorDef(const SensorDef& def);  // throws ConfigError naming sensors.<key>

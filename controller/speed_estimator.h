@@ -1,13 +1,24 @@
-// Vehicle reference-speed estimator (docs/design.md §10; controller/README.md, "Speed
-// estimation"): the fastest wheel's rim speed, slope-limited by the accelerometer or, without one,
-// by a maximum deceleration, so it coasts through the phases where every wheel slips:
-//   v_c[k] = max_i ω_i[k] R
-//   with a_x:    v[k] = clamp(v_c[k], v[k−1] + Ts (a_x − δ), v[k−1] + Ts (a_x + δ))
-//   without:     v[k] = clamp(v_c[k], v[k−1] − Ts a_dec,     v[k−1] + Ts a_acc)
-//   v[0] = v_c[0], v ≥ 0.
-// A braked wheel turns slower than the car, so v_c ≤ v and the lower slope carries the estimate:
-// with an a_x bias b, |b| ≤ δ, and exact wheel speeds, v − (δ − b) t ≤ v̂ ≤ v. The wheels pull the
-// estimate up (at a_x + δ) only once it has fallen below the fastest of them.
+// Vehicle reference speed from the ECU's own sensors (docs/design.md §10, "Reference speed";
+// controller/README.md, "Speed estimation"). Production ABS estimates v from the wheel speeds;
+// a braked wheel turns slower than the road, so its rim speed is only a lower bound, and v̂ must
+// be carried through the braking by a deceleration and re-anchored when it may have drifted.
+//
+// Per control period Ts, with F̂x,i each wheel's tyre force from its angle observer (the wheel-spin
+// equation J ω' = R Fx − Tb, wheel_observer.h) and m̂ the ECU's nominal mass:
+//   â = −Σ F̂x,i / m̂                         the ECU's own μ̂ g: the slope adapted to the road
+//   w = u |â| + δ                            its uncertainty (u: nominal mass and J; δ: absolute)
+//   a = â + clamp(a_x − b̂ − â, −w, w)        with an accelerometer (bias estimate b̂), else â
+//   v̂⁻ = v̂ + Ts clamp(a, −a_dec, a_dec)
+// then the wheels' ground speeds v_i (rim speeds mapped to the CG by the yaw rate and steer):
+//   a free-rolling wheel (no brake torque, |F̂x| ≤ 2 % of its load) is the ground speed: v̂ = v_i;
+//   a braked wheel faster than v̂⁻ proves v̂ low: v̂ = min(v_i, v̂⁻ + Ts a_acc);
+//   otherwise v̂ = v̂⁻.
+// The drift bound B grows by Ts w (Ts min(w, β) with an accelerometer whose bias is bounded by β
+// after its first re-anchoring) and resets at every anchor. Once B exceeds ε v̂ (ε: the slip error
+// the ECU accepts) the ECU releases one wheel's brake (rear wheels first, alternating) until it
+// rolls free, takes v̂ from it, and with an accelerometer corrects b̂ by the error it found over
+// the time since the last anchor. So neither a wrong nominal mass nor an accelerometer bias can
+// run v̂ away: their error is bounded by B ≤ ε v̂ between anchors.
 #ifndef BRAKELAB_CONTROLLER_SPEED_ESTIMATOR_H_
 #define BRAKELAB_CONTROLLER_SPEED_ESTIMATOR_H_
 
@@ -20,54 +31,113 @@
 
 namespace brakelab {
 
-class SpeedEstimator {
- public:
-  explicit SpeedEstimator(const SensorDef& def) : def_(def) {}
-  void Reset() { primed_ = false; }
-
-  // One control period: the wheels' rim speeds ω_i R [m/s], the accelerometer's reading (if one
-  // is fitted: dv/dt, < 0 braking) and the period. Returns v̂ [m/s].
-  double Update(std::span<const double> rim_speeds_mps, std::optional<double> accel_mps2,
-                double period_s);
-  double v_mps() const { return v_; }
-
- private:
-  SensorDef def_;
-  bool primed_ = false;
-  double v_ = 0.0;
+// One wheel as the speed estimator sees it at a control instant.
+struct EstimatorWheel {
+  double ground_speed_mps = 0.0;  // rim speed ω R mapped to the CG's longitudinal speed
+  // The same from the period reading alone: a mean over past edges, which never extrapolates
+  // (the observer's ω̂ runs ahead of a wheel whose brake was just let off, between edges).
+  double reading_speed_mps = 0.0;
+  double force_n = 0.0;          // F̂x along the car (> 0 braking)
+  double brake_torque_nm = 0.0;  // the torque the ECU's brake delivers
+  double normal_load_n = 0.0;    // the ECU's nominal F̂z
 };
 
-// The ECU's speed inputs for `wheels` wheels: one WheelSpeedSensor each, the accelerometer (if
-// sensors.accelerometer) and the SpeedEstimator, sampled together at the control instants.
+class SpeedEstimator {
+ public:
+  // `wheels`: how many wheels (1: the quarter car; 4: the car, car_def.h order, rear ones last).
+  SpeedEstimator(const SensorDef& def, int wheels);
+  void Reset();
+
+  // One control period at t_s. `accel_mps2`: the accelerometer's reading if one is fitted (dv/dt,
+  // < 0 braking). Returns v̂ [m/s].
+  double Update(double t_s, std::span<const EstimatorWheel> wheels,
+                std::optional<double> accel_mps2, double period_s);
+
+  double v_mps() const { return v_; }
+  double drift_bound_mps() const { return bound_; }
+  double bias_estimate_mps2() const { return bias_; }
+  // The wheel whose brake the ECU holds off to re-anchor v̂, or −1.
+  int released_wheel() const { return released_; }
+  long releases() const { return releases_; }
+
+ private:
+  // Records wheel i's reading and tells whether it rolls free (speed_estimator.cc).
+  bool FreeRolling(int i, const EstimatorWheel& w, double a_pred_mps2, double period_s);
+  void Anchor(double t_s, double v_mps, double v_pred_mps, bool learn);
+  int NextWheelToRelease();
+
+  SensorDef def_;
+  int wheels_;
+  bool primed_ = false;
+  double v_ = 0.0, bound_ = 0.0, bias_ = 0.0;
+  bool bias_learnt_ = false, scale_learnt_ = false;
+  double scale_ = 1.0;             // k̂: the deceleration model's learnt scale
+  double model_change_mps_ = 0.0;  // ∫ w_m â dt since the last anchor
+  double accel_bound_ = 0.0;       // the accelerometer's share of the drift bound B
+  double accel_weight_ = 0.0;      // its weight w_a in the last period's fusion
+  double anchor_t_s_ = 0.0;        // the last anchoring's time
+  int released_ = -1;              // the wheel held off now, or −1
+  double release_t_s_ = 0.0;       // when it was released
+  double release_end_t_s_ = -1e9;  // when the last release ended
+  int release_turn_ = 0;           // which wheel goes next
+  long releases_ = 0;
+  std::vector<std::vector<double>> history_;  // each wheel's recent readings (a ring)
+  std::vector<double> unbraked_for_s_;
+  long count_ = 0;  // periods since Reset
+};
+
+// The ECU's sensors for `wheels` wheels: one WheelSpeedSensor and one angle observer each (the
+// observer gives the tyre force F̂x; under sensors.observer its ω̂ is also the ECU's ω), the
+// accelerometer (if sensors.accelerometer), a yaw-rate sensor on the car, and the SpeedEstimator,
+// sampled together at the control instants.
 class EcuSensors {
  public:
   // `radius_m`: the ECU's nominal rolling radius (rim speed = ω R).
   EcuSensors(const SensorDef& def, int wheels, double radius_m);
   // The true wheel speeds at brake onset (the sensors ran before it; see WheelSpeedSensor).
   void Reset(double t0_s, std::span<const double> omega0_radps);
-  void Observe(double t_s, std::span<const double> omega_radps);  // every physics step
-  // The same, with the brake torque each wheel's actuator held over the step: drives the angle
-  // observers under sensors.observer (without it they run with Tb = 0).
+  // Every physics step, with the brake torque each wheel's actuator held over the step.
   void Observe(double t_s, std::span<const double> omega_radps,
                std::span<const double> brake_torque_nm);
   // At a control instant: reads every sensor and updates v̂. `true_accel_mps2` is the vehicle's
-  // mean dv/dt over the last control period (what the accelerometer senses).
-  void Sample(double t_s, double true_accel_mps2, double period_s);
+  // mean dv/dt over the last control period (what the accelerometer senses); `true_yaw_rate_radps`
+  // what the yaw-rate sensor senses (0 on the quarter car); `steer_rad` the front road-wheel
+  // angle from the steering-angle sensor.
+  void Sample(double t_s, double true_accel_mps2, double true_yaw_rate_radps, double steer_rad,
+              double period_s);
   double omega_radps(int wheel) const { return omega_[wheel]; }
-  // ω̂' of the angle observer (sensors.observer), else 0.
+  // ω̂' of the angle observer under sensors.observer, else 0.
   double omega_rate_radps2(int wheel) const {
-    return observers_.empty() ? 0.0 : observers_[wheel].omega_rate_radps2();
+    return def_.observer ? observers_[wheel].omega_rate_radps2() : 0.0;
   }
   double v_mps() const { return estimator_.v_mps(); }
+  // Wheel i's own ground speed along its heading from v̂, the yaw rate and the steer angle: what
+  // its slip is computed against (= v̂ on the quarter car).
+  double wheel_speed_mps(int wheel) const { return wheel_v_[wheel]; }
+  double yaw_rate_radps() const { return yaw_rate_; }
+  int released_wheel() const { return estimator_.released_wheel(); }
+  // How long a re-applied wheel's brake should hold its torque before its controller resumes:
+  // kSettleEdges edge intervals at its speed, the time the angle observer needs to settle again
+  // after the release's spin-up (control_loop.h, Release).
+  double settle_time_s(int wheel) const;
+  static constexpr double kSettleEdges = 3.0;
+  const SpeedEstimator& estimator() const { return estimator_; }
 
  private:
   SensorDef def_;
   double radius_m_;
   std::vector<WheelSpeedSensor> wheels_;
-  std::vector<WheelObserver> observers_;  // one per wheel under sensors.observer, else none
+  std::vector<WheelObserver> observers_;
   Accelerometer accel_;
+  GaussianNoise yaw_noise_;
   SpeedEstimator estimator_;
-  std::vector<double> omega_, rim_;
+  std::vector<double> omega_, wheel_v_;
+  std::vector<double> reading_;         // each wheel's last period reading [rad/s]
+  std::vector<double> torque_impulse_;  // ∫Tb dt since the last control instant [N·m·s]
+  std::vector<double> force_;           // each wheel's last known tyre force [N]
+  double observed_t_s_ = 0.0;
+  std::vector<EstimatorWheel> in_;
+  double yaw_rate_ = 0.0;
 };
 
 }  // namespace brakelab

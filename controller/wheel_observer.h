@@ -37,6 +37,7 @@ class WheelObserver {
   // ω̂' = d̂ − Tb/J with the last brake torque.
   double omega_rate_radps2() const { return d_ - tb_nm_ / inertia_; }
   double tyre_term_radps2() const { return d_; }
+  double brake_torque_nm() const { return tb_nm_; }  // the last Tb it was given
 
  private:
   void Correct(double error_rad, double interval_s);

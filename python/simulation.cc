@@ -39,6 +39,7 @@ constexpr Field<BrakeMeasurement> kObservationFields[] = {
     {"slip_ref", &BrakeMeasurement::slip_ref},
     {"slip_ref_rate", &BrakeMeasurement::slip_ref_rate},
     {"slip_ref_accel", &BrakeMeasurement::slip_ref_accel},
+    {"held", &BrakeMeasurement::held},
 };
 
 // The plants' true states (PlantState, plugin/core/plant.h; CarState, plugin/core/car_state.h).

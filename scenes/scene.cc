@@ -172,13 +172,22 @@ std::string SurfaceLabel(const SurfaceSpec& s) { return s.has_coefficients ? "cu
 
 void FillEcuModel(Scene& scene) {
   const int wheels = scene.is_car() ? kCarWheels : 1;
-  // The angle observer integrates the ECU's brake torque; only the quarter car's run loop passes
-  // it (controller/README.md, "Wheel-speed observer").
-  if (scene.is_car() && !scene.run.sensors.oracle && scene.run.sensors.observer) {
-    throw ConfigError("sensors.observer", "false on the car (its run loop passes no brake torque)");
-  }
   SurfaceIdentifierDef& id = scene.run.reference.identifier;
   id.normal_load_n.clear();
+  // The ECU's nominal vehicle for its speed estimator: each wheel's nominal load, their sum as
+  // the mass, and the wheel centres from the CG.
+  SensorDef& ecu = scene.run.sensors;
+  ecu.normal_load_n.clear();
+  ecu.wheel_x_m.assign(wheels, 0.0);
+  ecu.wheel_y_m.assign(wheels, 0.0);
+  if (scene.is_car()) {
+    const CarMassProperties p = DeriveMassProperties(scene.car);
+    for (int i = 0; i < wheels; ++i) {
+      ecu.wheel_x_m[i] = p.hub_x_m[i];
+      ecu.wheel_y_m[i] = p.hub_y_m[i];
+    }
+  }
+  double load = 0.0;
   for (int i = 0; i < wheels; ++i) {
     const NominalModel m = BuildNominalModel(scene, i);
     if (i == 0) {
@@ -189,7 +198,10 @@ void FillEcuModel(Scene& scene) {
       scene.run.sensors.wheel_inertia_kgm2 = m.wheel_inertia_kgm2;
     }
     id.normal_load_n.push_back(m.normal_load_n);
+    ecu.normal_load_n.push_back(m.normal_load_n);
+    load += m.normal_load_n;
   }
+  ecu.mass_kg = load / (scene.is_car() ? scene.car.gravity_mps2 : scene.vehicle.gravity_mps2);
   id.candidates.clear();
   for (const std::string& name : BurckhardtPresetNames()) {
     BurckhardtDef def;

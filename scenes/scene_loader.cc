@@ -497,9 +497,23 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("accel_noise_mps2", d.accel_noise_mps2);
     r.Number("accel_bias_mps2", d.accel_bias_mps2);
     r.Number("accel_resolution_mps2", d.accel_resolution_mps2);
+    r.Number("accel_bias_bound_mps2", d.accel_bias_bound_mps2);
+    r.Number("decel_uncertainty", d.decel_uncertainty);
     r.Number("accel_margin_mps2", d.accel_margin_mps2);
     r.Number("max_decel_mps2", d.max_decel_mps2);
     r.Number("max_accel_mps2", d.max_accel_mps2);
+    r.Number("release_error", d.release_error);
+    r.Number("release_max_s", d.release_max_s);
+    r.Number("release_min_speed_mps", d.release_min_speed_mps);
+    r.Number("release_gap_s", d.release_gap_s);
+    if (sc.is_car()) {
+      r.Number("yaw_rate_noise_radps", d.yaw_rate_noise_radps);
+      r.Number("yaw_rate_bias_radps", d.yaw_rate_bias_radps);
+    } else {
+      for (const char* k : {"yaw_rate_noise_radps", "yaw_rate_bias_radps"}) {
+        if (const toml::node* n = r.Get(k)) car_only(*n, r.Full(k));
+      }
+    }
     int seed = static_cast<int>(d.seed);
     r.Integer("seed", seed);
     d.seed = seed;

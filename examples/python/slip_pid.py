@@ -56,18 +56,23 @@ class SlipPid:
         self.integral = [0.0] * self.wheels
         self.rate = [0.0] * self.wheels
         self.last_slip = None
+        self.out, self.slips = [0.0] * self.wheels, [0.0] * self.wheels
 
     def __call__(self, obs):
         if self.wheels == 1:
             v, omega, ref = [obs["v_mps"]], [obs["omega_radps"]], [obs["slip_ref"]]
+            held = [obs["held"]]
         else:
             v, omega = obs["v_mps"].tolist(), obs["omega_radps"].tolist()
             ref = obs["slip_ref"].tolist()
+            held = obs["held"].tolist()
         first = self.last_slip is None
         if first:
             self.last_slip = [0.0] * self.wheels
-        out, slips = [0.0] * self.wheels, [0.0] * self.wheels
+        out, slips = self.out, self.slips
         for i in range(self.wheels):
+            if held[i]:
+                continue  # the ECU holds this brake: paused, as the C++ controllers are
             slip = (v[i] - omega[i] * self.radius[i]) / max(abs(v[i]), self.floor[i])
             if first:
                 rate = 0.0
@@ -83,12 +88,12 @@ class SlipPid:
             if not high and not low:
                 self.integral[i] += self.ki * e * self.ts
             self.integral[i] = min(max(self.integral[i], -self.max_nm), 2.0 * self.max_nm)
-        command = out[0] if self.wheels == 1 else out
+        command = out[0] if self.wheels == 1 else list(out)
         if not self.signals:
             return command
         if self.wheels == 1:
             return command, {"slip": slips[0], "slip_rate": self.rate[0]}
-        return command, {"slip": slips, "slip_rate": list(self.rate)}
+        return command, {"slip": list(slips), "slip_rate": list(self.rate)}
 
 
 def run_pid(scene, plant, surface, kp, ki):

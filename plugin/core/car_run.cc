@@ -217,8 +217,9 @@ struct CarBrakingSession::Impl {
     yaw0 = s.yaw_rad;
     sum.ideal_distance_m = CarIdealStoppingDistance(car, road, s.speed_mps, def.stop_speed_mps);
     // The ECU's inputs (docs/design.md §10): under sensors.oracle each wheel's true ω and its
-    // hub's true speed; else the four wheel sensors' ω and one v̂ for every wheel (no yaw
-    // correction to the hubs). Under reference.type = "identified" each wheel its own identifier.
+    // hub's true speed; else the four wheel sensors' ω, and each wheel's ground speed from v̂
+    // at the CG, the yaw-rate sensor and the steer angle. Under reference.type = "identified" each
+    // wheel its own identifier.
     if (!def.sensors.oracle) {
       ecu.emplace(def.sensors, kCarWheels, def.sensors.wheel_radius_m);
       ecu->Reset(s.t_s, TrueOmegas());
@@ -268,17 +269,22 @@ struct CarBrakingSession::Impl {
   // identifiers update, and each wheel's measurement is assembled.
   void PrepareMeasurement() {
     if (ecu) {
-      ecu->Sample(s.t_s, (s.speed_mps - v_at_tick) / ts, ts);
+      ecu->Sample(s.t_s, (s.speed_mps - v_at_tick) / ts, s.yaw_rate_radps, s.wheels[0].steer_rad,
+                  ts);
       v_at_tick = s.speed_mps;
-      for (int i = 0; i < kCarWheels; ++i) omega_used[i] = ecu->omega_radps(i);
+      for (int i = 0; i < kCarWheels; ++i) {
+        omega_used[i] = ecu->omega_radps(i);
+        loops[i]->Release(ecu->released_wheel() == i, ecu->settle_time_s(i));
+      }
       body.v_est_mps = ecu->v_mps();
     } else {
       for (int i = 0; i < kCarWheels; ++i) omega_used[i] = s.wheels[i].omega_radps;
     }
     for (int i = 0; i < kCarWheels; ++i) {
       const CarWheelState& w = s.wheels[i];
-      // The oracle: the wheel centre's true speed along its heading.
-      const double v_used = ecu ? ecu->v_mps() : w.hub_speed_mps;
+      // The oracle: the wheel centre's true speed along its heading; the ECU's estimate of it
+      // from v̂, the yaw rate and the steer angle.
+      const double v_used = ecu ? ecu->wheel_speed_mps(i) : w.hub_speed_mps;
       if (!identifiers.empty()) {
         // The torque the ECU's brake delivered over the last step, after the axle strategy.
         identifiers[i].Update(w.brake_torque_nm, omega_used[i], v_used, ts);
@@ -293,6 +299,7 @@ struct CarBrakingSession::Impl {
       mi.slip_ref = ref.value;
       mi.slip_ref_rate = ref.rate;
       mi.slip_ref_accel = ref.accel;
+      mi.held = loops[i]->Prepare(mi) ? 1.0 : 0.0;
     }
   }
 
@@ -305,12 +312,13 @@ struct CarBrakingSession::Impl {
       in[i].diag = loops[i]->controller().Diagnostics();
     }
     const double steer = driver.Steer(s, h);
-    plant.Advance(ApplyAxleStrategy(car_run.strategy, tb, s.t_s), steer);
+    const std::array<double, kCarWheels> applied = ApplyAxleStrategy(car_run.strategy, tb, s.t_s);
+    plant.Advance(applied, steer);
     ++step;
     s = plant.State();
     RequireFinite(s, sum.plant);
     if (ecu) {
-      ecu->Observe(s.t_s, TrueOmegas());
+      ecu->Observe(s.t_s, TrueOmegas(), applied);
     } else {
       body.v_est_mps = s.speed_mps;
     }

@@ -214,10 +214,11 @@ struct BrakingSession::Impl {
   // identifier updates, and the measurement is assembled.
   void PrepareMeasurement() {
     if (ecu) {
-      ecu->Sample(s.t_s, (s.v_mps - v_at_tick) / ts, ts);
+      ecu->Sample(s.t_s, (s.v_mps - v_at_tick) / ts, 0.0, 0.0, ts);
       v_at_tick = s.v_mps;
       omega_used = ecu->omega_radps(0);
       v_used = ecu->v_mps();
+      loop.Release(ecu->released_wheel() == 0, ecu->settle_time_s(0));
     } else {
       omega_used = s.omega_radps;
       v_used = s.v_mps;
@@ -233,6 +234,7 @@ struct BrakingSession::Impl {
     m.slip_ref = ref.value;
     m.slip_ref_rate = ref.rate;
     m.slip_ref_accel = ref.accel;
+    m.held = loop.Prepare(m) ? 1.0 : 0.0;
   }
 
   // One physics step: measure (the loop reads `m` at its control instants only) → ControlLoop →

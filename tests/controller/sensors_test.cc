@@ -92,90 +92,138 @@ TEST(Accelerometer, AddsItsBiasAndRepeatsItsNoiseForTheSameSeed) {
   EXPECT_EQ(a.Read(0.0), b.Read(0.0));
 }
 
-TEST(SpeedEstimator, FollowsTheFastestWheel) {
-  SensorDef def;
-  SpeedEstimator e(def);
-  const double wheels[] = {10.0, 10.2, 9.9, 10.1};
-  EXPECT_DOUBLE_EQ(e.Update(wheels, std::nullopt, kTs), 10.2);
-  const double slower[] = {10.19, 10.195, 9.9, 10.1};
-  EXPECT_DOUBLE_EQ(e.Update(slower, std::nullopt, kTs), 10.195);
-}
-
-// A straight stop at constant deceleration a with every wheel at slip λ; returns the worst
-// violation of the closed-form band v − (δ + |b|) t ≤ v̂ ≤ v (≤ 0 when inside).
-struct BandResult {
-  double worst_below = 0.0, worst_above = 0.0, final_v_hat = 0.0, final_v = 0.0;
+// A synthetic straight stop for the speed estimator (speed_estimator.h): the car decelerates at
+// `decel_mps2` with every braked wheel at slip λ, its brake impulse and tyre forces consistent
+// with a true mass `mass_scale` times the ECU's nominal one. A wheel the estimator releases rolls
+// free (at the ground speed, unbraked, no tyre force) from the next period until it is re-applied.
+struct StopResult {
+  double worst_error_mps = 0.0;   // max |v̂ − v|
+  double worst_excess = 0.0;      // max (|v̂ − v| − the estimator's drift bound B), ≤ 0 inside
+  long releases = 0;
+  double final_bias_mps2 = 0.0;
+  std::vector<int> released;      // the wheels released, in order
 };
-BandResult StopWithSlippingWheels(const SensorDef& def, double decel_mps2, double slip,
-                                  double t_end_s) {
-  SpeedEstimator e(def);
+StopResult SimulateStop(SensorDef def, int wheels, double decel_mps2, double slip,
+                        double mass_scale, double t_end_s, double v0 = 25.0) {
+  def.normal_load_n.assign(wheels, def.mass_kg * 9.8 / wheels);
+  def.wheel_x_m.assign(wheels, 0.0);
+  def.wheel_y_m.assign(wheels, 0.0);
+  SpeedEstimator e(def, wheels);
   Accelerometer acc(def, 0);
-  BandResult r;
-  const double v0 = 20.0;
-  for (int k = 0; k * kTs <= t_end_s; ++k) {
-    const double t = k * kTs, v = v0 - decel_mps2 * t;
-    const double rim = (1.0 - slip) * v;  // every wheel slips alike
-    const double wheels[] = {rim, rim, rim, rim};
-    // The first sample is a free-rolling wheel (brake onset).
-    const double w0[] = {v, v, v, v};
+  StopResult r;
+  std::vector<EstimatorWheel> in(wheels);
+  std::vector<bool> braked(wheels, false);  // over the period just ended (none before onset)
+  // The tyres carry the true mass's deceleration; the ECU divides by its nominal mass.
+  const double force = mass_scale * def.mass_kg * decel_mps2 / wheels;
+  double v = v0, last_decel = 0.0;
+  int prev_released = -1;
+  for (int k = 0; k * kTs <= t_end_s && v > 1.0; ++k) {
+    // What the ECU sees at t_k is the past period's impulse and the wheels' state now: a wheel
+    // that rolled unbraked over it has spun up to the ground speed.
+    for (int i = 0; i < wheels; ++i) {
+      in[i].force_n = braked[i] ? force : 0.0;
+      in[i].brake_torque_nm = braked[i] ? force * def.wheel_radius_m : 0.0;
+      in[i].ground_speed_mps = in[i].reading_speed_mps = braked[i] ? (1.0 - slip) * v : v;
+      in[i].normal_load_n = def.normal_load_n[i];
+    }
     std::optional<double> a;
-    if (def.accelerometer) a = acc.Read(-decel_mps2);
-    const double v_hat = e.Update(k == 0 ? w0 : wheels, a, kTs);
-    const double lower = v - (def.accel_margin_mps2 + std::abs(def.accel_bias_mps2)) * t;
-    r.worst_below = std::max(r.worst_below, lower - v_hat);
-    r.worst_above = std::max(r.worst_above, v_hat - v);
-    r.final_v_hat = v_hat;
-    r.final_v = v;
+    if (def.accelerometer) a = acc.Read(-last_decel);
+    const double v_hat = e.Update(k * kTs, in, a, kTs);
+    r.worst_error_mps = std::max(r.worst_error_mps, std::abs(v_hat - v));
+    r.worst_excess = std::max(r.worst_excess, std::abs(v_hat - v) - e.drift_bound_mps());
+    const int released = e.released_wheel();
+    if (released >= 0 && released != prev_released) r.released.push_back(released);
+    prev_released = released;
+    double braking_n = 0.0;
+    for (int i = 0; i < wheels; ++i) {
+      braked[i] = i != released;
+      if (braked[i]) braking_n += force;
+    }
+    last_decel = braking_n / (mass_scale * def.mass_kg);
+    v -= kTs * last_decel;
   }
+  r.releases = e.releases();
+  r.final_bias_mps2 = e.bias_estimate_mps2();
   return r;
 }
 
-SensorDef WithAccelerometer(double bias) {
+TEST(SpeedEstimator, StartsAtTheFastestWheel) {
   SensorDef def;
-  def.accelerometer = true;
-  def.accel_bias_mps2 = bias;
-  def.accel_margin_mps2 = 0.1;
-  return def;
+  def.normal_load_n.assign(2, 1000.0);
+  def.wheel_x_m.assign(2, 0.0);
+  def.wheel_y_m.assign(2, 0.0);
+  SpeedEstimator e(def, 2);
+  std::vector<EstimatorWheel> w(2);
+  w[0].reading_speed_mps = 10.0;
+  w[1].reading_speed_mps = 10.2;
+  EXPECT_DOUBLE_EQ(e.Update(0.0, w, std::nullopt, kTs), 10.2);
 }
 
-TEST(SpeedEstimator, StaysInItsClosedFormBandOnDry) {
-  // Dry asphalt: 9 m/s² at λ = 0.1 for 2 s, a_x bias ±0.05 m/s² inside the margin 0.1.
-  for (double bias : {-0.05, 0.0, 0.05}) {
-    const BandResult r = StopWithSlippingWheels(WithAccelerometer(bias), 9.0, 0.1, 2.0);
-    EXPECT_LE(r.worst_below, 1e-9) << bias;
-    EXPECT_LE(r.worst_above, 1e-9) << bias;
+TEST(SpeedEstimator, CarriesTheSpeedExactlyOnTheBrakeImpulseWhenTheNominalMassIsRight) {
+  // Dry: 9 m/s² at λ = 0.15 from 25 m/s. The momentum balance m v' = −Σ Fx is exact, so v̂ = v
+  // to rounding through the stop, the release the bound calls for included.
+  SensorDef def;
+  const StopResult r = SimulateStop(def, 1, 9.0, 0.15, 1.0, 3.0);
+  EXPECT_LT(r.worst_error_mps, 1e-9);
+}
+
+TEST(SpeedEstimator, KeepsAWrongNominalMassInsideItsDriftBound) {
+  // The car's deceleration differs from the ECU's model by up to u = 5 % (a true mass 4 % above
+  // or below the nominal one): v̂ drifts by that share of the deceleration, never beyond the
+  // bound B, which grows at u |â| + δ.
+  for (double scale : {0.96, 1.04}) {
+    const StopResult r = SimulateStop(SensorDef{}, 1, 9.0, 0.15, scale, 2.5);
+    EXPECT_LE(r.worst_excess, 1e-9) << scale;
+    EXPECT_GT(r.worst_error_mps, 0.1) << scale;  // it did drift
   }
 }
 
-TEST(SpeedEstimator, HoldsTheCarOnIceWhenEveryWheelSlips) {
-  // Ice: 0.44 m/s² for 30 s with every wheel at λ = 0.5, a_x bias ±0.05 m/s². The estimate lags
-  // by at most (δ + |b|) t = 4.5 m/s, so at t = 30 s (v = 6.8 m/s) it still reads more than
-  // 2.3 m/s, and more than the wheels' 3.4 m/s when the slower drift δ − b applies.
-  for (double bias : {-0.05, 0.05}) {
-    const BandResult r = StopWithSlippingWheels(WithAccelerometer(bias), 0.44, 0.5, 30.0);
-    EXPECT_LE(r.worst_below, 1e-9) << bias;
-    EXPECT_LE(r.worst_above, 1e-9) << bias;
-    EXPECT_GT(r.final_v_hat, 2.3) << bias;
-  }
-  const BandResult r = StopWithSlippingWheels(WithAccelerometer(0.05), 0.44, 0.5, 30.0);
-  EXPECT_GE(r.final_v_hat, r.final_v - (0.1 - 0.05) * 30.0 - 1e-9);
+TEST(SpeedEstimator, ReleasesAWheelOnceTheBoundReachesTheSlipErrorItAccepts) {
+  // B reaches ε v̂ (5 %) from 25 m/s at 9 m/s² after about 1.3 s, at 13 m/s: one release, which
+  // re-anchors v̂ on the free wheel; with the scale learnt, the next one would come below 8 m/s.
+  SensorDef def;
+  const StopResult r = SimulateStop(def, 1, 9.0, 0.15, 1.05, 2.5);
+  EXPECT_EQ(r.releases, 1);
+  EXPECT_LE(r.worst_error_mps, def.release_error * 25.0);
 }
 
-TEST(SpeedEstimator, WithoutAnAccelerometerFallsAtTheMaximumDecelerationOnIce) {
-  // The reason for the accelerometer: without it the estimate drops at a_dec (12 m/s²) until it
-  // meets the slipping wheels, and believes the car as slow as they are.
+TEST(SpeedEstimator, ReleasesTheRearWheelsFirstAndInTurn) {
+  // A 15 % heavier car than its nominal mass at u = 15 %: the bound grows fast, so it releases
+  // several times; the car's rear wheels (rl = 2, rr = 3) take turns.
   SensorDef def;
-  const BandResult r = StopWithSlippingWheels(def, 0.44, 0.5, 5.0);
-  EXPECT_NEAR(r.final_v_hat, 0.5 * r.final_v, 1e-9);
+  def.decel_uncertainty = 0.15;
+  def.release_min_speed_mps = 0.0;
+  const StopResult r = SimulateStop(def, 4, 9.0, 0.15, 1.15, 2.6);
+  ASSERT_GE(r.released.size(), 2u);
+  for (size_t k = 0; k < r.released.size(); ++k) EXPECT_EQ(r.released[k], k % 2 == 0 ? 2 : 3);
+}
+
+TEST(SpeedEstimator, LearnsAnAccelerometerBiasAtItsFirstReAnchoring) {
+  // A 0.5 m/s² offset (the bound β) with the model in agreement: the clamp to the model band
+  // keeps the drift inside B; the first anchor measures most of the offset.
+  for (double bias : {-0.5, 0.5}) {
+    SensorDef def;
+    def.accelerometer = true;
+    def.accel_bias_mps2 = bias;
+    def.decel_uncertainty = 0.15;  // a wide band, so that the offset passes through it
+    const StopResult r = SimulateStop(def, 1, 9.0, 0.15, 1.0, 2.5);
+    EXPECT_LE(r.worst_excess, 1e-9) << bias;
+    ASSERT_GE(r.releases, 1) << bias;
+    EXPECT_NEAR(r.final_bias_mps2, bias, 0.15) << bias;
+  }
 }
 
 TEST(SpeedEstimator, NeverGoesNegative) {
   SensorDef def;
-  SpeedEstimator e(def);
-  const double one[] = {0.001};
-  const double zero[] = {0.0};
-  e.Update(one, std::nullopt, kTs);
-  EXPECT_EQ(e.Update(zero, -50.0, kTs), 0.0);
+  SpeedEstimator e(def, 1);
+  std::vector<EstimatorWheel> w(1);
+  w[0].reading_speed_mps = 0.001;
+  w[0].normal_load_n = 3000.0;
+  e.Update(0.0, w, std::nullopt, kTs);
+  w[0].reading_speed_mps = 0.0;
+  w[0].force_n = 3000.0;
+  w[0].brake_torque_nm = 1000.0;
+  EXPECT_EQ(e.Update(kTs, w, std::nullopt, kTs), 0.0);
 }
 
 TEST(SensorDef, RefusesTooFewTeeth) {

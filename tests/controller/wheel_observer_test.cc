@@ -49,11 +49,11 @@ std::vector<Sample> Drive(Omega omega, Torque tb, double t_end) {
     if (k > 0) {
       const double w = omega(t), torque = tb(t - kH);  // the torque held over the step
       ecu.Observe(t, {&w, 1}, {&torque, 1});
-      plain.Observe(t, {&w, 1});
+      plain.Observe(t, {&w, 1}, {&torque, 1});
     }
     if (k % every == 0) {
-      ecu.Sample(t, 0.0, kTs);
-      plain.Sample(t, 0.0, kTs);
+      ecu.Sample(t, 0.0, 0.0, 0.0, kTs);
+      plain.Sample(t, 0.0, 0.0, 0.0, kTs);
       out.push_back({t, omega(t), ecu.omega_radps(0), plain.omega_radps(0)});
     }
   }

@@ -126,7 +126,8 @@ def test_the_observation_under_the_oracle_is_the_true_state(brakelab):
     for key in ("t_s", "omega_radps", "v_mps"):
         assert obs[key] == s[key], key
     assert set(obs) == {"t_s", "omega_radps", "v_mps", "brake_torque_nm", "slip_ref",
-                        "slip_ref_rate", "slip_ref_accel"}
+                        "slip_ref_rate", "slip_ref_accel", "held"}
+    assert obs["held"] == 0.0  # the oracle never holds a brake: it needs no re-anchoring
 
 
 def test_the_observation_under_ecu_sensors_is_the_sensors_reading_not_the_truth(brakelab):

@@ -63,20 +63,30 @@ TEST(EcuScene, OracleSensorsGiveTheTrueSpeedInTheTrace) {
   for (const TraceRow& row : r.trace) EXPECT_EQ(row.v_est_mps, row.v_mps) << row.t_s;
 }
 
-TEST(EcuScene, TheEstimateOnIceStaysInItsBandAndNeverReadsTheCarStopped) {
-  // v − (δ + |b|) t − ε ≤ v̂ ≤ v + ε, ε = the tone wheel's error at brake onset; and v̂ > 0 while
-  // the car moves above that band (docs/design.md §10).
+// The speed estimator's claim (controller/speed_estimator.h): between re-anchorings its drift is
+// bounded by B ≤ ε v̂ (sensors.release_error), so |v̂ − v| ≤ ε v plus the tone wheel's own
+// error (a few cm/s) while the car is faster than the speed below which it stops releasing.
+void ExpectWithinTheAcceptedSlipError(const Scene& s, const std::vector<double>& v,
+                                      const std::vector<double>& v_hat,
+                                      const std::vector<double>& t) {
+  const double eps = s.run.sensors.release_error;
+  for (size_t k = 0; k < v.size(); ++k) {
+    if (v[k] < s.run.sensors.release_min_speed_mps) break;
+    EXPECT_LE(std::abs(v_hat[k] - v[k]), eps * v[k] + 0.05) << t[k];
+  }
+}
+
+TEST(EcuScene, TheEstimateOnIceStaysWithinTheSlipErrorItAccepts) {
   const Scene s = Load("ecu_sensors_ice_20.toml");
   const RunResult r = testing::RunQuarterCarScene(s);
-  const double rate = s.run.sensors.accel_margin_mps2 + std::abs(s.run.sensors.accel_bias_mps2);
-  const double eps = 0.05;  // m/s, plus the noise's random walk σ √(Ts t) < 0.001 m/s
+  std::vector<double> v, v_hat, t;
   for (const TraceRow& row : r.trace) {
-    EXPECT_GE(row.v_est_mps, row.v_mps - rate * row.t_s - eps) << row.t_s;
-    EXPECT_LE(row.v_est_mps, row.v_mps + eps) << row.t_s;
-    if (row.v_mps > rate * row.t_s + eps) {
-      EXPECT_GT(row.v_est_mps, 0.0) << row.t_s;
-    }
+    v.push_back(row.v_mps);
+    v_hat.push_back(row.v_est_mps);
+    t.push_back(row.t_s);
   }
+  ExpectWithinTheAcceptedSlipError(s, v, v_hat, t);
+  EXPECT_FALSE(r.summary.wheel_locked);
 }
 
 TEST(EcuScene, NoisySensorsRepeatBitForBitAndDependOnTheSeed) {
@@ -111,19 +121,15 @@ TEST(EcuScene, TheIdentifiedReferenceFindsIceAfterTheMuJump) {
   EXPECT_LT(r.summary.distance_ratio, 1.06);
 }
 
-TEST(EcuScene, TheCarsEstimateFromFourWheelSensorsStaysInItsBand) {
-  // The fastest of four 48-tooth wheels, slope-limited by a_x ± δ (δ = 0.1 m/s², no bias):
-  // v − δ t − ε ≤ v̂ ≤ v + ε against the CG's speed, ε = 0.02 m/s for the wheels' own hub speeds.
-  const Scene s =
-      Load("car_dry_100kmh.toml", {"sensors.oracle=false", "sensors.accelerometer=true"});
+TEST(EcuScene, TheCarsEstimateFromFourWheelSensorsStaysWithinTheSlipErrorItAccepts) {
+  // Four 48-tooth wheels through their angle observers, no accelerometer: the production case.
+  const Scene s = Load("car_dry_100kmh.toml", {"sensors.oracle=false"});
   const RunResult r = testing::RunCarScene(s);
   const std::vector<double> t = r.table.ColumnValues("t_s"), v = r.table.ColumnValues("v_mps"),
                             v_hat = r.table.ColumnValues("v_est_mps");
   ASSERT_GT(t.size(), 100u);
-  for (size_t k = 0; k < t.size(); ++k) {
-    EXPECT_GE(v_hat[k], v[k] - s.run.sensors.accel_margin_mps2 * t[k] - 0.02) << t[k];
-    EXPECT_LE(v_hat[k], v[k] + 0.02) << t[k];
-  }
+  ExpectWithinTheAcceptedSlipError(s, v, v_hat, t);
+  EXPECT_FALSE(r.summary.wheel_locked);
   EXPECT_NO_THROW(r.table.Column("fl_slip_opt_true"));
 }
 
@@ -142,11 +148,15 @@ TEST(EcuScene, TheToneWheelTuningHoldsSlipThroughTheMuJump) {
   EXPECT_LE(r.summary.distance_ratio, 1.06);
 }
 
-TEST(EcuScene, WithoutTheObserverTheSameTuningLocks) {
-  // The period reading alone (up to 1.5 edge intervals old) destabilises the 1 kHz loop.
-  const RunResult r = testing::RunQuarterCarScene(
-      Load("ecu_tonewheel_dry_asphalt_20.toml", {"sensors.observer=false"}));
-  EXPECT_TRUE(r.summary.wheel_locked);
+TEST(EcuScene, WithoutTheObserverTheSameTuningStopsFarLonger) {
+  // The period reading alone (up to 1.5 edge intervals old) destabilises the 1 kHz loop: the
+  // wheel cycles between lock and release instead of holding its slip.
+  const double with = testing::RunQuarterCarScene(Load("ecu_tonewheel_dry_asphalt_20.toml"))
+                          .summary.distance_ratio;
+  const double without = testing::RunQuarterCarScene(Load("ecu_tonewheel_dry_asphalt_20.toml",
+                                                          {"sensors.observer=false"}))
+                             .summary.distance_ratio;
+  EXPECT_GT(without, with + 0.1);
 }
 
 TEST(EcuScene, RefusesANonBooleanObserver) {
@@ -182,13 +192,13 @@ TEST(EcuScene, RefusesANegativeHoldSpeed) {
   EXPECT_EQ(e.key(), "controller.hold_speed_mps");
 }
 
-TEST(EcuScene, RefusesTheObserverOnTheCar) {
-  const SceneError e = testing::RefusalOf(
-      [&] {
-        Load("car_dry_100kmh.toml", {"sensors.oracle=false", "sensors.observer=true"});
-      },
-      "");
-  EXPECT_EQ(e.key(), "sensors.observer");
+TEST(EcuScene, RunsAnAngleObserverOnEveryWheelOfTheCar) {
+  // The car's run loop hands each observer its own wheel's brake torque, after the strategy.
+  const Scene s = Load("car_dry_100kmh.toml", {"sensors.oracle=false", "sensors.observer=true"});
+  const RunResult r = testing::RunCarScene(s);
+  EXPECT_TRUE(r.summary.stopped);
+  EXPECT_FALSE(r.summary.wheel_locked);
+  EXPECT_LT(r.summary.distance_ratio, 1.1);
 }
 
 }  // namespace
