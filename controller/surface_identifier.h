@@ -1,42 +1,49 @@
-// Online road-surface identification for reference.type = "identified" (docs/design.md §10;
-// controller/README.md, "Surface identification"): the ECU matches its own friction estimate
-// against a bank of candidate μ(λ) curves and tracks the best match's λ*. It is never told the
-// surface under the wheel.
+// Online estimate of the μ–slip peak for reference.type = "identified" (docs/design.md §10;
+// controller/README.md, "Surface identification"). The ECU is never told the surface and holds
+// no list of surfaces: it fits a curve of Burckhardt's shape to its own friction estimate and
+// tracks that curve's peak.
 //
-// Per control period, from the ECU's own signals (delivered torque Tb, measured ω, estimated v̂),
-// all low-passed by the same first-order filter F(s) = 1/(τ s + 1):
-//   ω_f' = (ω − ω_f)/τ                       (the exact derivative of the filtered signal)
-//   F̂x = (Tb_f − J ω_f') / R                 (wheel spin equation J ω' = R Fx − Tb)
-//   μ̂ = F̂x / F̂z,   λ̂ = (v̂_f − ω_f R) / max(v̂_f, v_floor)
-// Each candidate p is fitted with its own friction scale s (the road's θ, unknown as well), pulled
-// toward s = 1 by a prior of weight P = scale_prior · Σ ρ^j, over exponentially forgotten data:
-//   J_p = min_s Σ_j ρ^j (μ̂_j − s μ_p(λ̂_j))² + P (s − 1)²  =  A + P − (B_p + P)² / (C_p + P)
-//   A = Σ ρ^j μ̂²,  B_p = Σ ρ^j μ̂ μ_p,  C_p = Σ ρ^j μ_p²,  ρ = e^(−Ts/T_mem),
-// updated only while the wheel brakes (Tb_f > 0, v̂ above the gate speed). The reference is λ* of
-// the match (θ scales μ, not λ*), and λd = reference.slip until the first update. The match is
-// argmin_p J_p, with hysteresis: a challenger replaces it only when J_new < switch_ratio · J_match.
+// Per control period, from the ECU's own signals (delivered torque Tb, measured ω, estimated v̂):
+//   λ = (v̂ − ω R) / max(v̂, v_floor)                 the slip
+//   y = F[Tb + J ω'] / (R F̂z)                         F[μ], from J ω' = R Fx − Tb (eq. 1)
+//   φ_c = F[(1 − e^(−c λ), −λ)]                        the regressors, through the same filter
+// F(s) = 1/(τ s + 1), so F[ω'] = (ω − F[ω])/τ exactly. Filtering both sides of μ = φᵀ(a, b)
+// keeps the fit unbiased while λ moves; filtering λ first would pair μ̂ with a smeared slip.
+// The family μ = a (1 − e^(−c λ)) − b λ is linear in (a, b) for each c of a log-spaced grid;
+// each c keeps exponentially forgotten normal equations (ρ = e^(−Ts/T_mem)) with a weak ridge
+// that pulls b toward 0 (no fall seen: the peak lies beyond the data):
+//   (S_c + P) (a, b) = r_c,  S_c = Σ ρ^j φφᵀ,  r_c = Σ ρ^j φ y,  J_c = Σ ρ^j y² − r_cᵀ (a, b)
+// The best c (argmin J_c, interpolated between grid points) gives the target, the slip where
+// the fitted slope a c e^(−c λ) − b has fallen to κ a:
+//   λ̂* = ln(a c / (max(b, 0) + κ a)) / c,   clamped to [slip_min, slip_max]
+// κ > 0 puts it at the peak on a curve that falls after it and at the knee of a plateau (ice),
+// whose peak the data cannot locate. A slope-sign test on the local regression line of y on λ
+// overrides a fit that puts λ̂* below a slip where μ still rises steeply. λd moves toward λ̂* at
+// most slip_rate_ps · λd per second, with a small sinusoidal dither that keeps the data showing
+// the curve around the operating slip. A μ-jump (the fit mispredicting y for jump_periods
+// periods) drops the old surface's data.
 #ifndef BRAKELAB_CONTROLLER_SURFACE_IDENTIFIER_H_
 #define BRAKELAB_CONTROLLER_SURFACE_IDENTIFIER_H_
 
-#include <functional>
-#include <string>
+#include <array>
 #include <vector>
 
 namespace brakelab {
 
-struct SurfaceCandidate {
-  std::string name;
-  std::function<double(double)> mu;  // μ(λ) at θ = 1
-  double optimal_slip = 0.1;         // its λ*
-};
-
 struct SurfaceIdentifierDef {
-  std::vector<SurfaceCandidate> candidates;  // the scene fills the presets; none: λd stays `slip`
-  double memory_s = 0.03;                    // reference.memory_s: T_mem
-  double filter_s = 0.02;                    // reference.filter_s: τ
-  double min_speed_mps = 2.0;                // reference.min_speed_mps: gate
-  double scale_prior = 1.0;   // reference.scale_prior: P / Σ ρ^j, the pull to s = 1
-  double switch_ratio = 0.5;  // reference.switch_ratio: hysteresis, J_new < ratio · J_current
+  double memory_s = 0.04;       // reference.memory_s: T_mem
+  double filter_s = 0.005;      // reference.filter_s: τ
+  double min_speed_mps = 2.0;   // reference.min_speed_mps: no update below this v̂
+  double slip_min = 0.03;       // reference.slip_min: λ̂* clamped to [slip_min, slip_max]
+  double slip_max = 0.5;        // reference.slip_max
+  double slip_rate_ps = 100.0;  // reference.slip_rate_ps: |λd'| ≤ slip_rate_ps · λd
+  double dither = 0.04;         // reference.dither: probing amplitude, × λd
+  double dither_hz = 25.0;      // reference.dither_hz
+  double prior = 1e-3;          // reference.prior: ridge weight on b, per unit of W
+  double flat_slope = 0.05;     // reference.flat_slope: κ, the fitted slope μ'/a at the target
+  double rise_slope = 1.0;      // reference.rise_slope: the slope-sign test's threshold, μ'/μ̄
+  double jump_error = 0.3;      // reference.jump_error: relative misprediction of a μ-jump
+  int jump_periods = 3;         // reference.jump_periods: for that many periods in a row
   // The ECU's nominal wheel (the scene fills them from controller.model_* or the vehicle).
   double wheel_inertia_kgm2 = 0.65;
   double wheel_radius_m = 0.33;
@@ -48,28 +55,49 @@ void ValidateSurfaceIdentifierDef(const SurfaceIdentifierDef& def);  // throws C
 
 class SurfaceIdentifier {
  public:
-  // `wheel` picks F̂z from def.normal_load_n; `initial_slip` is λd before the first match.
+  static constexpr int kShapes = 32;  // the c grid, log-spaced over [kShapeMin, kShapeMax]
+  static constexpr double kShapeMin = 3.0, kShapeMax = 400.0;
+
+  // `wheel` picks F̂z from def.normal_load_n; `initial_slip` is λd before the first update.
   SurfaceIdentifier(const SurfaceIdentifierDef& def, int wheel, double initial_slip);
   void Reset();
-  // One control period: returns the identified λ*.
+  // One control period: returns λd, the reference the slip loop tracks.
   double Update(double brake_torque_nm, double omega_radps, double v_mps, double period_s);
 
-  double optimal_slip() const { return slip_; }
-  int best() const { return best_; }  // index into def.candidates, −1 before the first match
-  double mu_estimate() const { return mu_hat_; }
-  double slip_estimate() const { return slip_hat_; }
+  double optimal_slip() const { return slip_; }                     // λd (centre + dither)
+  double peak_estimate() const { return peak_; }                    // λ̂* of the best fit
+  double centre_slip() const { return centre_; }                    // λd without the dither
+  double mu_estimate() const { return mu_hat_; }                    // y = F[μ]
+  double slip_estimate() const { return slip_hat_; }                // F[λ]
+  double shape() const { return best_ < 0 ? 0.0 : shape_[best_]; }  // c* (0 before a fit)
 
  private:
+  struct Fit {
+    double s11 = 0.0, s12 = 0.0, s22 = 0.0, r1 = 0.0, r2 = 0.0;  // S_c, r_c
+    double f1 = 0.0;                                             // F[1 − e^(−c λ)]
+    double a = 0.0, b = 0.0;                                     // the fit
+  };
+
+  double Knee(double a, double b, double c) const;
+
+  struct Local {
+    double w = 0.0, x = 0.0, y = 0.0, xx = 0.0, xy = 0.0;  // Σ ρ^j (1, λ, μ̂, λ², λ μ̂)
+  };
+
   SurfaceIdentifierDef def_;
   double fz_n_;
   double initial_slip_;
+  std::array<double, kShapes> shape_{};
+  std::array<Fit, kShapes> fit_{};
+  Local local_;
   bool primed_ = false;
-  double tb_f_ = 0.0, omega_f_ = 0.0, v_f_ = 0.0;
+  double tb_f_ = 0.0, omega_f_ = 0.0, lambda_f_ = 0.0;
   double mu_hat_ = 0.0, slip_hat_ = 0.0;
-  double weight_ = 0.0, mu_sq_ = 0.0;     // Σ ρ^j, Σ ρ^j μ̂²
-  std::vector<double> cross_, model_sq_;  // Σ ρ^j μ̂ μ_p, Σ ρ^j μ_p²
+  double weight_ = 0.0, y_sq_ = 0.0;  // W = Σ ρ^j, Σ ρ^j y²
   int best_ = -1;
-  double slip_ = 0.0;
+  int misses_ = 0;
+  double rise_wait_s_ = 0.0;
+  double peak_ = 0.0, centre_ = 0.0, slip_ = 0.0, phase_ = 0.0;
 };
 
 }  // namespace brakelab

@@ -190,15 +190,6 @@ void FillEcuModel(Scene& scene) {
     }
     id.normal_load_n.push_back(m.normal_load_n);
   }
-  id.candidates.clear();
-  for (const std::string& name : BurckhardtPresetNames()) {
-    BurckhardtDef def;
-    def.c = *BurckhardtPreset(name);
-    def.label = name;
-    auto tire = std::make_shared<BurckhardtTire>(def);
-    id.candidates.push_back(
-        {name, [tire](double slip) { return tire->Mu(slip); }, tire->OptimalSlip()});
-  }
 }
 
 double InitialSpeed(const Scene& scene) {

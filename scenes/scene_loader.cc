@@ -475,8 +475,16 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("memory_s", id.memory_s);
     r.Number("filter_s", id.filter_s);
     r.Number("min_speed_mps", id.min_speed_mps);
-    r.Number("scale_prior", id.scale_prior);
-    r.Number("switch_ratio", id.switch_ratio);
+    r.Number("slip_min", id.slip_min);
+    r.Number("slip_max", id.slip_max);
+    r.Number("slip_rate_ps", id.slip_rate_ps);
+    r.Number("dither", id.dither);
+    r.Number("dither_hz", id.dither_hz);
+    r.Number("prior", id.prior);
+    r.Number("flat_slope", id.flat_slope);
+    r.Number("jump_error", id.jump_error);
+    r.Number("rise_slope", id.rise_slope);
+    r.Integer("jump_periods", id.jump_periods);
     r.Finish();
   }
   if (const toml::table* t = top.Table("sensors")) {

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "brakelab/controller/speed_estimator.h"
@@ -189,78 +191,113 @@ TEST(SensorDef, RefusesTooFewTeeth) {
   }
 }
 
-// Two candidate curves μ = c1 (1 − e^(−c2 λ)) − c3 λ with their λ* = ln(c1 c2 / c3) / c2.
-SurfaceIdentifierDef TwoSurfaces() {
+// A wheel whose slip follows the identifier's λd with a first-order lag (a slip loop of 5 ms)
+// while the car decelerates on μ(λ): the torque that does it, from J ω' = R Fx − Tb and
+// m v' = −Fx, is what the identifier is given, with the exact ω and v.
+class SyntheticWheel {
+ public:
+  explicit SyntheticWheel(std::function<double(double)> mu) : mu_(std::move(mu)) {}
+  void set_mu(std::function<double(double)> mu) { mu_ = std::move(mu); }
+  double slip() const { return slip_; }
+  // One control period; returns the identifier's λd.
+  double Step(SurfaceIdentifier& id) {
+    const double fx = kFz * mu_(slip_);
+    const double omega_before = (1.0 - slip_) * v_ / kR;
+    v_ -= fx / kMass * kTs;
+    slip_ += (lambda_d_ - slip_) * kTs / kLag;
+    const double omega = (1.0 - slip_) * v_ / kR;
+    const double tb = kR * fx - kJ * (omega - omega_before) / kTs;
+    lambda_d_ = id.Update(tb, omega, v_, kTs);
+    return lambda_d_;
+  }
+
+  static constexpr double kFz = 342.0 * 9.8, kMass = 342.0, kJ = 0.65, kLag = 0.005;
+
+ private:
+  std::function<double(double)> mu_;
+  double v_ = 25.0, slip_ = 0.0, lambda_d_ = 0.1;
+};
+
+std::function<double(double)> Burckhardt(double c1, double c2, double c3) {
+  return [=](double l) { return c1 * (1.0 - std::exp(-c2 * l)) - c3 * l; };
+}
+
+// The slip of μ's maximum, on a fine grid.
+double PeakSlip(const std::function<double(double)>& mu) {
+  double best = 0.0;
+  for (double l = 0.0; l <= 1.0; l += 1e-4) {
+    if (mu(l) > mu(best)) best = l;
+  }
+  return best;
+}
+
+SurfaceIdentifierDef ExactWheel() {
   SurfaceIdentifierDef def;
-  auto burckhardt = [](double c1, double c2, double c3) {
-    return [=](double l) { return c1 * (1.0 - std::exp(-c2 * l)) - c3 * l; };
-  };
-  def.candidates.push_back(
-      {"high", burckhardt(1.2801, 23.99, 0.52), std::log(1.2801 * 23.99 / 0.52) / 23.99});
-  def.candidates.push_back(
-      {"low", burckhardt(0.1946, 94.129, 0.0646), std::log(0.1946 * 94.129 / 0.0646) / 94.129});
-  def.normal_load_n = {342.0 * 9.8};
+  def.wheel_inertia_kgm2 = SyntheticWheel::kJ;
+  def.wheel_radius_m = kR;
+  def.normal_load_n = {SyntheticWheel::kFz};
   return def;
 }
 
-// A wheel held at slip λ on surface `mu` while the car decelerates: the torque that holds it
-// (J ω' = R Fx − Tb with ω' = (1 − λ) v'/R, v' = −Fx/m).
-double Identify(SurfaceIdentifier& id, const std::function<double(double)>& mu, double slip,
-                double v0, double seconds, double& v) {
-  const SurfaceIdentifierDef def = TwoSurfaces();
-  const double fz = def.normal_load_n[0], m = 342.0, J = 0.65;
-  v = v0;
-  double out = 0.0;
-  for (int k = 0; k * kTs < seconds; ++k) {
-    const double fx = fz * mu(slip), vdot = -fx / m;
-    const double omega = (1.0 - slip) * v / kR, omega_dot = (1.0 - slip) * vdot / kR;
-    out = id.Update(kR * fx - J * omega_dot, omega, v, kTs);
-    v += vdot * kTs;
-  }
-  return out;
-}
-
-TEST(SurfaceIdentifier, FindsEachSurfaceAndItsOptimalSlip) {
-  const SurfaceIdentifierDef def = TwoSurfaces();
-  for (size_t p = 0; p < def.candidates.size(); ++p) {
-    SurfaceIdentifier id(def, 0, 0.1);
-    double v;
-    EXPECT_DOUBLE_EQ(Identify(id, def.candidates[p].mu, 0.1, 20.0, 0.3, v),
-                     def.candidates[p].optimal_slip);
-    EXPECT_EQ(id.best(), static_cast<int>(p));
+TEST(SurfaceIdentifier, BrakesWithinOnePercentOfThePeakFrictionOfCurvesItWasNeverGiven) {
+  // Two Burckhardt curves and two mixes of them (not of Burckhardt's shape), each scaled by a
+  // θ: after 0.3 s the friction at the wheel's slip is within 1 % of the curve's maximum, and λd
+  // is near the peak (within 30 % of λ*; μ is flat there, so that is what the data resolve).
+  const auto dry = Burckhardt(1.2801, 23.99, 0.52), snow = Burckhardt(0.1946, 94.129, 0.0646);
+  const auto cobble = Burckhardt(1.3713, 6.4565, 0.6691);
+  const std::vector<std::function<double(double)>> curves = {
+      [&](double l) { return 0.9 * dry(l); }, [&](double l) { return 0.6 * cobble(l); },
+      [&](double l) { return 0.5 * dry(l) + 0.5 * snow(l); },
+      [&](double l) { return 0.7 * (0.4 * cobble(l) + 0.6 * snow(l)); }};
+  for (size_t i = 0; i < curves.size(); ++i) {
+    const auto& mu = curves[i];
+    SurfaceIdentifier id(ExactWheel(), 0, 0.1);
+    SyntheticWheel wheel(mu);
+    double lambda_d = 0.0;
+    for (int k = 0; k * kTs < 0.3; ++k) lambda_d = wheel.Step(id);
+    const double peak = PeakSlip(mu);
+    EXPECT_GE(mu(wheel.slip()), 0.99 * mu(peak)) << "curve " << i;
+    EXPECT_NEAR(lambda_d, peak, 0.3 * peak) << "curve " << i;
   }
 }
 
-TEST(SurfaceIdentifier, ConvergesWithinAFewMemoryTimesAfterAMuJump) {
-  // High μ, then a jump to low μ: the filtered μ̂ reaches the new level within a few τ, and the
-  // low curve wins once the old data's weight ρ^n has fallen below switch_ratio's margin: under
-  // τ + 3 T_mem (0.11 s at the defaults).
-  const SurfaceIdentifierDef def = TwoSurfaces();
-  SurfaceIdentifier id(def, 0, 0.1);
-  double v;
-  Identify(id, def.candidates[0].mu, 0.1, 20.0, 0.5, v);
-  ASSERT_EQ(id.best(), 0);
-  const double fz = def.normal_load_n[0];
-  double t_switch = -1.0;
-  for (int k = 0; k < 1000; ++k) {
-    const double fx = fz * def.candidates[1].mu(0.1);
-    const double vdot = -fx / 342.0, omega = 0.9 * v / kR;
-    id.Update(kR * fx - 0.65 * 0.9 * vdot / kR, omega, v, kTs);
-    v += vdot * kTs;
-    if (id.best() == 1) {
-      t_switch = (k + 1) * kTs;
-      break;
-    }
+TEST(SurfaceIdentifier, UsesNearlyThePeakFrictionOfTheNewSurface150MsAfterAMuJump) {
+  // Dry asphalt → snow and snow → dry asphalt after 0.5 s. This wheel's slip does not react to
+  // the jump (a braked wheel's does, and sweeps the new curve: λd within 0.02 of λ* in 0.15 s on
+  // the μ-jump scenes, tests/scenes/identified_reference_test.cc), so only the dither shows the
+  // new curve: 0.15 s after the jump the friction used is within 3 % of the new maximum.
+  const auto dry = Burckhardt(1.2801, 23.99, 0.52), snow = Burckhardt(0.1946, 94.129, 0.0646);
+  for (const auto& [from, to] : {std::pair{dry, snow}, std::pair{snow, dry}}) {
+    SurfaceIdentifier id(ExactWheel(), 0, 0.1);
+    SyntheticWheel wheel(from);
+    for (int k = 0; k * kTs < 0.5; ++k) wheel.Step(id);
+    wheel.set_mu(to);
+    for (int k = 0; k * kTs < 0.15; ++k) wheel.Step(id);
+    EXPECT_GE(to(wheel.slip()), 0.97 * to(PeakSlip(to)));
   }
-  ASSERT_GT(t_switch, 0.0);
-  EXPECT_LT(t_switch, def.filter_s + 3.0 * def.memory_s);
 }
 
 TEST(SurfaceIdentifier, KeepsTheInitialSlipUntilTheWheelBrakes) {
-  const SurfaceIdentifierDef def = TwoSurfaces();
-  SurfaceIdentifier id(def, 0, 0.12);
+  SurfaceIdentifier id(ExactWheel(), 0, 0.12);
   for (int k = 0; k < 100; ++k) EXPECT_EQ(id.Update(0.0, 60.0, 20.0, kTs), 0.12);
-  EXPECT_EQ(id.best(), -1);
+}
+
+TEST(SurfaceIdentifier, HoldsItsReferenceBelowTheGateSpeed) {
+  // Below reference.min_speed_mps the slip estimate is meaningless: λd stays where it was.
+  SurfaceIdentifier id(ExactWheel(), 0, 0.12);
+  for (int k = 0; k < 100; ++k) EXPECT_EQ(id.Update(500.0, 4.0, 1.5, kTs), 0.12);
+}
+
+TEST(SurfaceIdentifier, RefusesASlipRangeThatIsEmpty) {
+  SurfaceIdentifierDef def = ExactWheel();
+  def.slip_max = def.slip_min;
+  try {
+    ValidateSurfaceIdentifierDef(def);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "reference.slip_max: expected a value above reference.slip_min");
+  }
 }
 
 }  // namespace

@@ -49,13 +49,25 @@ TEST(EcuScene, RefusesANegativeMemoryAtTheKey) {
   EXPECT_EQ(e.line(), 3);
 }
 
-TEST(EcuScene, FillsTheIdentifierWithTheSevenPresetsAndTheNominalWheel) {
-  const Scene s = Load("ecu_identified_cobblestone_dry_20.toml");
+TEST(EcuScene, FillsTheIdentifierWithTheNominalWheelAndItsReferenceKeys) {
+  const Scene s = Load("ecu_identified_cobblestone_dry_20.toml",
+                       {"reference.slip_max=0.45", "reference.memory_s=0.05"});
   const SurfaceIdentifierDef& id = s.run.reference.identifier;
-  EXPECT_EQ(id.candidates.size(), 7u);
   EXPECT_DOUBLE_EQ(id.wheel_inertia_kgm2, 0.715);  // controller.model_wheel_inertia_kgm2
   ASSERT_EQ(id.normal_load_n.size(), 1u);
   EXPECT_DOUBLE_EQ(id.normal_load_n[0], 342.0 * 9.8);
+  EXPECT_DOUBLE_EQ(id.slip_max, 0.45);
+  EXPECT_DOUBLE_EQ(id.memory_s, 0.05);
+}
+
+TEST(EcuScene, RefusesAnEmptySlipRangeAtTheKey) {
+  const SceneError e = testing::RefusalOf(
+      [&] {
+        LoadSceneFromString("[reference]\ntype = \"identified\"\nslip_min = 0.3\nslip_max = 0.2\n",
+                            "bad.toml");
+      },
+      "");
+  EXPECT_EQ(e.key(), "reference.slip_max");
 }
 
 TEST(EcuScene, OracleSensorsGiveTheTrueSpeedInTheTrace) {
@@ -98,14 +110,15 @@ TEST(EcuScene, TheTraceCarriesTheTrueOptimalSlip) {
 }
 
 TEST(EcuScene, TheIdentifiedReferenceFindsIceAfterTheMuJump) {
-  // λd ends at ice's λ* (0.0315), never told the surface, within 0.3 s of reaching ice.
+  // λd ends near ice's λ* (0.0315; the target sits at the plateau's knee, where the fitted
+  // slope has fallen to κ a), never told the surface, from 0.3 s after reaching ice.
   const RunResult r = testing::RunQuarterCarScene(Load("ecu_identified_mu_jump_dry_to_ice.toml"));
   const double ice = std::log(0.05 * 306.39 / 0.001) / 306.39;
   double t_ice = -1.0;
   for (const TraceRow& row : r.trace) {
     if (t_ice < 0.0 && row.x_m >= 8.0) t_ice = row.t_s;
     if (t_ice >= 0.0 && row.t_s > t_ice + 0.3 && row.v_mps > 2.5) {
-      EXPECT_DOUBLE_EQ(row.slip_ref, ice) << row.t_s;
+      EXPECT_NEAR(row.slip_ref, ice, 0.01) << row.t_s;
     }
   }
   EXPECT_LT(r.summary.distance_ratio, 1.06);
