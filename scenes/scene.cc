@@ -202,15 +202,6 @@ void FillEcuModel(Scene& scene) {
     load += m.normal_load_n;
   }
   ecu.mass_kg = load / (scene.is_car() ? scene.car.gravity_mps2 : scene.vehicle.gravity_mps2);
-  id.candidates.clear();
-  for (const std::string& name : BurckhardtPresetNames()) {
-    BurckhardtDef def;
-    def.c = *BurckhardtPreset(name);
-    def.label = name;
-    auto tire = std::make_shared<BurckhardtTire>(def);
-    id.candidates.push_back(
-        {name, [tire](double slip) { return tire->Mu(slip); }, tire->OptimalSlip()});
-  }
 }
 
 double InitialSpeed(const Scene& scene) {
