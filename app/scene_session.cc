@@ -47,7 +47,8 @@ SceneSession::SceneSession(const Scene& scene, CommandSource source, TraceSink* 
     : scene_(scene), source_(source) {
   auto controller = [&](int wheel) -> std::unique_ptr<ControlLoop> {
     if (source_ == CommandSource::kScene) return BuildControlLoop(scene_, wheel);
-    auto external = std::make_unique<ExternalBrake>();
+    auto external =
+        std::make_unique<ExternalBrake>(BuildControlLoop(scene_, wheel)->controller().IsAbs());
     external_.push_back(external.get());
     return BuildControlLoop(scene_, std::move(external));
   };

@@ -9,6 +9,7 @@ namespace {
 
 class ConstantBrake final : public BrakeController {
  public:
+  bool IsAbs() const override { return false; }
   explicit ConstantBrake(double torque_nm) : torque_nm_(torque_nm) {}
   void Reset() override {}
   double Compute(const BrakeMeasurement&, double) override { return torque_nm_; }
@@ -20,6 +21,7 @@ class ConstantBrake final : public BrakeController {
 
 class RampBrake final : public BrakeController {
  public:
+  bool IsAbs() const override { return false; }
   explicit RampBrake(const RampBrakeDef& def) : def_(def) {}
   void Reset() override {}
   double Compute(const BrakeMeasurement& m, double) override {
@@ -49,6 +51,7 @@ std::unique_ptr<BrakeController> MakeLockBrake(const LockBrakeDef& def) {
   // Lock is a constant command at the actuator's limit; the name differs in summaries.
   class LockBrake final : public BrakeController {
    public:
+    bool IsAbs() const override { return false; }
     explicit LockBrake(double t) : t_(t) {}
     void Reset() override {}
     double Compute(const BrakeMeasurement&, double) override { return t_; }

@@ -33,6 +33,10 @@ struct LockBrakeDef {
 // controller's.
 class ExternalBrake final : public BrakeController {
  public:
+  // `abs`: whether the ECU treats it as an ABS (BrakeController::IsAbs): the scene's own
+  // controller's answer, so a run driven from outside gets the ECU the scene would.
+  explicit ExternalBrake(bool abs = true) : abs_(abs) {}
+  bool IsAbs() const override { return abs_; }
   void Command(double torque_nm, const ControllerDiagnostics& diagnostics = {}) {
     torque_nm_ = torque_nm;
     diagnostics_ = diagnostics;
@@ -46,6 +50,7 @@ class ExternalBrake final : public BrakeController {
   ControllerDiagnostics Diagnostics() const override { return diagnostics_; }
 
  private:
+  bool abs_;
   double torque_nm_ = 0.0;
   ControllerDiagnostics diagnostics_;
 };

@@ -82,6 +82,10 @@ class BrakeController {
 
   // Signals from the last Compute (see ControllerDiagnostics).
   virtual ControllerDiagnostics Diagnostics() const { return {}; }
+  // Whether this is an ABS, on which the ECU's own functions act (the speed estimator's
+  // re-anchoring releases, speed_estimator.h): false for the open-loop brake inputs (constant,
+  // ramp, lock), the no-ABS baselines, whose wheels the ECU leaves alone.
+  virtual bool IsAbs() const { return true; }
   // Commands rejected so far in this run (see RejectedOutputs); none for a built-in controller.
   virtual RejectedOutputs Rejected() const { return {}; }
 };

@@ -52,6 +52,9 @@ struct SensorDef {
   std::vector<double> normal_load_n{342.0 * 9.8};  // F̂z per wheel
   std::vector<double> wheel_x_m{0.0};              // wheel centres from the CG, x forward
   std::vector<double> wheel_y_m{0.0};              // y to the left
+  // Not a key: whether the ECU may release a wheel to re-anchor v̂ (the run clears it when the
+  // wheels' brakes are no ABS: BrakeController::IsAbs).
+  bool re_anchor = true;
 };
 
 void ValidateSensorDef(const SensorDef& def);  // throws ConfigError naming sensors.<key>

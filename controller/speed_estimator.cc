@@ -189,7 +189,8 @@ double SpeedEstimator::Update(double t_s, std::span<const EstimatorWheel> wheels
   } else {
     v_ = v_pred;
   }
-  if (released_ < 0 && bound_ > std::max(def_.release_error * v_, kMinReleaseBound_mps) &&
+  if (def_.re_anchor && released_ < 0 &&
+      bound_ > std::max(def_.release_error * v_, kMinReleaseBound_mps) &&
       v_ > def_.release_min_speed_mps && t_s - release_end_t_s_ >= def_.release_gap_s) {
     released_ = NextWheelToRelease();
     release_t_s_ = t_s;

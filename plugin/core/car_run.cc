@@ -221,7 +221,10 @@ struct CarBrakingSession::Impl {
     // at the CG, the yaw-rate sensor and the steer angle. Under reference.type = "identified" each
     // wheel its own identifier.
     if (!def.sensors.oracle) {
-      ecu.emplace(def.sensors, kCarWheels, def.sensors.wheel_radius_m);
+      SensorDef sensors = def.sensors;
+      for (ControlLoop* loop : loops)
+        sensors.re_anchor = sensors.re_anchor && loop->controller().IsAbs();
+      ecu.emplace(sensors, kCarWheels, def.sensors.wheel_radius_m);
       ecu->Reset(s.t_s, TrueOmegas());
     }
     if (def.reference.type == SlipReferenceType::kIdentified) {

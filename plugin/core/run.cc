@@ -185,7 +185,9 @@ struct BrakingSession::Impl {
     // wheel sensor's ω and the estimator's v̂; the identifier's λ* under reference.type =
     // "identified".
     if (!def.sensors.oracle) {
-      ecu.emplace(def.sensors, 1, def.sensors.wheel_radius_m);
+      SensorDef sensors = def.sensors;
+      sensors.re_anchor = loop.controller().IsAbs();
+      ecu.emplace(sensors, 1, def.sensors.wheel_radius_m);
       ecu->Reset(s.t_s, std::span<const double>(&s.omega_radps, 1));
     }
     if (def.reference.type == SlipReferenceType::kIdentified) {

@@ -25,6 +25,15 @@ Scene Car(const std::string& file, const std::string& plant, std::vector<std::st
   return LoadScene(BRAKELAB_SOURCE_DIR "/scenes/" + file, sets);
 }
 
+// The same scene with the oracle ECU (the true ω and hub speeds). The plants are compared under
+// it: on its own sensors the ECU re-anchors v̂ by releasing one rear wheel at instants that
+// depend on each plant's tyre forces, so a comparison would measure those instants.
+Scene OracleCar(const std::string& file, const std::string& plant,
+                std::vector<std::string> sets = {}) {
+  sets.push_back("sensors.oracle=true");
+  return Car(file, plant, std::move(sets));
+}
+
 double At(const RunResult& r, double t_s, const std::string& column) {
   const size_t t = r.table.Column("t_s"), c = r.table.Column(column);
   for (size_t i = 0; i < r.table.rows(); ++i) {
@@ -59,9 +68,18 @@ TEST_P(CarOnBothPlants, YawsTowardTheHighMuSideOnSplitMuWithEveryWheelLocked) {
 
 // A symmetric car on a uniform road does not yaw (|ψ| < 1e-6 rad), with ABS on every wheel.
 TEST_P(CarOnBothPlants, DoesNotYawWhenSymmetricOnAUniformRoad) {
-  const RunResult r = RunScene(Car("car_dry_100kmh.toml", GetParam()));
+  const RunResult r = RunScene(OracleCar("car_dry_100kmh.toml", GetParam()));
   EXPECT_LT(std::abs(r.summary.heading_change_deg) * M_PI / 180.0, 1e-6);
   EXPECT_LT(std::abs(r.summary.lateral_offset_m), 1e-6);
+}
+
+// On its own sensors the ECU releases one rear wheel at a time to re-anchor v̂: a brief yaw
+// moment of one rear brake's force times half the track. It stays a few tenths of a degree
+// (measured: −0.16° and 1.5 cm on both plants).
+TEST_P(CarOnBothPlants, YawsOnlyATenthsOfADegreeFromItsSpeedReAnchoringReleases) {
+  const RunResult r = RunScene(Car("car_dry_100kmh.toml", GetParam()));
+  EXPECT_LT(std::abs(r.summary.heading_change_deg), 0.5);
+  EXPECT_LT(std::abs(r.summary.lateral_offset_m), 0.05);
 }
 
 // A locked front axle cannot steer; ABS keeps the car steerable. Measured (Bullet): lateral
@@ -122,8 +140,8 @@ INSTANTIATE_TEST_SUITE_P(Plants, CarOnBothPlants, ::testing::Values("bullet", "a
 // Straight ABS braking: the Bullet car against the double-track reference within 1 %.
 // Measured: 35.692 m against 35.712 m (5.7e-4).
 TEST(CarPlants, AgreeOnStraightAbsBrakingWithinOnePercent) {
-  const RunResult b = RunScene(Car("car_dry_100kmh.toml", "bullet"));
-  const RunResult a = RunScene(Car("car_dry_100kmh.toml", "analytic"));
+  const RunResult b = RunScene(OracleCar("car_dry_100kmh.toml", "bullet"));
+  const RunResult a = RunScene(OracleCar("car_dry_100kmh.toml", "analytic"));
   EXPECT_NEAR(b.summary.stopping_distance_m / a.summary.stopping_distance_m, 1.0, 0.01);
   EXPECT_NEAR(b.summary.stopping_time_s / a.summary.stopping_time_s, 1.0, 0.01);
 }
@@ -156,8 +174,8 @@ TEST(CarPlants, AgreeOnLiftOffPitchAndOverturningOverCgHeights) {
   for (double h : {0.4, 0.5, 0.6, 0.75, 0.8, 0.9, 1.0}) {
     SCOPED_TRACE("h = " + std::to_string(h));
     const std::vector<std::string> sets = {"vehicle.cg_height_m=" + std::to_string(h)};
-    const RunSummary b = RunScene(Car("car_dry_100kmh.toml", "bullet", sets)).summary;
-    const RunSummary a = RunScene(Car("car_dry_100kmh.toml", "analytic", sets)).summary;
+    const RunSummary b = RunScene(OracleCar("car_dry_100kmh.toml", "bullet", sets)).summary;
+    const RunSummary a = RunScene(OracleCar("car_dry_100kmh.toml", "analytic", sets)).summary;
     EXPECT_EQ(a.end_reason, b.end_reason);
     EXPECT_EQ(a.max_air_time_s > 0.0, b.max_air_time_s > 0.0);
     if (b.stopped) {  // an overturned run ends where it tipped: its air time is cut short

@@ -29,7 +29,7 @@ Scene Load(const std::string& file, const std::string& plant, std::vector<std::s
 Scene ConstantCar(const std::string& plant) {
   return Load("car_dry_100kmh.toml", plant,
               {"controller.type=\"constant\"", "controller.torque_nm=900.0",
-               "controller.rear_torque_nm=500.0"});
+               "controller.rear_torque_nm=500.0", "sensors.oracle=true"});
 }
 
 void ExpectSameCarRun(const RunResult& a, RunResult b) {

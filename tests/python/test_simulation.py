@@ -143,7 +143,9 @@ def test_the_observation_under_ecu_sensors_is_the_sensors_reading_not_the_truth(
 
 
 def test_the_cars_observation_and_state_give_each_wheel_in_fl_fr_rl_rr_order(brakelab):
-    sim = brakelab.Simulation(CAR, plant="analytic", set={"road.right_surface": "ice"})
+    # Under the oracle ECU (the scene's own sensors would read the tone wheels instead).
+    sim = brakelab.Simulation(CAR, plant="analytic",
+                              set={"road.right_surface": "ice", "sensors.oracle": True})
     assert sim.wheels == 4
     for _ in range(100):
         obs, *_ = sim.step([1200.0] * 4)

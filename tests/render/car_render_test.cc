@@ -45,9 +45,11 @@ const CarRun& SplitMu(const std::string& name) {
   auto it = runs.find(name);
   if (it == runs.end()) {
     CarRun r;
-    r.scene = WithController(LoadScene(BRAKELAB_SOURCE_DIR "/scenes/car_split_mu.toml",
-                                       {"sim.plant=\"analytic\"", "abs.strategy=\"individual\""}),
-                             name);
+    r.scene = WithController(
+        LoadScene(BRAKELAB_SOURCE_DIR "/scenes/car_split_mu.toml",
+                  // The oracle ECU: the reference images were drawn from it.
+                  {"sim.plant=\"analytic\"", "abs.strategy=\"individual\"", "sensors.oracle=true"}),
+        name);
     r.result = RunScene(r.scene);
     it = runs.emplace(name, std::move(r)).first;
   }

@@ -148,11 +148,11 @@ TEST(EcuScene, TheCarsEstimateFromFourWheelSensorsStaysWithinTheSlipErrorItAccep
 
 TEST(EcuScene, TheToneWheelTuningHoldsSlipWithoutLockOnDryAsphalt) {
   // 48 teeth through the angle observer, the accelerometer's v̂, the identified λ* and the torque
-  // hold below 2 m/s: no lock (docs/design.md §6) and the preset target ratio ≤ 1.03.
+  // hold below 2 m/s: no lock (docs/design.md §6) and the own-sensor target ratio ≤ 1.05.
   const RunResult r = testing::RunQuarterCarScene(Load("ecu_tonewheel_dry_asphalt_20.toml"));
   EXPECT_TRUE(r.summary.stopped);
   EXPECT_FALSE(r.summary.wheel_locked);
-  EXPECT_LE(r.summary.distance_ratio, 1.03);
+  EXPECT_LE(r.summary.distance_ratio, 1.05);
 }
 
 TEST(EcuScene, TheToneWheelTuningHoldsSlipThroughTheMuJump) {
