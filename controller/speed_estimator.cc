@@ -26,6 +26,7 @@ constexpr double kTurningFraction = 0.05;
 // The bias correction needs the error over a time long enough that v̂'s own noise (wheel-speed
 // quantisation, a few cm/s) does not dominate it.
 constexpr double kMinBiasLearning_s = 0.2;
+constexpr double kMinBiasShare = 0.5;
 constexpr double kBiasGain = 1.0;  // fraction of the measured error corrected per anchor
 // After an anchor has measured it, the bias is known to about (v noise)/(time between anchors),
 // and the model's scale to about (v noise)/(the speed change between anchors).
@@ -93,7 +94,11 @@ void SpeedEstimator::Anchor(double t_s, double v_mps, double v_pred_mps, bool le
   // the error it explains.
   const double since = t_s - anchor_t_s_;
   const double error = v_mps - v_pred_mps;
-  const double bias_part = bound_ > 0.0 ? accel_bound_ / bound_ : 0.0;
+  // The bias is learnt only where the accelerometer carries at least half the bound: where its
+  // weight is small (a slippery road, whose deceleration the model knows to a few hundredths of
+  // a m/s²) the error says little about its bias, and a wrong b̂ would then be trusted more.
+  double bias_part = bound_ > 0.0 ? accel_bound_ / bound_ : 0.0;
+  if (bias_part < kMinBiasShare) bias_part = 0.0;
   if (learn && since >= kMinBiasLearning_s) {
     if (def_.accelerometer && accel_weight_ > 0.0 && bias_part > 0.0) {
       bias_ = std::clamp(bias_ - kBiasGain * bias_part * error / (accel_weight_ * since),
