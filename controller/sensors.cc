@@ -19,6 +19,7 @@ void ValidateSensorDef(const SensorDef& def) {
   RequireFinite(def.accel_bias_mps2, "sensors.accel_bias_mps2");
   RequireNonNegative(def.accel_resolution_mps2, "sensors.accel_resolution_mps2");
   RequireNonNegative(def.accel_bias_bound_mps2, "sensors.accel_bias_bound_mps2");
+  RequireInRange(def.accel_calibration_s, 0.0, 60.0, "sensors.accel_calibration_s");
   RequireInRange(def.decel_uncertainty, 0.0, 1.0, "sensors.decel_uncertainty");
   RequireNonNegative(def.accel_margin_mps2, "sensors.accel_margin_mps2");
   RequirePositive(def.max_decel_mps2, "sensors.max_decel_mps2");

@@ -23,6 +23,10 @@ struct SensorDef {
   double accel_resolution_mps2 = 0.0;   // sensors.accel_resolution_mps2: a_x quantum (0: none)
   // sensors.accel_bias_bound_mps2: the accelerometer's offset specification β, |b̂| ≤ β
   double accel_bias_bound_mps2 = 0.5;
+  // sensors.accel_calibration_s: how long the ECU averaged the accelerometer while the car
+  // cruised before brake onset (free-rolling wheels at constant speed: a = 0), sampled at 1 kHz;
+  // its mean is b̂ at onset. 0: no cruise, the bias unknown (|b| ≤ β) until a release measures it.
+  double accel_calibration_s = 1.0;
   // The estimator's deceleration model (speed_estimator.h): its uncertainty w = u |â| + δ.
   double decel_uncertainty = 0.05;  // sensors.decel_uncertainty: u (nominal mass and inertia)
   double accel_margin_mps2 = 0.02;  // sensors.accel_margin_mps2: δ

@@ -61,6 +61,11 @@ void SpeedEstimator::Reset() {
   count_ = 0;
 }
 
+void SpeedEstimator::CalibrateBias(double bias_mps2) {
+  bias_ = std::clamp(bias_mps2, -def_.accel_bias_bound_mps2, def_.accel_bias_bound_mps2);
+  bias_learnt_ = true;
+}
+
 bool SpeedEstimator::FreeRolling(int i, const EstimatorWheel& w, double a_pred_mps2,
                                  double period_s) {
   // The reading's history, newest last (a ring of kHistory periods).
@@ -233,11 +238,20 @@ void EcuSensors::Reset(double t0_s, std::span<const double> omega0_radps) {
   for (size_t i = 0; i < observers_.size(); ++i) observers_[i].Reset(t0_s, omega0_radps[i]);
   accel_.Reset();
   yaw_noise_.Reset();
+  estimator_.Reset();
+  if (def_.accelerometer && def_.accel_calibration_s > 0.0) {
+    // The cruise before brake onset: the car at constant speed (a = 0), the accelerometer read
+    // at 1 kHz; its mean is the bias to σ/√n.
+    const long n = std::max(1L, std::lround(def_.accel_calibration_s * 1000.0));
+    double sum = 0.0;
+    for (long k = 0; k < n; ++k) sum += accel_.Read(0.0);
+    estimator_.CalibrateBias(sum / static_cast<double>(n));
+  }
   observed_t_s_ = t0_s;
   std::fill(torque_impulse_.begin(), torque_impulse_.end(), 0.0);
   std::fill(force_.begin(), force_.end(), 0.0);
   for (size_t i = 0; i < reading_.size(); ++i) reading_[i] = std::max(omega0_radps[i], 0.0);
-  estimator_.Reset();
+
   yaw_rate_ = 0.0;
 }
 

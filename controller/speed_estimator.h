@@ -53,6 +53,9 @@ class SpeedEstimator {
   double Update(double t_s, std::span<const EstimatorWheel> wheels,
                 std::optional<double> accel_mps2, double period_s);
 
+  // The accelerometer's bias as a calibration before brake onset measured it: b̂, known to
+  // kLearntBiasBound_mps2 from then on.
+  void CalibrateBias(double bias_mps2);
   double v_mps() const { return v_; }
   double drift_bound_mps() const { return bound_; }
   double bias_estimate_mps2() const { return bias_; }

@@ -506,6 +506,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("accel_bias_mps2", d.accel_bias_mps2);
     r.Number("accel_resolution_mps2", d.accel_resolution_mps2);
     r.Number("accel_bias_bound_mps2", d.accel_bias_bound_mps2);
+    r.Number("accel_calibration_s", d.accel_calibration_s);
     r.Number("decel_uncertainty", d.decel_uncertainty);
     r.Number("accel_margin_mps2", d.accel_margin_mps2);
     r.Number("max_decel_mps2", d.max_decel_mps2);
