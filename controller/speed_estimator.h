@@ -1,23 +1,24 @@
-// Vehicle reference speed from the ECU's own sensors (docs/design.md §10, "Reference speed";
-// controller/README.md, "Speed estimation"). Production ABS estimates v from the wheel speeds;
-// a braked wheel turns slower than the road, so its rim speed is only a lower bound, and v̂ must
-// be carried through the braking by a deceleration and re-anchored when it may have drifted.
+// Vehicle reference speed from the ECU's own sensors (docs/design.md §10, "Sensors and speed
+// estimation"; controller/README.md, "Reference speed"). Production ABS estimates v from the wheel
+// speeds; a braked wheel turns slower than the road, so its rim speed is only a lower bound, and
+// v̂ must be carried through the braking by a deceleration and re-anchored when it may drift.
 //
-// Per control period Ts, with F̂x,i each wheel's tyre force from its angle observer (the wheel-spin
-// equation J ω' = R Fx − Tb, wheel_observer.h) and m̂ the ECU's nominal mass:
-//   â = −Σ F̂x,i / m̂                         the ECU's own μ̂ g: the slope adapted to the road
-//   w = u |â| + δ                            its uncertainty (u: nominal mass and J; δ: absolute)
-//   a = â + clamp(a_x − b̂ − â, −w, w)        with an accelerometer (bias estimate b̂), else â
+// Per control period Ts, with F̂x,i each wheel's mean tyre force over the period from the
+// wheel-spin equation integrated over it, R ∫Fx dt = ∫Tb dt + J Δω (the ω terms telescope, so
+// the reading's error never accumulates), k̂ the learnt scale and m̂ the ECU's nominal mass:
+//   â = −k̂ Σ F̂x,i / m̂                          the ECU's own μ̂ g: the slope adapted to the road
+//   w_m = u |â| + δ                             its error bound (u: nominal mass, brake gain)
+//   a = (â/w_m² + (a_x − b̂)/β²) / (1/w_m² + 1/β²)   with an accelerometer (bias b̂, bound β)
 //   v̂⁻ = v̂ + Ts clamp(a, −a_dec, a_dec)
 // then the wheels' ground speeds v_i (rim speeds mapped to the CG by the yaw rate and steer):
-//   a free-rolling wheel (no brake torque, |F̂x| ≤ 2 % of its load) is the ground speed: v̂ = v_i;
+//   a wheel rolling free (unbraked, its period reading no longer rising faster than the car
+//   decelerates) is the ground speed: v̂ = v_i;
 //   a braked wheel faster than v̂⁻ proves v̂ low: v̂ = min(v_i, v̂⁻ + Ts a_acc);
 //   otherwise v̂ = v̂⁻.
-// The drift bound B grows by Ts w (Ts min(w, β) with an accelerometer whose bias is bounded by β
-// after its first re-anchoring) and resets at every anchor. Once B exceeds ε v̂ (ε: the slip error
-// the ECU accepts) the ECU releases one wheel's brake (rear wheels first, alternating) until it
-// rolls free, takes v̂ from it, and with an accelerometer corrects b̂ by the error it found over
-// the time since the last anchor. So neither a wrong nominal mass nor an accelerometer bias can
+// The drift bound B grows by Ts times the fused bound and resets at every anchor. Once B
+// exceeds ε v̂ (ε: the slip error the ECU accepts) the ECU releases one wheel's brake (rear wheels
+// first, alternating) until it rolls free, takes v̂ from it, and corrects k̂ and b̂ by the error
+// it found since the last anchor. So neither a wrong nominal mass nor an accelerometer bias can
 // run v̂ away: their error is bounded by B ≤ ε v̂ between anchors.
 #ifndef BRAKELAB_CONTROLLER_SPEED_ESTIMATOR_H_
 #define BRAKELAB_CONTROLLER_SPEED_ESTIMATOR_H_
