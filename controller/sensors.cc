@@ -57,7 +57,6 @@ double Quantize(double x, double quantum) {
   return quantum > 0.0 ? quantum * std::round(x / quantum) : x;
 }
 
-namespace {
 // Distinct, reproducible streams per sensor from one scene seed (splitmix64's finaliser).
 std::uint64_t StreamSeed(std::int64_t seed, std::uint64_t stream) {
   std::uint64_t z = static_cast<std::uint64_t>(seed) + 0x9e3779b97f4a7c15ull * (stream + 1);
@@ -65,7 +64,6 @@ std::uint64_t StreamSeed(std::int64_t seed, std::uint64_t stream) {
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
   return z ^ (z >> 31);
 }
-}  // namespace
 
 WheelSpeedSensor::WheelSpeedSensor(const SensorDef& def, std::uint64_t stream)
     : delta_rad_(2.0 * std::numbers::pi / def.wheel_teeth),

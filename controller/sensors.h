@@ -82,6 +82,10 @@ class GaussianNoise {
   double spare_ = 0.0;
 };
 
+// The seed of sensor stream `stream` from one scene seed: distinct, reproducible streams per
+// sensor (wheel i: i; the accelerometer: the wheel count; the yaw-rate sensor: one more).
+std::uint64_t StreamSeed(std::int64_t seed, std::uint64_t stream);
+
 // Rounds x to the nearest multiple of `quantum` (quantum ≤ 0: x unchanged).
 double Quantize(double x, double quantum);
 

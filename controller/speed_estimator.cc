@@ -27,7 +27,6 @@ constexpr double kTurningFraction = 0.05;
 // quantisation, a few cm/s) does not dominate it.
 constexpr double kMinBiasLearning_s = 0.2;
 constexpr double kMinBiasShare = 0.5;
-constexpr double kBiasGain = 1.0;  // fraction of the measured error corrected per anchor
 // After an anchor has measured it, the bias is known to about (v noise)/(time between anchors),
 // and the model's scale to about (v noise)/(the speed change between anchors).
 constexpr double kLearntBiasBound_mps2 = 0.1;
@@ -106,12 +105,12 @@ void SpeedEstimator::Anchor(double t_s, double v_mps, double v_pred_mps, bool le
   if (bias_part < kMinBiasShare) bias_part = 0.0;
   if (learn && since >= kMinBiasLearning_s) {
     if (def_.accelerometer && accel_weight_ > 0.0 && bias_part > 0.0) {
-      bias_ = std::clamp(bias_ - kBiasGain * bias_part * error / (accel_weight_ * since),
+      bias_ = std::clamp(bias_ - bias_part * error / (accel_weight_ * since),
                          -def_.accel_bias_bound_mps2, def_.accel_bias_bound_mps2);
       bias_learnt_ = true;
     }
     if (std::abs(model_change_mps_) > kMinScaleLearning_mps) {
-      scale_ = std::clamp(scale_ + kBiasGain * (1.0 - bias_part) * error / model_change_mps_,
+      scale_ = std::clamp(scale_ + (1.0 - bias_part) * error / model_change_mps_,
                           1.0 - def_.decel_uncertainty, 1.0 + def_.decel_uncertainty);
       scale_learnt_ = true;
     }
@@ -213,7 +212,7 @@ EcuSensors::EcuSensors(const SensorDef& def, int wheels, double radius_m)
     : def_(def),
       radius_m_(radius_m),
       accel_(def, static_cast<std::uint64_t>(wheels)),
-      yaw_noise_(static_cast<std::uint64_t>(def.seed) * 0x9e3779b97f4a7c15ull + 7919u),
+      yaw_noise_(StreamSeed(def.seed, static_cast<std::uint64_t>(wheels) + 1)),
       estimator_(def, wheels),
       omega_(wheels, 0.0),
       wheel_v_(wheels, 0.0),
@@ -282,6 +281,9 @@ void EcuSensors::Sample(double t_s, double true_accel_mps2, double true_yaw_rate
   if (def_.yaw_rate_noise_radps > 0.0) yaw_rate_ += def_.yaw_rate_noise_radps * yaw_noise_.Next();
   const double r = yaw_rate_;
   const int n = static_cast<int>(wheels_.size());
+  // The steered pair (the first two wheels on the car) shares one angle: its trig, once.
+  const double steer_cos = std::cos(steer_rad), steer_sin = std::sin(steer_rad);
+  auto steered = [n](int i) { return n > 1 && i < 2; };
   for (int i = 0; i < n; ++i) {
     const double reading = wheels_[i].Read(t_s);
     observers_[i].Constrain(t_s);
@@ -289,13 +291,11 @@ void EcuSensors::Sample(double t_s, double true_accel_mps2, double true_yaw_rate
     // Wheel i at (x, y) from the CG, steered by δ (the front pair, the first two on the car):
     // its hub moves along its heading at (vx − r y) cos δ + (vy + r x) sin δ; with vy ≈ 0 the
     // rim speed maps to vx = (ωR − r x sin δ) / cos δ + r y.
-    const double delta = n > 1 && i < 2 ? steer_rad : 0.0;
-    const double c = std::cos(delta), s = std::sin(delta);
+    const double c = steered(i) ? steer_cos : 1.0, s = steered(i) ? steer_sin : 0.0;
     const double x = def_.wheel_x_m[i], y = def_.wheel_y_m[i];
     EstimatorWheel& w = in_[i];
     w.ground_speed_mps = (omega_[i] * radius_m_ - r * x * s) / c + r * y;
     w.reading_speed_mps = (reading * radius_m_ - r * x * s) / c + r * y;
-    // d̂ = R Fx / J (wheel_observer.h); the force along the car is its cos δ share.
     // The tyre's mean force over the period from the wheel-spin equation integrated over it,
     //   R ∫Fx dt = ∫Tb dt + J (ω_k − ω_{k−1}),
     // with the ECU's own brake torque and the period reading. Summed over periods the ω terms
@@ -317,10 +317,8 @@ void EcuSensors::Sample(double t_s, double true_accel_mps2, double true_yaw_rate
   if (def_.accelerometer) a = accel_.Read(true_accel_mps2);
   const double v = estimator_.Update(t_s, in_, a, period_s);
   for (int i = 0; i < n; ++i) {
-    const double delta = n > 1 && i < 2 ? steer_rad : 0.0;
-    wheel_v_[i] = std::max(
-        (v - r * def_.wheel_y_m[i]) * std::cos(delta) + r * def_.wheel_x_m[i] * std::sin(delta),
-        0.0);
+    const double c = steered(i) ? steer_cos : 1.0, s = steered(i) ? steer_sin : 0.0;
+    wheel_v_[i] = std::max((v - r * def_.wheel_y_m[i]) * c + r * def_.wheel_x_m[i] * s, 0.0);
   }
 }
 

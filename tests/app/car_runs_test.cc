@@ -76,7 +76,7 @@ TEST_P(CarOnBothPlants, DoesNotYawWhenSymmetricOnAUniformRoad) {
 // On its own sensors the ECU releases one rear wheel at a time to re-anchor v̂: a brief yaw
 // moment of one rear brake's force times half the track. It stays a few tenths of a degree
 // (measured: −0.16° and 1.5 cm on both plants).
-TEST_P(CarOnBothPlants, YawsOnlyATenthsOfADegreeFromItsSpeedReAnchoringReleases) {
+TEST_P(CarOnBothPlants, YawsOnlyTenthsOfADegreeFromItsSpeedReAnchoringReleases) {
   const RunResult r = RunScene(Car("car_dry_100kmh.toml", GetParam()));
   EXPECT_LT(std::abs(r.summary.heading_change_deg), 0.5);
   EXPECT_LT(std::abs(r.summary.lateral_offset_m), 0.05);
