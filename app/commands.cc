@@ -35,19 +35,10 @@ std::optional<Scene> LoadOrReport(const std::string& path,
 // override it would replace a bad sim.plant unseen, and the bad value would never be reported.
 std::optional<Scene> LoadWithPlant(const std::string& path,
                                    const std::vector<std::string>& overrides,
-                                   const std::optional<std::string>& plant, std::ostream& err) {
+                                   const std::optional<PlantKind>& plant, std::ostream& err) {
   std::optional<Scene> scene = LoadOrReport(path, overrides, err);
-  if (scene && plant)
-    scene->plant = *plant == "analytic" ? PlantKind::kAnalytic : PlantKind::kBullet;
+  if (scene && plant) scene->plant = *plant;
   return scene;
-}
-
-bool PlantOk(const std::optional<std::string>& plant, std::ostream& err) {
-  if (plant && *plant != "bullet" && *plant != "analytic") {
-    err << "error: --plant: expected bullet or analytic, got '" << *plant << "'\n";
-    return false;
-  }
-  return true;
 }
 
 // The compare table's cell for metric `m`: right-aligned to its heading's width.
@@ -56,6 +47,18 @@ std::string TableCell(const std::string& text, size_t width) {
 }
 
 }  // namespace
+
+bool ParsePlantFlag(const std::optional<std::string>& flag, std::optional<PlantKind>& plant,
+                    std::ostream& err) {
+  plant.reset();
+  if (!flag) return true;
+  plant = ParsePlantName(*flag);
+  if (!plant) {
+    err << "error: --plant: expected " << PlantNamesText() << ", got '" << *flag << "'\n";
+    return false;
+  }
+  return true;
+}
 
 void WriteRunOutputs(const std::filesystem::path& dir, const RunResult& result,
                      const Scene& scene) {
@@ -116,12 +119,13 @@ std::optional<std::vector<Scene>> ControllerVariants(const Scene& base,
 }
 
 int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& err) {
-  if (!PlantOk(opts.plant, err)) return kExitBadInput;
+  std::optional<PlantKind> plant;
+  if (!ParsePlantFlag(opts.plant, plant, err)) return kExitBadInput;
   if (opts.controllers.empty()) {
     err << "error: --controllers: expected at least one name\n";
     return kExitBadInput;
   }
-  std::optional<Scene> base = LoadWithPlant(opts.scene_path, opts.overrides, opts.plant, err);
+  std::optional<Scene> base = LoadWithPlant(opts.scene_path, opts.overrides, plant, err);
   if (!base) return kExitBadInput;
   const auto variants = ControllerVariants(*base, opts.controllers, err);
   if (!variants) return kExitBadInput;
@@ -208,8 +212,9 @@ int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& 
 }
 
 int RunCommand(const RunOptions& opts, std::ostream& out, std::ostream& err) {
-  if (!PlantOk(opts.plant, err)) return kExitBadInput;
-  std::optional<Scene> scene = LoadWithPlant(opts.scene_path, opts.overrides, opts.plant, err);
+  std::optional<PlantKind> plant;
+  if (!ParsePlantFlag(opts.plant, plant, err)) return kExitBadInput;
+  std::optional<Scene> scene = LoadWithPlant(opts.scene_path, opts.overrides, plant, err);
   if (!scene) return kExitBadInput;
   // --out is checked and locked before the run: its problems cost no simulation.
   const auto lock = ClaimOutDir(opts.out_dir, err);

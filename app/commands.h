@@ -61,6 +61,11 @@ std::optional<std::vector<Scene>> ControllerVariants(const Scene& base,
 std::optional<std::vector<std::string>> RunFolders(const std::vector<std::string>& names,
                                                    std::ostream& err);
 
+// --plant, for run, compare, render and regtest: `plant` is the plant it names, or nothing when
+// the flag is not given. On a name that is not a plant's: prints the error and returns false.
+bool ParsePlantFlag(const std::optional<std::string>& flag, std::optional<PlantKind>& plant,
+                    std::ostream& err);
+
 // Writes DIR/trace.csv (or trace.npy, the scene's sim.trace_format; the other format's file is
 // removed) and DIR/summary.json of one run as one unit (app/publish.h): summary.json is renamed
 // last.

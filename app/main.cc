@@ -43,12 +43,16 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "brakelab " + BrakelabVersion());
 
+  // A scene without sim.plant runs on Scene's default plant.
+  const std::string plant_help =
+      "Plant: " + PlantNamesText() + " (default " + PlantName(Scene{}.plant) + ")";
+
   RunOptions run;
   std::string plant;
   CLI::App* run_cmd = app.add_subcommand(
       "run", "Run one braking scene and write its trace (trace.csv or trace.npy) and summary.json");
   run_cmd->add_option("scene", run.scene_path, "Scene file (TOML)")->required();
-  run_cmd->add_option("--plant", plant, "Plant: bullet (default) or analytic");
+  run_cmd->add_option("--plant", plant, plant_help);
   run_cmd
       ->add_option("--set", run.overrides, "Override a scene key: section.key=value (repeatable)")
       ->take_all()
@@ -66,7 +70,7 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("--controllers", cmp_list,
                           "Comma-separated: ndo, rbf, none, lock, bang_bang, pid, constant, ramp, "
                           "plugin:PATH (a C plug-in, controller/README.md)");
-  compare_cmd->add_option("--plant", cmp_plant, "Plant: bullet (default) or analytic");
+  compare_cmd->add_option("--plant", cmp_plant, plant_help);
   compare_cmd->add_option("--set", cmp.overrides, "Override a scene key: section.key=value")
       ->allow_extra_args(false);
   compare_cmd->add_option("--out", cmp.out_dir, "Output folder (default: out/compare)");
@@ -106,7 +110,7 @@ int main(int argc, char** argv) {
   CLI::App* render_cmd =
       app.add_subcommand("render", "Run a scene and render it off-screen to MP4");
   render_cmd->add_option("scene", rnd.scene_path, "Scene file (TOML)")->required();
-  render_cmd->add_option("--plant", rnd_plant, "Plant: bullet (default) or analytic");
+  render_cmd->add_option("--plant", rnd_plant, plant_help);
   render_cmd->add_option("--set", rnd.overrides, "Override a scene key: section.key=value")
       ->allow_extra_args(false);
   render_cmd->add_option("--controllers", rnd_list, "Comma-separated: one vehicle per lane");
@@ -136,7 +140,7 @@ int main(int argc, char** argv) {
   regtest_cmd->add_option("suite", reg.suite,
                           "Suite name in scenes/regtests/ (car, quarter_car) or a suite file "
                           "(default: car)");
-  regtest_cmd->add_option("--plant", reg_plant, "Plant: bullet (default) or analytic");
+  regtest_cmd->add_option("--plant", reg_plant, plant_help);
   regtest_cmd->add_option("--controllers", reg_list,
                           "Comma-separated controllers under test (default: ndo), e.g. ndo,lock");
   regtest_cmd->add_option("--out", reg.out_dir, "Output folder (default: out/regtest)");

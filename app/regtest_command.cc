@@ -557,10 +557,8 @@ void RemoveOldTestFolders(const fs::path& dir, const RegtestSuite& suite) {
 }
 
 int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& err) {
-  if (opts.plant && *opts.plant != "bullet" && *opts.plant != "analytic") {
-    err << "error: --plant: expected bullet or analytic, got '" << *opts.plant << "'\n";
-    return kExitBadInput;
-  }
+  std::optional<PlantKind> plant;
+  if (!ParsePlantFlag(opts.plant, plant, err)) return kExitBadInput;
   const std::vector<std::string> controllers =
       opts.controllers.empty() ? std::vector<std::string>{"ndo"} : opts.controllers;
   // compare's names, plug-in paths included; each run's folder is derived from its name.
@@ -592,8 +590,7 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
       err << "error: " << t.name << ": " << e.what() << "\n";
       return kExitBadInput;
     }
-    if (opts.plant)
-      base.plant = *opts.plant == "analytic" ? PlantKind::kAnalytic : PlantKind::kBullet;
+    if (plant) base.plant = *plant;
     const auto variants = ControllerVariants(AbsStopScene(base, t), controllers, err);
     if (!variants) return kExitBadInput;
     bases.push_back(base);

@@ -103,10 +103,8 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
            "240]\n";
     return kExitBadInput;
   }
-  if (opts.plant && *opts.plant != "bullet" && *opts.plant != "analytic") {
-    err << "error: --plant: expected bullet or analytic, got '" << *opts.plant << "'\n";
-    return kExitBadInput;
-  }
+  std::optional<PlantKind> plant;
+  if (!ParsePlantFlag(opts.plant, plant, err)) return kExitBadInput;
   Scene base;
   try {
     base = LoadScene(opts.scene_path, opts.overrides);
@@ -115,8 +113,7 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
     return kExitBadInput;
   }
   // --plant after the scene's own sim.plant was checked (as in `run`).
-  if (opts.plant)
-    base.plant = *opts.plant == "analytic" ? PlantKind::kAnalytic : PlantKind::kBullet;
+  if (plant) base.plant = *plant;
   std::vector<Scene> scenes = {base};
   std::vector<std::string> folders;  // each lane's folder under --out (one lane: --out itself)
   if (!opts.controllers.empty()) {

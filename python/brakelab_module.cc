@@ -154,9 +154,8 @@ std::vector<std::string> Overrides(const py::object& set) {
 
 std::optional<PlantKind> ParsePlant(const std::optional<std::string>& plant) {
   if (!plant) return std::nullopt;
-  if (*plant == "bullet") return PlantKind::kBullet;
-  if (*plant == "analytic") return PlantKind::kAnalytic;
-  throw py::value_error("plant: expected bullet or analytic, got '" + *plant + "'");
+  if (const std::optional<PlantKind> kind = ParsePlantName(*plant)) return kind;
+  throw py::value_error("plant: expected " + PlantNamesText() + ", got '" + *plant + "'");
 }
 
 namespace {

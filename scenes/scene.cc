@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "brakelab/controller/basic_controllers.h"
 #include "brakelab/controller/validate.h"
@@ -13,7 +14,54 @@
 
 namespace brakelab {
 
-const char* PlantName(PlantKind kind) { return kind == PlantKind::kBullet ? "bullet" : "analytic"; }
+namespace {
+
+// Whether `value` is one of PlantKind's enumerators. The switch has no default, so a kind added
+// to the enum without a case here is flagged by -Wswitch; given its case, it fails the first
+// static_assert below until kPlantNames has its row.
+constexpr bool IsPlantKind(size_t value) {
+  switch (static_cast<PlantKind>(value)) {
+    case PlantKind::kBullet:
+    case PlantKind::kAnalytic:
+      return true;
+  }
+  return false;
+}
+constexpr bool RowsInEnumOrder() {
+  for (size_t i = 0; i < std::size(kPlantNames); ++i) {
+    if (kPlantNames[i].kind != static_cast<PlantKind>(i)) return false;
+  }
+  return true;
+}
+static_assert(!IsPlantKind(std::size(kPlantNames)), "kPlantNames: a PlantKind has no row");
+// PlantName indexes the table by kind.
+static_assert(RowsInEnumOrder(), "kPlantNames: one row per PlantKind, in the enum's order");
+
+}  // namespace
+
+const char* PlantName(PlantKind kind) { return kPlantNames[static_cast<size_t>(kind)].name; }
+
+std::optional<PlantKind> ParsePlantName(std::string_view name) {
+  for (const PlantNaming& p : kPlantNames) {
+    if (name == p.name) return p.kind;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> PlantNames() {
+  std::vector<std::string> names;
+  for (const PlantNaming& p : kPlantNames) names.emplace_back(p.name);
+  return names;
+}
+
+std::string PlantNamesText() {
+  std::string text;
+  for (size_t i = 0; i < std::size(kPlantNames); ++i) {
+    if (i > 0) text += i + 1 == std::size(kPlantNames) ? " or " : ", ";
+    text += kPlantNames[i].name;
+  }
+  return text;
+}
 
 ControllerSpec::ControllerSpec() {
   for (const ControllerType& t : ControllerTypes()) params.emplace(t.name, t.defaults());

@@ -64,6 +64,14 @@ struct ControllerSpec {
 };
 
 enum class PlantKind { kBullet, kAnalytic };
+// The plants' names (sim.plant, --plant, Python's plant=): one row per PlantKind, in the enum's
+// order. Every name a user can write and every message that lists them reads this table.
+struct PlantNaming {
+  PlantKind kind;
+  const char* name;
+};
+inline constexpr PlantNaming kPlantNames[] = {{PlantKind::kBullet, "bullet"},
+                                              {PlantKind::kAnalytic, "analytic"}};
 // sim.trace_format: the file a run's trace is written to (app/output.h): trace.csv, shortest
 // round-trip text, or trace.npy, NumPy's binary format (scenes/README.md, "Format").
 enum class TraceFormat { kCsv, kNpy };
@@ -108,6 +116,12 @@ struct Scene {
 };
 
 const char* PlantName(PlantKind kind);
+// The plant named `name`, or nothing for a name that is not in kPlantNames.
+std::optional<PlantKind> ParsePlantName(std::string_view name);
+// Every plant's name, in the table's order (the loader's list of allowed sim.plant values).
+std::vector<std::string> PlantNames();
+// The names for a message: "bullet or analytic".
+std::string PlantNamesText();
 
 // Factories. Each validates and throws ConfigError naming the scene key at fault.
 Road BuildRoad(const Scene& scene);

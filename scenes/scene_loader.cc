@@ -546,9 +546,9 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
   }
   if (const toml::table* t = top.Table("sim")) {
     KeyReader r(*t, "sim.", file, pos);
-    std::string plant = "bullet";
-    r.String("plant", plant, {"bullet", "analytic"});
-    sc.plant = plant == "analytic" ? PlantKind::kAnalytic : PlantKind::kBullet;
+    std::string plant = PlantName(sc.plant);
+    r.String("plant", plant, PlantNames());
+    sc.plant = *ParsePlantName(plant);
     r.Number("physics_step_s", sc.physics_step_s);
     r.Number("control_period_s", sc.control_period_s);
     r.Integer("solver_iterations", sc.solver_iterations);

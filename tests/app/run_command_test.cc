@@ -280,6 +280,16 @@ TEST(RunCommand, ChecksTheScenesOwnPlantEvenWhenPlantIsGiven) {
   EXPECT_FALSE(fs::exists(d / "out"));
 }
 
+TEST(RunCommand, RefusesAPlantFlagThatNamesNoPlantAndListsThePlants) {
+  const fs::path d = FreshDir("plant_flag_foo");
+  RunOptions o = LockedWheel(d);
+  o.plant = "rk4";
+  std::ostringstream so, se;
+  EXPECT_EQ(RunCommand(o, so, se), kExitBadInput);
+  EXPECT_EQ(se.str(), "error: --plant: expected bullet or analytic, got 'rk4'\n");
+  EXPECT_FALSE(fs::exists(d));
+}
+
 TEST(RunCommand, UsesThePlantGivenByPlantOverTheScenesOwn) {
   const fs::path d = FreshDir("plant_given");
   RunOptions o = LockedWheel(d);  // locked_wheel.toml runs Bullet; --plant analytic

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "brakelab/tests/support/refusal.h"
 
@@ -40,6 +42,24 @@ TEST(SceneLoader, RefusesATraceFormatOtherThanCsvOrNpyAtItsKey) {
             std::string::npos)
       << e.what();
   EXPECT_EQ(Refused("[sim]\ntrace_format = 1\n").key(), "sim.trace_format");
+}
+
+TEST(SceneLoader, RunsOnBulletUnlessTheSceneNamesAnotherPlant) {
+  EXPECT_EQ(LoadSceneFromString("", "s.toml").plant, PlantKind::kBullet);
+  EXPECT_EQ(LoadSceneFromString("[sim]\nplant = \"analytic\"\n", "s.toml").plant,
+            PlantKind::kAnalytic);
+  EXPECT_EQ(LoadSceneFromString("", "s.toml", {"sim.plant=bullet"}).plant, PlantKind::kBullet);
+}
+
+TEST(PlantNames, ParseEveryPlantsNameBackToItsKindAndNothingElse) {
+  for (const PlantNaming& p : kPlantNames) {
+    EXPECT_EQ(ParsePlantName(p.name), p.kind) << p.name;
+    EXPECT_STREQ(PlantName(p.kind), p.name);
+  }
+  EXPECT_EQ(ParsePlantName("Bullet"), std::nullopt);
+  EXPECT_EQ(ParsePlantName(""), std::nullopt);
+  EXPECT_EQ(PlantNames(), (std::vector<std::string>{"bullet", "analytic"}));
+  EXPECT_EQ(PlantNamesText(), "bullet or analytic");
 }
 
 TEST(SceneLoader, NamesTheSegmentPathOfABadCoefficient) {
