@@ -1,5 +1,5 @@
-// Whole reads and writes on pipes and files, retried on EINTR and short counts: the worker pools
-// (sweep_command.cc, parallel_runs.cc) talk to their children through these.
+// Whole reads and writes on pipes and files, retried on EINTR and short counts: the worker pool
+// (worker_pool.cc) talks to its children through these.
 #ifndef BRAKELAB_APP_FD_IO_H_
 #define BRAKELAB_APP_FD_IO_H_
 

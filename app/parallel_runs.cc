@@ -1,15 +1,7 @@
 #include "brakelab/app/parallel_runs.h"
 
-#include <poll.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <iostream>
@@ -19,8 +11,8 @@
 #include <type_traits>
 #include <variant>
 
-#include "brakelab/app/fd_io.h"
 #include "brakelab/app/scene_session.h"
+#include "brakelab/app/worker_pool.h"
 #include "brakelab/plugin/core/car_run.h"
 #include "brakelab/plugin/core/metrics.h"
 #include "brakelab/plugin/core/text_format.h"
@@ -32,9 +24,9 @@ namespace {
 static_assert(std::is_trivially_copyable_v<TraceRow>, "trace rows travel as raw bytes");
 static_assert(std::is_trivially_copyable_v<PlantLedger>, "the ledger travels as raw bytes");
 
-// The wire format between a worker and the parent: a status byte, then either the error text or
-// the result (strings length-prefixed, plain fields and the trace rows as raw bytes: both ends
-// are the same executable).
+// A result as the bytes a worker returns to the parent (app/worker_pool.h): strings
+// length-prefixed, plain fields and the trace rows as raw bytes (both ends are the same
+// executable).
 class Writer {
  public:
   void Bytes(const void* p, size_t n) {
@@ -108,7 +100,6 @@ struct DecodeField {
 
 std::string Encode(const RunResult& r) {
   Writer w;
-  w.Pod(std::uint8_t{1});
   for (const MetricDef& m : Metrics()) std::visit(EncodeField<RunSummary>{w, r.summary}, m.field);
   w.Pod(static_cast<std::uint64_t>(r.summary.wheels.size()));
   for (const WheelSummary& ws : r.summary.wheels) {
@@ -144,58 +135,26 @@ RunResult Decode(const std::string& data) {
   return r;
 }
 
-struct Child {
-  pid_t pid = -1;
-  int fd = -1;
-  size_t index = 0;
-  std::string data;
-};
-
-Child Start(const std::function<RunResult()>& body, size_t index) {
-  int p[2];
-  if (pipe(p) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  // A worker that calls exit() (a plug-in may) flushes its copy of stdio's buffers: empty them
-  // first, so nothing the parent printed comes out twice.
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    close(p[0]);
-    // The worker ends with its parent: a parent killed by SIGKILL leaves no run going on.
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    std::string out;
-    try {
-      out = Encode(body());
-    } catch (const std::exception& e) {
-      Writer w;
-      w.Pod(std::uint8_t{0});
-      w.String(e.what());
-      out = w.data();
-    }
-    _exit(WriteAll(p[1], out.data(), out.size()) ? 0 : 3);
-  }
-  close(p[1]);
-  return {pid, p[0], index, {}};
-}
-
-// Reads what the child wrote, reaps it, and turns it into a result or a failure message.
-std::optional<std::string> Finish(Child& c, RunResult& result) {
-  int status = 0;
-  waitpid(c.pid, &status, 0);
-  close(c.fd);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    return WIFSIGNALED(status) ? "worker crashed: signal " + std::to_string(WTERMSIG(status)) +
-                                     " (" + strsignal(WTERMSIG(status)) + ")"
-                               : "worker exited with code " + std::to_string(WEXITSTATUS(status));
-  }
-  if (c.data.empty()) return std::string("worker exited with code 0 before its run ended");
-  if (c.data[0] != 1) {
-    Reader in(c.data);
-    in.Pod<std::uint8_t>();
-    return in.String();
-  }
-  result = Decode(c.data.substr(1));
-  return std::nullopt;
+// Runs run(i) for every i < count, each in a fresh process forked from this one (`jobs` at a
+// time), so that no run sees what an earlier one left in its process (a plug-in's globals). Each
+// run's result lands in results[i], or why it has none in failures[i].
+void RunEachInAWorker(size_t count, int jobs, const std::function<RunResult(size_t)>& run,
+                      std::vector<RunResult>& results,
+                      std::vector<std::optional<std::string>>& failures) {
+  results.assign(count, RunResult{});
+  failures.assign(count, std::nullopt);
+  WorkerPoolDef pool;
+  pool.workers = jobs;
+  pool.process_per_job = true;
+  RunInWorkers(
+      count, pool, [&](size_t i) { return Encode(run(i)); },
+      [&](size_t i, JobEnd end) {
+        if (end.failure) {
+          failures[i] = std::move(end.failure);
+        } else {
+          results[i] = Decode(end.bytes);
+        }
+      });
 }
 
 }  // namespace
@@ -207,17 +166,12 @@ RunResult RunScene(const Scene& scene, TraceSink* sink) {
 }
 
 RunResult RunInWorker(const std::function<RunResult()>& body) {
-  Child c = Start(body, 0);
-  char buf[1 << 16];
-  for (;;) {
-    const ssize_t n = read(c.fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    c.data.append(buf, static_cast<size_t>(n));
-  }
-  RunResult result;
-  if (std::optional<std::string> failure = Finish(c, result)) throw std::runtime_error(*failure);
-  return result;
+  std::vector<RunResult> results;
+  std::vector<std::optional<std::string>> failures;
+  RunEachInAWorker(
+      1, 1, [&](size_t) { return body(); }, results, failures);
+  if (failures[0]) throw std::runtime_error(*failures[0]);
+  return std::move(results[0]);
 }
 
 std::vector<RunResult> RunScenesKeepGoing(const std::vector<Scene>& scenes, int jobs,
@@ -238,43 +192,8 @@ std::vector<RunResult> RunScenesKeepGoing(const std::vector<Scene>& scenes, int 
     }
     return results;
   }
-  std::vector<Child> running;
-  size_t next = 0;
-  try {
-    while (next < scenes.size() || !running.empty()) {
-      while (next < scenes.size() && static_cast<int>(running.size()) < jobs) {
-        const Scene& scene = scenes[next];
-        running.push_back(Start([&scene] { return RunScene(scene); }, next));
-        ++next;
-      }
-      std::vector<pollfd> fds;
-      for (const Child& c : running) fds.push_back({c.fd, POLLIN, 0});
-      if (poll(fds.data(), fds.size(), -1) < 0) {
-        if (errno == EINTR) continue;
-        throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
-      }
-      for (size_t k = running.size(); k-- > 0;) {
-        if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-        Child& c = running[k];
-        char buf[1 << 16];
-        const ssize_t n = read(c.fd, buf, sizeof buf);
-        if (n < 0 && errno == EINTR) continue;
-        if (n > 0) {
-          c.data.append(buf, static_cast<size_t>(n));
-          continue;
-        }
-        failures[c.index] = Finish(c, results[c.index]);
-        running.erase(running.begin() + static_cast<long>(k));
-      }
-    }
-  } catch (...) {
-    for (Child& c : running) {
-      kill(c.pid, SIGKILL);
-      waitpid(c.pid, nullptr, 0);
-      close(c.fd);
-    }
-    throw;
-  }
+  RunEachInAWorker(
+      scenes.size(), jobs, [&](size_t i) { return RunScene(scenes[i]); }, results, failures);
   return results;
 }
 

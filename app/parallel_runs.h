@@ -1,7 +1,8 @@
 // Runs several scenes at once, one forked worker process per scene (up to `jobs` at a time), for
 // `compare` and multi-lane `render`. Processes, not threads, because Bullet keeps global counters
-// that are not thread-safe, and a crash in one run must not take the others with it (as in the
-// sweep). The result is the same bit for bit as running the scenes one after another (tested).
+// that are not thread-safe, and a crash in one run must not take the others with it (the worker
+// pool, app/worker_pool.h, as in the sweep). The result is the same bit for bit as running the
+// scenes one after another (tested).
 #ifndef BRAKELAB_APP_PARALLEL_RUNS_H_
 #define BRAKELAB_APP_PARALLEL_RUNS_H_
 

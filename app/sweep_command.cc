@@ -1,16 +1,12 @@
 #include "brakelab/app/sweep_command.h"
 
 #include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cmath>
-#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -29,6 +25,7 @@
 #include "brakelab/app/parallel_runs.h"
 #include "brakelab/app/progress.h"
 #include "brakelab/app/publish.h"
+#include "brakelab/app/worker_pool.h"
 #include "brakelab/plugin/core/run.h"
 #include "brakelab/scenes/scene_loader.h"
 #include "brakelab/scenes/sweep.h"
@@ -96,71 +93,26 @@ std::string FailedRow(const SweepRun& r, const std::string& error, bool car) {
          "\n";
 }
 
-// Runs one sweep run; never throws.
+// One sweep run's results row; a run that fails throws (its row is then FailedRow).
 std::string RunOne(const Sweep& sw, const SweepRun& r, bool car) {
   // Test hook (tests/app): crash the worker on this run id, to prove a crash costs one run only.
   if (const char* crash = std::getenv("BRAKELAB_TEST_CRASH_RUN")) {
     if (std::strtol(crash, nullptr, 10) == r.id) raise(SIGSEGV);
   }
-  try {
-    const Scene scene = LoadSweepRunScene(sw, r);
-    if (scene.is_car() != car) {
-      throw std::runtime_error("vehicle.type differs from the base scene's (it cannot be swept)");
-    }
-    DiscardTrace no_trace;  // a results row needs only the summary
-    const RunResult res = RunScene(scene, &no_trace);
-    const RunSummary& s = res.summary;
-    std::string row = RowPrefix(r) + ",ok,";
-    for (const MetricDef& m : Metrics()) {
-      if (!(m.uses & kInSweep) || !Reports(m, car)) continue;
-      row += ',';
-      row += CsvField(MetricCsvValue(m, s));
-    }
-    return row + "\n";
-  } catch (const std::exception& e) {
-    return FailedRow(r, e.what(), car);
+  const Scene scene = LoadSweepRunScene(sw, r);
+  if (scene.is_car() != car) {
+    throw std::runtime_error("vehicle.type differs from the base scene's (it cannot be swept)");
   }
-}
-
-struct Worker {
-  pid_t pid = -1;
-  int cmd = -1, res = -1;
-  long busy = -1;                                 // index into the shard's runs, or -1
-  std::chrono::steady_clock::time_point started;  // of the busy run
-  bool killed_for_time = false;                   // --run-timeout expired on the busy run
-};
-
-Worker Spawn(const Sweep& sw, const std::vector<SweepRun>& runs, bool car,
-             std::vector<Worker>& all) {
-  int cmd[2], res[2];
-  if (pipe(cmd) != 0 || pipe(res) != 0) throw std::runtime_error("pipe failed");
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    // Worker: close every other worker's pipes, so their EOFs reach the parent.
-    for (const Worker& w : all) {
-      close(w.cmd);
-      close(w.res);
-    }
-    close(cmd[1]);
-    close(res[0]);
-    signal(SIGPIPE, SIG_DFL);
-    std::int64_t index;
-    while (ReadAll(cmd[0], &index, sizeof index)) {
-      const std::string row = RunOne(sw, runs[static_cast<size_t>(index)], car);
-      const std::uint32_t len = static_cast<std::uint32_t>(row.size());
-      if (!WriteAll(res[1], &len, sizeof len) || !WriteAll(res[1], row.data(), row.size()))
-        _exit(3);
-    }
-    _exit(0);
+  DiscardTrace no_trace;  // a results row needs only the summary
+  const RunResult res = RunScene(scene, &no_trace);
+  const RunSummary& s = res.summary;
+  std::string row = RowPrefix(r) + ",ok,";
+  for (const MetricDef& m : Metrics()) {
+    if (!(m.uses & kInSweep) || !Reports(m, car)) continue;
+    row += ',';
+    row += CsvField(MetricCsvValue(m, s));
   }
-  close(cmd[0]);
-  close(res[1]);
-  Worker w;
-  w.pid = pid;
-  w.cmd = cmd[1];
-  w.res = res[0];
-  return w;
+  return row + "\n";
 }
 
 // The status field of a results row: after run_id and the `axes` axis values, which CsvField
@@ -449,101 +401,32 @@ int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err)
   const int jobs = opts.jobs > 0
                        ? opts.jobs
                        : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  // A reader of `out` that goes away (a closed pipe) must not end the sweep: its rows still go to
+  // results.csv.
   signal(SIGPIPE, SIG_IGN);
   ProgressBar bar("sweep", static_cast<long>(runs.size()), already);
   long finished = already, failed = 0;
-  size_t next = 0;
-  std::vector<Worker> workers;
-  auto dispatch = [&](Worker& w) {
-    if (next < todo.size()) {
-      const std::int64_t index = todo[next++];
-      w.busy = index;
-      w.started = std::chrono::steady_clock::now();
-      WriteAll(w.cmd, &index, sizeof index);
-    } else if (w.cmd >= 0) {
-      close(w.cmd);  // no more work: the worker exits
-      w.cmd = -1;
-      w.busy = -1;
-    }
-  };
   auto record = [&](const std::string& row) {
     WriteAll(fd, row.data(), row.size());  // one write per row: O_APPEND keeps rows whole
     ++finished;
     if (StatusOf(row, sw.columns.size()) == "failed") ++failed;
     bar.Update(finished);
   };
+  // Persistent workers, one run after another; a run that crashes or times out costs its worker,
+  // which is replaced.
+  WorkerPoolDef pool;
+  pool.workers = jobs;
+  pool.job_timeout_s = opts.run_timeout_s;
   try {
-    for (int i = 0; i < jobs && next < todo.size(); ++i) {
-      workers.push_back(Spawn(sw, runs, car, workers));
-      dispatch(workers.back());
-    }
-    while (!workers.empty()) {
-      std::vector<pollfd> fds;
-      for (const Worker& w : workers) fds.push_back({w.res, POLLIN, 0});
-      // With --run-timeout, wake up when the oldest busy run is due, and kill any run past it:
-      // its worker's pipe then reads EOF below, and the run is recorded as timed out.
-      int wait_ms = -1;
-      if (opts.run_timeout_s > 0) {
-        const auto now = std::chrono::steady_clock::now();
-        for (Worker& w : workers) {
-          if (w.busy < 0 || w.killed_for_time) continue;
-          const double left_s =
-              opts.run_timeout_s - std::chrono::duration<double>(now - w.started).count();
-          if (left_s <= 0) {
-            kill(w.pid, SIGKILL);
-            w.killed_for_time = true;
-            continue;
-          }
-          const int ms = static_cast<int>(std::ceil(std::min(left_s, 3600.0) * 1000.0));
-          wait_ms = wait_ms < 0 ? ms : std::min(wait_ms, ms);
-        }
-      }
-      if (poll(fds.data(), fds.size(), wait_ms) < 0) {
-        if (errno == EINTR) continue;
-        throw std::runtime_error("poll failed");
-      }
-      for (size_t i = workers.size(); i-- > 0;) {
-        if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-        Worker& w = workers[i];
-        std::uint32_t len = 0;
-        std::string row;
-        bool ok = ReadAll(w.res, &len, sizeof len);
-        if (ok) {
-          row.resize(len);
-          ok = ReadAll(w.res, row.data(), len);
-        }
-        if (ok) {
-          record(row);
-          dispatch(w);
-          continue;
-        }
-        // EOF: the worker exited (no work left) or died in the middle of a run.
-        int status = 0;
-        waitpid(w.pid, &status, 0);
-        close(w.res);
-        if (w.cmd >= 0) close(w.cmd);
-        const long lost = w.busy;
-        const bool timed_out = w.killed_for_time;
-        workers.erase(workers.begin() + static_cast<long>(i));
-        if (lost >= 0) {
-          std::ostringstream limit;
-          limit << "timed out after " << opts.run_timeout_s << " s (--run-timeout)";
-          const std::string why =
-              timed_out ? limit.str()
-              : WIFSIGNALED(status)
-                  ? "worker crashed: signal " + std::to_string(WTERMSIG(status)) + " (" +
-                        strsignal(WTERMSIG(status)) + ")"
-                  : "worker exited with code " + std::to_string(WEXITSTATUS(status));
-          record(FailedRow(runs[static_cast<size_t>(lost)], why, car));
-          if (next < todo.size()) {
-            workers.push_back(Spawn(sw, runs, car, workers));
-            dispatch(workers.back());
-          }
-        }
-      }
-    }
+    RunInWorkers(
+        todo.size(), pool,
+        [&](size_t job) { return RunOne(sw, runs[static_cast<size_t>(todo[job])], car); },
+        [&](size_t job, JobEnd end) {
+          if (!end.failure) return record(end.bytes);
+          const std::string why = end.timed_out ? *end.failure + " (--run-timeout)" : *end.failure;
+          record(FailedRow(runs[static_cast<size_t>(todo[job])], why, car));
+        });
   } catch (const std::exception& e) {
-    for (Worker& w : workers) kill(w.pid, SIGTERM);
     close(fd);
     err << "error: " << e.what() << "\n";
     return kExitRunFailed;
