@@ -95,10 +95,6 @@ std::string FailedRow(const SweepRun& r, const std::string& error, bool car) {
 
 // One sweep run's results row; a run that fails throws (its row is then FailedRow).
 std::string RunOne(const Sweep& sw, const SweepRun& r, bool car) {
-  // Test hook (tests/app): crash the worker on this run id, to prove a crash costs one run only.
-  if (const char* crash = std::getenv("BRAKELAB_TEST_CRASH_RUN")) {
-    if (std::strtol(crash, nullptr, 10) == r.id) raise(SIGSEGV);
-  }
   const Scene scene = LoadSweepRunScene(sw, r);
   if (scene.is_car() != car) {
     throw std::runtime_error("vehicle.type differs from the base scene's (it cannot be swept)");
@@ -420,7 +416,11 @@ int SweepCommand(const SweepOptions& opts, std::ostream& out, std::ostream& err)
   try {
     RunInWorkers(
         todo.size(), pool,
-        [&](size_t job) { return RunOne(sw, runs[static_cast<size_t>(todo[job])], car); },
+        [&](size_t job) {
+          const SweepRun& r = runs[static_cast<size_t>(todo[job])];
+          if (opts.before_run) opts.before_run(r.id);
+          return RunOne(sw, r, car);
+        },
         [&](size_t job, JobEnd end) {
           if (!end.failure) return record(end.bytes);
           const std::string why = end.timed_out ? *end.failure + " (--run-timeout)" : *end.failure;

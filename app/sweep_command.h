@@ -2,6 +2,7 @@
 #ifndef BRAKELAB_APP_SWEEP_COMMAND_H_
 #define BRAKELAB_APP_SWEEP_COMMAND_H_
 
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -16,6 +17,9 @@ struct SweepOptions {
   std::string out_dir = "out/sweep";
   double run_timeout_s = 0.0;  // --run-timeout: wall seconds per run, then it is killed (0: none)
   bool retry_failed = false;   // --retry-failed: on resume, run the failed runs again
+  // Called in the worker before each run, with the run's id: tests crash a worker on the run of
+  // their choice, to show that a crash costs that run only.
+  std::function<void(long run_id)> before_run;
 };
 
 // The most shards a sweep may be cut into: a sweep has at most 1 000 000 runs (scenes/sweep.cc).

@@ -50,6 +50,14 @@ SweepOptions Options(const fs::path& sweep, const fs::path& out) {
   return o;
 }
 
+// The worker that takes run 1 crashes before running it.
+SweepOptions CrashingOnRunOne(SweepOptions o) {
+  o.before_run = [](long run_id) {
+    if (run_id == 1) raise(SIGSEGV);
+  };
+  return o;
+}
+
 int RunSweep(const SweepOptions& o) {
   std::ostringstream so, se;
   const int rc = SweepCommand(o, so, se);
@@ -122,9 +130,7 @@ TEST(SweepCommand, CountsAFailedRunWhoseAxisValueHoldsACommaAndQuotes) {
 TEST(SweepCommand, SurvivesAWorkerCrashAndRecordsItAsAFailedRun) {
   const fs::path d = Fresh("crash");
   const auto sweep = WriteSweep(d, "\"tire.theta\" = [0.6, 0.7, 0.8, 0.9]\n");
-  setenv("BRAKELAB_TEST_CRASH_RUN", "1", 1);
-  const int rc = RunSweep(Options(sweep, d / "out"));
-  unsetenv("BRAKELAB_TEST_CRASH_RUN");
+  const int rc = RunSweep(CrashingOnRunOne(Options(sweep, d / "out")));
   ASSERT_EQ(rc, kExitOk);
   const auto lines = Lines(d / "out" / "results.csv");
   ASSERT_EQ(lines.size(), 5u);
@@ -152,9 +158,7 @@ TEST(SweepCommand, KillsARunPastItsTimeoutAndRecordsIt) {
 TEST(SweepCommand, RetriesTheFailedRunsOnResumeWhenAsked) {
   const fs::path d = Fresh("retry");
   const auto sweep = WriteSweep(d, "\"tire.theta\" = [0.6, 0.7, 0.8]\n");
-  setenv("BRAKELAB_TEST_CRASH_RUN", "1", 1);
-  ASSERT_EQ(RunSweep(Options(sweep, d / "out")), kExitOk);
-  unsetenv("BRAKELAB_TEST_CRASH_RUN");
+  ASSERT_EQ(RunSweep(CrashingOnRunOne(Options(sweep, d / "out"))), kExitOk);
   ASSERT_NE(Lines(d / "out" / "results.csv")[2].find(",failed,"), std::string::npos);
   // A plain resume keeps the failure; --retry-failed runs it again and keeps the new row only.
   ASSERT_EQ(RunSweep(Options(sweep, d / "out")), kExitOk);
