@@ -1,5 +1,6 @@
 #include "brakelab/controller/control_loop.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -44,6 +45,7 @@ void ControlLoop::Reset() {
   step_ = 0;
   command_nm_ = 0.0;
   released_ = reapplying_ = false;
+  held_command_nm_ = 0.0;
   ratio_before_ = last_ratio_ = 0.0;
   reapplied_s_ = 0.0;
 }
@@ -52,6 +54,7 @@ void ControlLoop::Release(bool released, double reapply_min_s) {
   if (released && !released_) {
     ratio_before_ = last_ratio_;
     release_torque_nm_ = torque_nm();
+    held_command_nm_ = command_nm_;
   }
   if (!released && released_) {
     reapplying_ = true;
@@ -83,6 +86,11 @@ bool ControlLoop::Prepare(const BrakeMeasurement& m) {
     reapplied_s_ += def_.control_period_s;
     reapplying_ = (ratio > ratio_before_ * (1.0 + kReapplyBand) || reapplied_s_ < reapply_min_s_) &&
                   reapplied_s_ < kMaxReapply_s;
+    if (reapplying_ && def_.wheel_inertia_kgm2 > 0.0) {
+      const double error_radps = m.omega_radps - ratio_before_ * m.v_mps;
+      command_nm_ =
+          std::max(held_command_nm_ + def_.wheel_inertia_kgm2 * error_radps / kReapplyTime_s, 0.0);
+    }
   }
   if (!paused()) last_ratio_ = ratio;
   return paused();

@@ -17,6 +17,9 @@ struct ControlLoopDef {
   double physics_step_s = 1e-4;    // sim.physics_step_s
   ActuatorDef actuator;
   bool rear_axle = false;  // the car's rl, rr: the rear caliper of a hydraulic brake
+  // The ECU's nominal wheel inertia, for the re-apply after a release (Release): 0 re-applies
+  // the last command unchanged.
+  double wheel_inertia_kgm2 = 0.0;
 };
 
 // Largest accepted number of physics steps per control period.
@@ -42,8 +45,13 @@ class ControlLoop {
   // last command, the controller still paused, for at least `reapply_min_s` and until the wheel
   // is back at the speed ratio ω/v it had before (within 1 %), but never longer than
   // kMaxReapply_s: the controller resumes where it left off, once the ECU's wheel-speed estimate
-  // has settled, instead of answering a slip step it did not cause. The re-applied torque was
-  // the slip equilibrium before the release, so the wheel returns to that slip by itself.
+  // has settled, instead of answering a slip step it did not cause. The re-applied torque is the
+  // last command T₀, the slip equilibrium before the release, plus a servo on the wheel's speed
+  // toward the ratio it had (docs/design.md §10, "Releases"):
+  //   T = max(T₀ + J (ω − r₀ v) / kReapplyTime_s, 0),   r₀ = ω/v before the release,
+  // so J ω' = R Fx − T ≈ −J (ω − r₀ v)/kReapplyTime_s near T₀: the wheel returns to its slip in a
+  // few kReapplyTime_s whatever the curve's slope there. With T₀ alone it returns only as fast as
+  // the tyre's force grows, which on a flat peak (cobblestone, λ* ≈ 0.4) takes 50 ms.
   void Release(bool released, double reapply_min_s = 0.0);
   // At a control instant, before Advance, with the measurement the controller is to get: ends a
   // re-apply once its conditions hold. Returns whether the controller is paused this period
@@ -51,6 +59,7 @@ class ControlLoop {
   bool Prepare(const BrakeMeasurement& m);
   bool paused() const { return released_ || reapplying_; }
   static constexpr double kMaxReapply_s = 0.05;
+  static constexpr double kReapplyTime_s = 0.008;
 
   double command_nm() const { return command_nm_; }
   double torque_nm() const { return hydraulic_ ? hydraulic_->torque_nm() : actuator_.torque_nm(); }
@@ -75,6 +84,7 @@ class ControlLoop {
   double last_ratio_ = 0.0;
   double reapplied_s_ = 0.0;
   double reapply_min_s_ = 0.0;
+  double held_command_nm_ = 0.0;  // T₀: the last command before the release
 };
 
 }  // namespace brakelab

@@ -24,6 +24,9 @@ constexpr double kInertiaUncertainty = 2.0;
 constexpr double kMuNoise = 0.001;
 constexpr double kLocalSpread = 0.2;  // the slope-sign test's widest steady spread of λ, × λd
 constexpr double kRiseFit = 0.5;      // the slope-sign test's least r² of its line
+constexpr double kHoldFilterSpans = 3.0;  // a hold lasts this many filter τ past its end
+constexpr double kSettleMemories =
+    2.5;  // below the gate λd holds its centre's mean over this many T_mem
 
 }  // namespace
 
@@ -44,6 +47,7 @@ void ValidateSurfaceIdentifierDef(const SurfaceIdentifierDef& def) {
   RequireNonNegative(def.flat_slope, "reference.flat_slope");
   RequireNonNegative(def.rise_slope, "reference.rise_slope");
   RequirePositive(def.jump_error, "reference.jump_error");
+  if (def.wheel_teeth < 0) throw ConfigError("sensors.wheel_teeth", "an integer >= 1");
   if (def.jump_periods < 1) throw ConfigError("reference.jump_periods", "an integer >= 1");
   RequirePositive(def.wheel_inertia_kgm2, "controller.model_wheel_inertia_kgm2");
   RequirePositive(def.wheel_radius_m, "controller.model_wheel_radius_m");
@@ -68,6 +72,13 @@ SurfaceIdentifier::SurfaceIdentifier(const SurfaceIdentifierDef& def, int wheel,
           std::min<size_t>(static_cast<size_t>(wheel), def.normal_load_n.size() - 1))),
       initial_slip_(initial_slip) {
   ValidateSurfaceIdentifierDef(def);
+  gate_mps_ = def.min_speed_mps;
+  if (def.wheel_teeth > 0) {
+    // kEdgesPerMemory edges in T_mem: ω = 2π kEdgesPerMemory / (N T_mem), at λ = 0.3.
+    const double omega =
+        2.0 * std::numbers::pi * kEdgesPerMemory / (def.wheel_teeth * def.memory_s);
+    gate_mps_ = std::max(gate_mps_, omega * def.wheel_radius_m / (1.0 - 0.3));
+  }
   for (int k = 0; k < kShapes; ++k) {
     shape_[k] = kShapeMin * std::pow(kShapeMax / kShapeMin, k / (kShapes - 1.0));
   }
@@ -82,14 +93,14 @@ void SurfaceIdentifier::Reset() {
   local_ = Local{};
   best_ = -1;
   misses_ = 0;
-  rise_wait_s_ = rise_floor_ = 0.0;
-  peak_ = centre_ = slip_ = initial_slip_;
+  rise_wait_s_ = rise_floor_ = hold_left_s_ = 0.0;
+  peak_ = centre_ = slip_ = settled_ = initial_slip_;
   phase_ = 0.0;
   mu_hat_ = slip_hat_ = 0.0;
 }
 
 double SurfaceIdentifier::Update(double brake_torque_nm, double omega_radps, double v_mps,
-                                 double period_s) {
+                                 double period_s, bool held) {
   const double lambda =
       BrakingSlip(v_mps, omega_radps, def_.wheel_radius_m, def_.slip_speed_floor_mps);
   if (!primed_) {
@@ -127,7 +138,22 @@ double SurfaceIdentifier::Update(double brake_torque_nm, double omega_radps, dou
   // J ω' = R Fx − Tb (docs/design.md §2, eq. 1), through F: F[R Fx] = F[Tb] + J F[ω'].
   mu_hat_ = (tb_f_ + def_.wheel_inertia_kgm2 * omega_dot_f_) / (def_.wheel_radius_m * fz_n_);
   slip_hat_ = lambda_f_;
-  if (!(tb_f_ > 0.0 && v_mps > def_.min_speed_mps && lambda_f_ > 0.0)) return slip_;
+  // A held period's transient stays in the filters for a few τ after it: so does the hold.
+  if (held) hold_left_s_ = kHoldFilterSpans * def_.filter_s;
+  if (hold_left_s_ > 0.0) {
+    hold_left_s_ = std::max(hold_left_s_ - (held ? 0.0 : period_s), 0.0);
+    return slip_;
+  }
+  if (v_mps <= gate_mps_ && samples_ > 0.0) {
+    // Below the gate λd goes to the average of its centre over the last kSettleMemories T_mem
+    // and stays there: the data said that much, and a momentary wander of the fit, at the moment
+    // the updates stop, would otherwise be held to the stop.
+    const double step = def_.slip_rate_ps * period_s * centre_;
+    centre_ += std::clamp(settled_ - centre_, -step, step);
+    slip_ = centre_;
+    return slip_;
+  }
+  if (!(tb_f_ > 0.0 && v_mps > gate_mps_ && lambda_f_ > 0.0)) return slip_;
 
   // The inertia regressor: μ̂ = μ + e ω'/(R F̂z), e = J_nominal − J. A nominal J off by 10 % puts
   // a tenth of J ω' into μ̂, in step with the wheel's deceleration and so with the slip's swings
@@ -234,8 +260,7 @@ double SurfaceIdentifier::Update(double brake_torque_nm, double omega_radps, dou
   // μ-jump), whose line rises by construction: it neither sets nor clears the floor.
   const double spread_max = kLocalSpread * centre_;
   if (testable && sxx < spread_max * spread_max * l.w) {
-    const bool rising =
-        sxy / sxx > def_.rise_slope * l.y / l.w && sxy * sxy > kRiseFit * sxx * syy;
+    const bool rising = sxy / sxx > def_.rise_slope * l.y / l.w && sxy * sxy > kRiseFit * sxx * syy;
     if (!rising) {
       rise_floor_ = 0.0;
     } else if (std::max(peak_, rise_floor_) < kRiseStep * centre_) {
@@ -244,16 +269,13 @@ double SurfaceIdentifier::Update(double brake_torque_nm, double omega_radps, dou
     }
   }
   peak_ = std::max(peak_, rise_floor_);
-  // λd's rate and dither fade out between twice the gate speed and the gate, so that λd is
-  // steady when the updates stop (a controller that then holds its torque holds it there, on a
-  // slip the data have shown).
-  const double fade =
-      def_.min_speed_mps > 0.0 ? std::clamp(v_mps / def_.min_speed_mps - 1.0, 0.0, 1.0) : 1.0;
-  const double step = fade * def_.slip_rate_ps * period_s * centre_;
+  const double step = def_.slip_rate_ps * period_s * centre_;
   centre_ += std::clamp(peak_ - centre_, -step, step);
+  settled_ +=
+      (centre_ - settled_) * (1.0 - std::exp(-period_s / (kSettleMemories * def_.memory_s)));
   phase_ = std::fmod(phase_ + 2.0 * std::numbers::pi * def_.dither_hz * period_s,
                      2.0 * std::numbers::pi);
-  slip_ = centre_ * (1.0 + fade * def_.dither * std::sin(phase_));
+  slip_ = centre_ * (1.0 + def_.dither * std::sin(phase_));
   return slip_;
 }
 

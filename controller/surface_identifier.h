@@ -52,6 +52,10 @@ struct SurfaceIdentifierDef {
   double wheel_inertia_kgm2 = 0.65;
   double wheel_radius_m = 0.33;
   double slip_speed_floor_mps = 1.0;
+  // The tone wheel's teeth when the ECU reads its own wheel sensors (sensors.wheel_teeth), 0 with
+  // oracle sensors. The identifier then also stops where the wheel gives fewer than
+  // kEdgesPerMemory edges per T_mem (SurfaceIdentifier::gate_speed_mps).
+  int wheel_teeth = 0;
   std::vector<double> normal_load_n{342.0 * 9.8};  // F̂z per wheel at rest (car_def.h order)
   WheelLoadDef load_transfer;                      // F̂z while braking (the car's; none: static)
 };
@@ -67,12 +71,23 @@ class SurfaceIdentifier {
   SurfaceIdentifier(const SurfaceIdentifierDef& def, int wheel, double initial_slip);
   void Reset();
   // One control period: `brake_torque_nm` is the brake's mean torque over it, ω and v the
-  // readings at its end. Returns λd, the reference the slip loop tracks.
-  double Update(double brake_torque_nm, double omega_radps, double v_mps, double period_s);
+  // readings at its end. Returns λd, the reference the slip loop tracks. `held`: the ECU has
+  // this wheel's brake released or re-applying (control_loop.h, Release), a transient it caused
+  // and not the tyre's curve: the filters follow it, so that they are consistent when it ends,
+  // but the fit, the slope-sign test and λd wait for it to end.
+  double Update(double brake_torque_nm, double omega_radps, double v_mps, double period_s,
+                bool held = false);
   // F̂z for the next updates (WheelLoadEstimator); the last fits' data keep the loads they had.
   void SetNormalLoad(double normal_load_n) { fz_n_ = normal_load_n; }
   // The tyre's braking force the last update read, F[Tb + J ω']/R [N].
   double tyre_force_n() const { return mu_hat_ * fz_n_; }
+
+  // The v̂ below which the fit stops: reference.min_speed_mps, or with the ECU's own wheel sensors
+  // the speed at which a wheel near λ* = 0.3 gives kEdgesPerMemory edges per T_mem, if higher.
+  // Below it the tone wheel's edges are too sparse for ω' within the filter's τ, and the fit
+  // would learn the observer's interpolation instead of the tyre.
+  static constexpr double kEdgesPerMemory = 5.0;
+  double gate_speed_mps() const { return gate_mps_; }
 
   double optimal_slip() const { return slip_; }                     // λd (centre + dither)
   double peak_estimate() const { return peak_; }                    // λ̂* of the best fit
@@ -84,9 +99,9 @@ class SurfaceIdentifier {
  private:
   struct Fit {
     double s11 = 0.0, s12 = 0.0, s13 = 0.0, s22 = 0.0, s23 = 0.0, s33 = 0.0;  // S_c
-    double r1 = 0.0, r2 = 0.0, r3 = 0.0;                                    // r_c
-    double f1 = 0.0;      // F[1 − e^(−c λ)]
-    double g_prev = 0.0;  // 1 − e^(−c λ) at the last period's end
+    double r1 = 0.0, r2 = 0.0, r3 = 0.0;                                      // r_c
+    double f1 = 0.0;                   // F[1 − e^(−c λ)]
+    double g_prev = 0.0;               // 1 − e^(−c λ) at the last period's end
     double a = 0.0, b = 0.0, e = 0.0;  // the fit (e: the nominal J's error)
   };
 
@@ -105,11 +120,14 @@ class SurfaceIdentifier {
   std::array<Fit, kShapes> fit_{};
   Local local_;
   bool primed_ = false;
+  double gate_mps_ = 0.0;
+  double settled_ = 0.0;      // λd's centre averaged over kSettleMemories T_mem
+  double hold_left_s_ = 0.0;  // how long the fit still waits after a held period
   double tb_f_ = 0.0, omega_dot_f_ = 0.0, lambda_f_ = 0.0;  // F[Tb], F[ω'], F[λ]
-  double omega_prev_ = 0.0, lambda_prev_ = 0.0;            // ω and λ at the last period's end
+  double omega_prev_ = 0.0, lambda_prev_ = 0.0;             // ω and λ at the last period's end
   double mu_hat_ = 0.0, slip_hat_ = 0.0;
-  double y_sq_ = 0.0;                 // Σ ρ^j w_j y² (W = Σ ρ^j w_j is local_.w)
-  double samples_ = 0.0;              // Σ ρ^j, whatever the weights: the memory's fill
+  double y_sq_ = 0.0;     // Σ ρ^j w_j y² (W = Σ ρ^j w_j is local_.w)
+  double samples_ = 0.0;  // Σ ρ^j, whatever the weights: the memory's fill
   int best_ = -1;
   int misses_ = 0;
   double rise_wait_s_ = 0.0;

@@ -172,6 +172,7 @@ std::unique_ptr<ControlLoop> BuildControlLoop(const Scene& scene,
   def.physics_step_s = scene.physics_step_s;
   def.actuator = scene.brake;
   def.rear_axle = scene.is_car() && (wheel == kRearLeft || wheel == kRearRight);
+  def.wheel_inertia_kgm2 = BuildNominalModel(scene, wheel).wheel_inertia_kgm2;
   return std::make_unique<ControlLoop>(std::move(controller), def);
 }
 
@@ -233,6 +234,7 @@ void FillEcuModel(Scene& scene) {
   ecu.wheel_x_m.assign(wheels, 0.0);
   ecu.wheel_y_m.assign(wheels, 0.0);
   id.load_transfer = WheelLoadDef{};
+  id.wheel_teeth = ecu.oracle ? 0 : ecu.wheel_teeth;
   if (scene.is_car()) {
     const CarMassProperties p = DeriveMassProperties(scene.car);
     for (int i = 0; i < wheels; ++i) {

@@ -447,7 +447,8 @@ struct CarBrakingSession::Impl {
       if (!identifiers.empty()) {
         // The brake's mean torque over the period, after the axle strategy (eq. 1 integrated
         // over the period needs it).
-        identifiers[i].Update(torque_impulse_nms[i] / ts, omega_used[i], v_used, ts);
+        identifiers[i].Update(torque_impulse_nms[i] / ts, omega_used[i], v_used, ts,
+                              loops[i]->paused());
         torque_impulse_nms[i] = 0.0;
       }
       // The controllers' clock, like the metrics', starts at brake onset.

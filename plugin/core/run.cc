@@ -242,7 +242,7 @@ struct BrakingSession::Impl {
     }
     if (identifier) {
       // The brake's mean torque over the period, as eq. 1 integrated over it needs.
-      identifier->Update(torque_impulse_nms / ts, omega_used, v_used, ts);
+      identifier->Update(torque_impulse_nms / ts, omega_used, v_used, ts, loop.paused());
       torque_impulse_nms = 0.0;
       ref = EvaluateSlipReference(def.reference, s.t_s, ReferenceSlip(s));
     }

@@ -46,6 +46,39 @@ TEST(ControlLoop, CallsTheControllerOncePerControlPeriodAndHoldsItsCommand) {
   EXPECT_GT(torques[10], torques[9]);
 }
 
+// Commands a fixed torque.
+class FixedController final : public BrakeController {
+ public:
+  void Reset() override {}
+  double Compute(const BrakeMeasurement&, double) override { return 400.0; }
+  std::string Name() const override { return "fixed"; }
+};
+
+TEST(ControlLoop, ReappliesItsTorqueWithAServoBackToTheSpeedRatioBeforeTheRelease) {
+  // T = T₀ + J (ω − r₀ v)/τr: a wheel still spinning faster than its ratio before the release
+  // gets more than T₀, one back at it gets T₀, and the controller stays paused until then.
+  ControlLoopDef def;
+  def.physics_step_s = def.control_period_s = 1e-3;
+  def.wheel_inertia_kgm2 = 0.7;
+  ControlLoop loop(std::make_unique<FixedController>(), def);
+  loop.Reset();
+  BrakeMeasurement m;
+  m.v_mps = 20.0;
+  m.omega_radps = 0.9 * 20.0 / 0.33;  // the ratio before the release
+  EXPECT_FALSE(loop.Prepare(m));
+  EXPECT_DOUBLE_EQ(loop.Advance(m), 400.0);
+  loop.Release(true);
+  EXPECT_TRUE(loop.Prepare(m));
+  EXPECT_DOUBLE_EQ(loop.Advance(m), 0.0);
+  loop.Release(false);
+  BrakeMeasurement spun = m;
+  spun.omega_radps = 20.0 / 0.33;  // rolling free
+  EXPECT_TRUE(loop.Prepare(spun));
+  const double error = spun.omega_radps - m.omega_radps;
+  EXPECT_NEAR(loop.Advance(spun), 400.0 + 0.7 * error / ControlLoop::kReapplyTime_s, 1e-9);
+  EXPECT_FALSE(loop.Prepare(m));  // back at its ratio: the controller resumes
+}
+
 TEST(ControlLoop, RefusesAControlPeriodThatIsNotAWholeNumberOfPhysicsSteps) {
   EXPECT_THROW(StepsPerControlPeriod(1.5e-4, 1e-4), ConfigError);
   EXPECT_THROW(StepsPerControlPeriod(0.5e-4, 1e-4), ConfigError);

@@ -99,11 +99,11 @@ TEST(Accelerometer, AddsItsBiasAndRepeatsItsNoiseForTheSameSeed) {
 // with a true mass `mass_scale` times the ECU's nominal one. A wheel the estimator releases rolls
 // free (at the ground speed, unbraked, no tyre force) from the next period until it is re-applied.
 struct StopResult {
-  double worst_error_mps = 0.0;   // max |v̂ − v|
-  double worst_excess = 0.0;      // max (|v̂ − v| − the estimator's drift bound B), ≤ 0 inside
+  double worst_error_mps = 0.0;  // max |v̂ − v|
+  double worst_excess = 0.0;  // max (|v̂ − v| − the estimator's drift bound B), ≤ 0 inside
   long releases = 0;
   double final_bias_mps2 = 0.0;
-  std::vector<int> released;      // the wheels released, in order
+  std::vector<int> released;  // the wheels released, in order
 };
 StopResult SimulateStop(SensorDef def, int wheels, double decel_mps2, double slip,
                         double mass_scale, double t_end_s, double v0 = 25.0) {
@@ -338,10 +338,52 @@ TEST(SurfaceIdentifier, KeepsTheInitialSlipUntilTheWheelBrakes) {
   for (int k = 0; k < 100; ++k) EXPECT_EQ(id.Update(0.0, 60.0, 20.0, kTs), 0.12);
 }
 
-TEST(SurfaceIdentifier, HoldsItsReferenceBelowTheGateSpeed) {
+TEST(SurfaceIdentifier, HoldsItsReferenceBelowTheGateSpeedBeforeAnyData) {
   // Below reference.min_speed_mps the slip estimate is meaningless: λd stays where it was.
   SurfaceIdentifier id(ExactWheel(), 0, 0.12);
   for (int k = 0; k < 100; ++k) EXPECT_EQ(id.Update(500.0, 4.0, 1.5, kTs), 0.12);
+}
+
+TEST(SurfaceIdentifier, HoldsItsReferenceWhileTheEcuHoldsTheBrakeAndForThreeFilterSpansAfter) {
+  // A release is a transient the ECU caused: data that would move λd (a free-rolling wheel, then
+  // the re-apply's dive) leave it where it was until 3 τ after the hold ends.
+  const auto dry = Burckhardt(1.2801, 23.99, 0.52);
+  SurfaceIdentifier id(ExactWheel(), 0, 0.1);
+  SyntheticWheel wheel([&](double l) { return 0.9 * dry(l); });
+  for (int k = 0; k * kTs < 0.2; ++k) wheel.Step(id);
+  const double held = id.optimal_slip();
+  for (int k = 0; k < 30; ++k) {
+    EXPECT_EQ(id.Update(k % 2 ? 0.0 : 2000.0, 20.0 + k, 15.0, kTs, true), held);
+  }
+  const int after = static_cast<int>(3.0 * ExactWheel().filter_s / kTs);
+  for (int k = 0; k < after; ++k) EXPECT_EQ(id.Update(2000.0, 20.0, 15.0, kTs), held);
+}
+
+TEST(SurfaceIdentifier, StopsWhereTheToneWheelGivesFewerThanFiveEdgesPerMemory) {
+  // v_gate = 2π · 5 R / (N T_mem (1 − 0.3)) on the ECU's own sensors; oracle: min_speed_mps.
+  SurfaceIdentifierDef def = ExactWheel();
+  EXPECT_EQ(SurfaceIdentifier(def, 0, 0.1).gate_speed_mps(), def.min_speed_mps);
+  def.wheel_teeth = 48;
+  const double expected = 2.0 * std::numbers::pi * 5.0 * kR / (48 * def.memory_s * 0.7);
+  EXPECT_NEAR(SurfaceIdentifier(def, 0, 0.1).gate_speed_mps(), expected, 1e-12);
+  EXPECT_GT(expected, def.min_speed_mps);
+}
+
+TEST(SurfaceIdentifier, HoldsTheMeanOfItsRecentReferenceBelowTheGate) {
+  // Once v̂ falls below the gate λd goes to its centre's recent mean and stays there.
+  const auto dry = Burckhardt(1.2801, 23.99, 0.52);
+  SurfaceIdentifier id(ExactWheel(), 0, 0.1);
+  SyntheticWheel wheel([&](double l) { return 0.9 * dry(l); });
+  double centre_sum = 0.0;
+  int n = 0;
+  for (int k = 0; k * kTs < 0.4; ++k) {
+    wheel.Step(id);
+    if (k * kTs > 0.3) centre_sum += id.centre_slip(), ++n;
+  }
+  double below = 0.0;
+  for (int k = 0; k < 200; ++k) below = id.Update(500.0, 4.0, 1.5, kTs);
+  EXPECT_NEAR(below, centre_sum / n, 0.01);
+  EXPECT_EQ(id.Update(500.0, 4.0, 1.5, kTs), below);
 }
 
 TEST(SurfaceIdentifier, RefusesASlipRangeThatIsEmpty) {
