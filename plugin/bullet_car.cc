@@ -161,11 +161,28 @@ void BulletCar::SetSteering(double steer_rad) {
 }
 
 void BulletCar::SetBrakeTorque(int wheel, double torque_nm) {
-  corner(wheel).brake_torque_nm = std::isfinite(torque_nm) ? std::max(torque_nm, 0.0) : 0.0;
+  Corner& c = corner(wheel);
+  const double tb = std::isfinite(torque_nm) ? std::max(torque_nm, 0.0) : 0.0;
+  if (tb == c.brake_torque_nm) return;
+  c.brake_torque_nm = tb;
+  Replan(wheel);
 }
 
 void BulletCar::SetDriveTorque(int wheel, double torque_nm) {
-  corner(wheel).drive_torque_nm = std::isfinite(torque_nm) ? torque_nm : 0.0;
+  Corner& c = corner(wheel);
+  const double td = std::isfinite(torque_nm) ? torque_nm : 0.0;
+  if (td == c.drive_torque_nm) return;
+  c.drive_torque_nm = td;
+  Replan(wheel);
+}
+
+void BulletCar::Replan(int i) {
+  // The last updateAction planned the coming substep with the old torque; a wheel run by its own
+  // control loop (SetControlLoop) plans inside its substeps instead.
+  Corner& c = corners_[i];
+  if (!c.plan.valid || c.loop || !fault_.empty()) return;
+  UnplanWheel(i);
+  PlanWheel(i, c.plan.step_s);
 }
 
 void BulletCar::SetControlLoop(int wheel, std::unique_ptr<ControlLoop> loop,
@@ -344,15 +361,15 @@ void BulletCar::updateAction(btCollisionWorld*, btScalar step_s) {
   CaptureChassis();
   for (Corner& c : corners_) c.solved = Capture(c);
 
-  // 2. Each wheel's ABS loop, tire and brake over the coming substep (in wheel substeps).
-  std::array<btVector3, kCarWheels> tire_impulse;
-  std::array<double, kCarWheels> motor_impulse{};
+  // 2. Each wheel's ABS loop, tire and brake over the coming substep (in wheel substeps),
+  //    applied as impulses (they act in exactly one substep however the caller steps the world;
+  //    a force would persist over every substep of one stepSimulation call, docs/design.md §4).
   for (int i = 0; i < kCarWheels; ++i) {
-    if (!WheelSubsteps(i, h, tire_impulse[i], motor_impulse[i])) return;
+    corners_[i].plan.valid = false;
+    if (!PlanWheel(i, h)) return;
   }
 
-  // 3. Apply, as impulses (they act in exactly one substep however the caller steps the world;
-  //    a force would persist over every substep of one stepSimulation call, docs/design.md §4).
+  // 3. The suspension, which the brake does not change.
   const btVector3 chassis_com = chassis_->getCenterOfMassPosition();
   const btVector3 zc = chassis_->getWorldTransform().getBasis().getColumn(2);
   for (int i = 0; i < kCarWheels; ++i) {
@@ -363,31 +380,6 @@ void BulletCar::updateAction(btCollisionWorld*, btScalar step_s) {
     const btVector3 spring = zc * (c.applied.suspension_n * h);
     c.body->applyCentralImpulse(-spring);
     chassis_->applyImpulse(spring, s.hub - chassis_com);
-    // Tire: the force acts at the contact point on the road, straight below the hub. Its couple
-    // about the hub is split: the part about the spin axis spins the wheel; the rest (the
-    // overturning and steer parts), which the joint's camber and steer rows pass to the chassis
-    // in the same solve, goes to the chassis directly. Given to the wheel, it would be a
-    // fictitious camber rate r_l Fy h / (J/2) that Bullet's gyroscopic step turns, by the spin,
-    // into a steer rate before the joint removes it: a spurious yaw moment r_l Fy ω h per wheel
-    // (−7 % of the steady yaw rate at h = 1e-3 s; plugin/README.md, "The car").
-    const btVector3 contact(s.hub.x(), s.hub.y(), options_.ground_z_m);
-    const btVector3 couple = (contact - s.hub).cross(tire_impulse[i]);
-    const btVector3 axle = c.body->getWorldTransform().getBasis().getColumn(1);
-    const btVector3 spin = axle * couple.dot(axle);
-    c.body->applyCentralImpulse(tire_impulse[i]);
-    c.body->applyTorqueImpulse(spin);
-    chassis_->applyTorqueImpulse(couple - spin);
-    // The drive shaft turns the wheel against the chassis (docs/design.md §9); the rolling
-    // resistance turns the wheel alone. Nothing to apply on an undriven, resistance-free car.
-    if (c.drive_torque_nm != 0.0 || c.applied.rolling_resistance_nms != 0.0) {
-      const btVector3 drive = axle * (c.drive_torque_nm * h);
-      c.body->applyTorqueImpulse(drive - axle * c.applied.rolling_resistance_nms);
-      chassis_->applyTorqueImpulse(-drive);
-    }
-    tire_impulse_ += btVector3(tire_impulse[i].x(), tire_impulse[i].y(), 0.0);
-    tire_angular_impulse_ += (contact - cg_).cross(tire_impulse[i]);
-    // Brake for the next solve: btGeneric6DofSpring2Constraint divides the max force by 1/h.
-    c.joint->setMaxMotorForce(kSpinAxis, motor_impulse[i] / h);
     // The chassis side of the joint follows the hub along the suspension axis, so the rows that
     // hold the hub's x and y push both bodies at the hub: Bullet's 6-DOF joint applies them at
     // its frame origins, and a fixed origin would add a spurious couple travel × force.
@@ -411,6 +403,65 @@ void BulletCar::updateAction(btCollisionWorld*, btScalar step_s) {
     chassis_->setLinearVelocity(chassis_->getLinearVelocity() + dv);
     for (Corner& c : corners_) c.body->setLinearVelocity(c.body->getLinearVelocity() + dv);
   }
+}
+
+bool BulletCar::PlanWheel(int i, double step_s) {
+  Corner& c = corners_[i];
+  Plan& p = c.plan;
+  p.step_s = step_s;
+  p.relax = c.relax;
+  p.applied = c.applied;
+  const double work_before = brake_work_j_;
+  btVector3 tire_impulse;
+  double motor_impulse = 0.0;
+  if (!WheelSubsteps(i, step_s, tire_impulse, motor_impulse)) return false;
+  p.brake_work_j = brake_work_j_ - work_before;
+  const Solved& s = c.solved;
+  // Tire: the force acts at the contact point on the road, straight below the hub. Its couple
+  // about the hub is split: the part about the spin axis spins the wheel; the rest (the
+  // overturning and steer parts), which the joint's camber and steer rows pass to the chassis
+  // in the same solve, goes to the chassis directly. Given to the wheel, it would be a
+  // fictitious camber rate r_l Fy h / (J/2) that Bullet's gyroscopic step turns, by the spin,
+  // into a steer rate before the joint removes it: a spurious yaw moment r_l Fy ω h per wheel
+  // (−7 % of the steady yaw rate at h = 1e-3 s; plugin/README.md, "The car").
+  const btVector3 contact(s.hub.x(), s.hub.y(), options_.ground_z_m);
+  const btVector3 couple = (contact - s.hub).cross(tire_impulse);
+  const btVector3 axle = c.body->getWorldTransform().getBasis().getColumn(1);
+  const btVector3 spin = axle * couple.dot(axle);
+  p.tire_impulse = tire_impulse;
+  p.wheel_torque_impulse = spin;
+  p.chassis_torque_impulse = couple - spin;
+  // The drive shaft turns the wheel against the chassis (docs/design.md §9); the rolling
+  // resistance turns the wheel alone.
+  if (c.drive_torque_nm != 0.0 || c.applied.rolling_resistance_nms != 0.0) {
+    const btVector3 drive = axle * (c.drive_torque_nm * step_s);
+    p.wheel_torque_impulse += drive - axle * c.applied.rolling_resistance_nms;
+    p.chassis_torque_impulse -= drive;
+  }
+  c.body->applyCentralImpulse(p.tire_impulse);
+  c.body->applyTorqueImpulse(p.wheel_torque_impulse);
+  chassis_->applyTorqueImpulse(p.chassis_torque_impulse);
+  p.tire_angular_impulse = (contact - cg_).cross(tire_impulse);
+  tire_impulse_ += btVector3(tire_impulse.x(), tire_impulse.y(), 0.0);
+  tire_angular_impulse_ += p.tire_angular_impulse;
+  // Brake for the next solve: btGeneric6DofSpring2Constraint divides the max force by 1/h.
+  c.joint->setMaxMotorForce(kSpinAxis, motor_impulse / step_s);
+  p.valid = true;
+  return true;
+}
+
+void BulletCar::UnplanWheel(int i) {
+  Corner& c = corners_[i];
+  Plan& p = c.plan;
+  c.body->applyCentralImpulse(-p.tire_impulse);
+  c.body->applyTorqueImpulse(-p.wheel_torque_impulse);
+  chassis_->applyTorqueImpulse(-p.chassis_torque_impulse);
+  tire_impulse_ -= btVector3(p.tire_impulse.x(), p.tire_impulse.y(), 0.0);
+  tire_angular_impulse_ -= p.tire_angular_impulse;
+  brake_work_j_ -= p.brake_work_j;
+  c.relax = p.relax;
+  c.applied = p.applied;
+  p.valid = false;
 }
 
 CarState BulletCar::State() const {

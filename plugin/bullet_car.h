@@ -66,12 +66,14 @@ class BulletCar final : public btActionInterface {
   void SetSteering(double steer_rad);
 
   // Brake torque capacity [N·m] of one wheel (CarWheel index) for the following substeps
-  // (≥ 0; non-finite means 0). Throws std::out_of_range for a bad index.
+  // (≥ 0; non-finite means 0). Between two steps it re-plans that wheel's coming substep (its
+  // spin loop, tire and brake impulses), so that the torque acts from the next solve, as in the
+  // analytic plant. Throws std::out_of_range for a bad index.
   void SetBrakeTorque(int wheel, double torque_nm);
 
   // Drive torque [N·m, > 0 spins the wheel forward] of one wheel for the following substeps, its
-  // reaction on the chassis about the wheel's axle (non-finite means 0). Throws std::out_of_range
-  // for a bad index.
+  // reaction on the chassis about the wheel's axle (non-finite means 0); re-planned like the
+  // brake's. Throws std::out_of_range for a bad index.
   void SetDriveTorque(int wheel, double torque_nm);
 
   // Optional: run `loop` inside every wheel substep of that wheel (zero-order hold at its
@@ -128,6 +130,18 @@ class BulletCar final : public btActionInterface {
     // on the wheel alone: its reaction is at the road, docs/design.md §9).
     double rolling_resistance_nms = 0.0;
   };
+  // What one wheel's plan for the coming substep applied, so that a torque set between two steps
+  // can take it back and plan again (SetBrakeTorque).
+  struct Plan {
+    bool valid = false;
+    double step_s = 0.0;
+    SlipRelaxation relax;  // before the plan's wheel substeps
+    Applied applied;       // before them
+    double brake_work_j = 0.0;
+    btVector3 tire_impulse{0.0, 0.0, 0.0};  // on the wheel, at its centre [world]
+    btVector3 wheel_torque_impulse{0.0, 0.0, 0.0}, chassis_torque_impulse{0.0, 0.0, 0.0};
+    btVector3 tire_angular_impulse{0.0, 0.0, 0.0};  // about the car's CG
+  };
   struct Corner {
     btVector3 mount_in_chassis;  // hub at rest, chassis body frame
     double free_radius_m = 0.0;  // tire radius at zero load: R + static Fz / k_t
@@ -142,6 +156,7 @@ class BulletCar final : public btActionInterface {
     SlipRelaxation relax;  // κ', z (relaxation.h), tracked every wheel substep
     Solved solved;
     Applied applied;
+    Plan plan;
   };
 
   const Corner& corner(int i) const;
@@ -152,6 +167,14 @@ class BulletCar final : public btActionInterface {
   // wheel_substeps parts; fills c.applied and returns the tire impulse [world] and the brake
   // impulse capacity for Bullet's motor. Returns false (and sets fault_) on a non-finite value.
   bool WheelSubsteps(int i, double step_s, btVector3& tire_impulse, double& motor_impulse);
+  // Plans wheel i's coming substep of `step_s` and applies its impulses (tire, spin, drive,
+  // rolling resistance; the brake as the joint's motor limit), recording them in its Plan.
+  // Returns false on a fault.
+  bool PlanWheel(int i, double step_s);
+  // Takes back what wheel i's plan applied.
+  void UnplanWheel(int i);
+  // A torque changed between two steps: plans wheel i's coming substep again.
+  void Replan(int i);
 
   btDiscreteDynamicsWorld& world_;
   CarDef def_;

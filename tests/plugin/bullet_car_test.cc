@@ -466,6 +466,30 @@ TEST(BulletCar, RunsEachWheelsControlLoopAtItsOwnPeriodInsideTheWheelSubsteps) {
   }
 }
 
+TEST(BulletCar, TakesABrakeTorqueSetBetweenTwoStepsInTheVeryNextStep) {
+  // As in the analytic plant, the torque of a step acts over that step: the braked wheel's ω
+  // falls in it by about Tb h / J (its tire force, still near zero slip, takes a little back),
+  // and the unbraked wheel beside it does not.
+  for (const Scheme& scheme : {kFine, kCoarse}) {
+    CarWorld cw(scheme);
+    cw.Run(0.05);
+    const CarState before = cw.car->State();
+    constexpr double kTorque = 1000.0;
+    cw.car->SetBrakeTorque(kFrontLeft, kTorque);
+    cw.Step();
+    const CarState after = cw.car->State();
+    const double expected = -kTorque * scheme.step_s / CarDef{}.wheel_inertia_kgm2;
+    const double drop =
+        after.wheels[kFrontLeft].omega_radps - before.wheels[kFrontLeft].omega_radps;
+    EXPECT_LT(drop, 0.5 * expected) << scheme.name;
+    EXPECT_GT(drop, 1.01 * expected) << scheme.name;
+    EXPECT_NEAR(after.wheels[kFrontRight].omega_radps, before.wheels[kFrontRight].omega_radps,
+                0.05 * std::abs(expected))
+        << scheme.name;
+    EXPECT_EQ(after.wheels[kFrontLeft].brake_torque_nm, kTorque) << scheme.name;
+  }
+}
+
 TEST(BulletCar, GivesTheSameMotionWhetherTheWorldTakesOneOrManySubstepsPerCall) {
   CarWorld one(kFine), many(kFine);
   one.SetAllBrakes(500.0);

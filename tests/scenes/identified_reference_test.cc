@@ -148,12 +148,12 @@ TEST(IdentifiedReference, StopsTheCarWithinThreePercentOfTheIdealOnSurfacesItWas
   ExpectStopsWithin(Vehicle::kCar, "analytic", 12, 20261220, true, 1.03);
 }
 
-// On the Bullet car the identified reference fails on some draws (worst 1.36 of 90 with oracle
-// sensors, scenes/README.md, "The ECU": its wheels settle at slip_min where the ECU's μ̂ falls
-// with the dither's slip). This seed's two draws hold 1.05; the test guards what works, and the
-// README states what does not.
-TEST(IdentifiedReference, StopsTheCarWithinFivePercentOfTheIdealOnTheBulletPlant) {
-  ExpectStopsWithin(Vehicle::kCar, "bullet", 2, 91, true, 1.05);
+// The Bullet car's worst of 90 draws with oracle sensors is 1.031 (scenes/README.md, "The ECU"):
+// a brake torque set between two steps re-plans the coming substep, so it acts in the next solve
+// as in the analytic plant. Before that it acted one step late, and the ECU's μ̂, read from a
+// torque one step ahead of ω, fell as the dither raised the slip (worst 1.36).
+TEST(IdentifiedReference, StopsTheCarWithinThreeAndAHalfPercentOfTheIdealOnTheBulletPlant) {
+  ExpectStopsWithin(Vehicle::kCar, "bullet", 4, 91, true, 1.035);
 }
 
 // On the ECU's own sensors (tone wheels through their observers, v̂ from the wheels alone) the
@@ -169,6 +169,10 @@ TEST(IdentifiedReference, HoldsTheQuarterCarOnBulletUnlockedAndWithinSevenPercen
 
 TEST(IdentifiedReference, HoldsTheCarUnlockedAndWithinSevenPercentOnItsOwnSensors) {
   ExpectStopsWithin(Vehicle::kCar, "analytic", 8, 8086, false, 1.07);
+}
+
+TEST(IdentifiedReference, HoldsTheCarOnBulletUnlockedAndWithinSevenPercentOnItsOwnSensors) {
+  ExpectStopsWithin(Vehicle::kCar, "bullet", 3, 4242, false, 1.07);
 }
 
 TEST(IdentifiedReference, FindsTheNewOptimalSlipWithin150MsOfAMuJump) {
