@@ -125,7 +125,6 @@ BulletCar::BulletCar(btDiscreteDynamicsWorld& world, const CarDef& def, Road roa
   for (int i = 0; i < kCarWheels; ++i) {
     Applied& a = corners_[i].applied;
     a.fz_n = props_.static_fz_n[i];
-    a.suspension_n = corners_[i].preload_n;
     const TireModel& tire = road_.TireAt(corners_[i].solved.hub.x() - options_.start_x_m,
                                          corners_[i].solved.hub.y() - options_.start_y_m);
     a.optimal_slip = tire.OptimalSlip();
@@ -174,6 +173,17 @@ void BulletCar::SetDriveTorque(int wheel, double torque_nm) {
   if (td == c.drive_torque_nm) return;
   c.drive_torque_nm = td;
   Replan(wheel);
+}
+
+void BulletCar::DeferWheelPlans() { deferred_ = true; }
+
+void BulletCar::PlanWheels() {
+  if (!(pending_step_s_ > 0.0) || !fault_.empty()) return;
+  const double h = pending_step_s_;
+  pending_step_s_ = 0.0;
+  for (int i = 0; i < kCarWheels; ++i) {
+    if (!PlanWheel(i, h)) return;
+  }
 }
 
 void BulletCar::Replan(int i) {
@@ -311,10 +321,6 @@ bool BulletCar::WheelSubsteps(int i, double step_s, btVector3& tire_impulse,
       fault_ = os.str();
       return false;
     }
-    if (k == 0) {
-      c.applied.slip = kappa;
-      c.applied.slip_angle_rad = alpha;
-    }
     c.relax.Track(wv, h, floor, tire);
     const double omega_free = omega + h * lever * f.fx_n / j + h * drive_nm / j;
     const double resist = tb + rolling_nm;
@@ -344,8 +350,6 @@ bool BulletCar::WheelSubsteps(int i, double step_s, btVector3& tire_impulse,
   a.rolling_resistance_nms = rolling_impulse;
   a.optimal_slip = tire.OptimalSlip();
   a.mu_max = tire.MuMax();
-  a.suspension_n = c.preload_n + def_.suspension_stiffness_npm * s.travel_m +
-                   def_.suspension_damping_nspm * s.travel_rate_mps;
   // Fx brakes along −forward, Fy acts along +left, Fz up; all at the contact point.
   tire_impulse = (-a.fx_n * s.forward + a.fy_n * s.left) * step_s + kUp * (fz * step_s);
   return true;
@@ -364,9 +368,13 @@ void BulletCar::updateAction(btCollisionWorld*, btScalar step_s) {
   // 2. Each wheel's ABS loop, tire and brake over the coming substep (in wheel substeps),
   //    applied as impulses (they act in exactly one substep however the caller steps the world;
   //    a force would persist over every substep of one stepSimulation call, docs/design.md §4).
-  for (int i = 0; i < kCarWheels; ++i) {
-    corners_[i].plan.valid = false;
-    if (!PlanWheel(i, h)) return;
+  for (Corner& c : corners_) c.plan.valid = false;
+  if (deferred_) {
+    pending_step_s_ = h;  // PlanWheels, once the owner has set this step's torques
+  } else {
+    for (int i = 0; i < kCarWheels; ++i) {
+      if (!PlanWheel(i, h)) return;
+    }
   }
 
   // 3. The suspension, which the brake does not change.
@@ -377,7 +385,9 @@ void BulletCar::updateAction(btCollisionWorld*, btScalar step_s) {
     const Solved& s = c.solved;
     // Suspension: spring and damper along the chassis's z between the chassis and the hub,
     // pushing the wheel down and the chassis up, on the same line (no couple).
-    const btVector3 spring = zc * (c.applied.suspension_n * h);
+    const btVector3 spring = zc * ((c.preload_n + def_.suspension_stiffness_npm * s.travel_m +
+                                    def_.suspension_damping_nspm * s.travel_rate_mps) *
+                                   h);
     c.body->applyCentralImpulse(-spring);
     chassis_->applyImpulse(spring, s.hub - chassis_com);
     // The chassis side of the joint follows the hub along the suspension axis, so the rows that
@@ -491,8 +501,11 @@ CarState BulletCar::State() const {
     w.omega_radps = s.omega_radps;
     w.hub_speed_mps = s.vx_mps;
     w.lateral_speed_mps = s.vy_mps;
-    w.slip = a.slip;
-    w.slip_angle_rad = a.slip_angle_rad;
+    // The slips at the solved state (what the coming substep's plan starts from); the forces
+    // are the means of the substep the last plan covered.
+    const WheelVelocity wv{s.vx_mps, s.vy_mps, s.omega_radps * def_.wheel_radius_m};
+    w.slip = c.relax.TireSlipRatioAt(wv, def_.slip_speed_floor_mps);
+    w.slip_angle_rad = c.relax.TireSlipAngleAt(wv, def_.slip_speed_floor_mps);
     w.mu = a.fz_n > 0.0 ? std::hypot(a.fx_n, a.fy_n) / a.fz_n : 0.0;
     w.fx_n = a.fx_n;
     w.fy_n = a.fy_n;

@@ -76,6 +76,14 @@ class BulletCar final : public btActionInterface {
   // brake's. Throws std::out_of_range for a bad index.
   void SetDriveTorque(int wheel, double torque_nm);
 
+  // For the owner of the step loop (BulletCarPlant): from now on updateAction leaves each
+  // wheel's plan for the coming substep to PlanWheels, which the owner calls once it has set
+  // that step's torques, so that each step's wheel substeps run once (a re-plan runs them
+  // twice). The physics is the re-plan's.
+  void DeferWheelPlans();
+  // Plans every wheel's coming substep, once per step, after DeferWheelPlans (else a no-op).
+  void PlanWheels();
+
   // Optional: run `loop` inside every wheel substep of that wheel (zero-order hold at its
   // control period), measuring that wheel's ω and hub speed along its heading. Its
   // physics_step_s must equal the wheel substep (world substep / wheel_substeps). Pass nullptr
@@ -122,8 +130,7 @@ class BulletCar final : public btActionInterface {
   };
   // What the tire and brake did over the coming substep (means over the wheel substeps).
   struct Applied {
-    double slip = 0.0, slip_angle_rad = 0.0;
-    double fx_n = 0.0, fy_n = 0.0, fz_n = 0.0, suspension_n = 0.0;
+    double fx_n = 0.0, fy_n = 0.0, fz_n = 0.0;
     double brake_torque_nm = 0.0;
     double optimal_slip = 0.0, mu_max = 0.0;
     // The rolling resistance's angular impulse over the world substep, signed like ω (it acts
@@ -188,7 +195,9 @@ class BulletCar final : public btActionInterface {
 
   double steer_rad_ = 0.0;
   double time_s_ = 0.0;
-  bool started_ = false;  // the first substep has run
+  bool started_ = false;         // the first substep has run
+  bool deferred_ = false;        // DeferWheelPlans
+  double pending_step_s_ = 0.0;  // deferred: the substep whose wheel plans are still to make
   // The chassis as solved in the last substep.
   double yaw_rad_ = 0.0;  // unwrapped
   double pitch_rad_ = 0.0, roll_rad_ = 0.0;

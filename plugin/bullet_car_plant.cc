@@ -40,6 +40,7 @@ BulletCarPlant::BulletCarPlant(const CarDef& def, Road road, const BulletCarWorl
   BulletCarOptions options;
   options.wheel_substeps = wdef.wheel_substeps;
   world_->car = BulletCar::Attach(world_->bullet.world, def, std::move(road), options);
+  world_->car->DeferWheelPlans();  // Advance plans each step once its torques are set
 }
 
 BulletCarPlant::~BulletCarPlant() = default;
@@ -49,6 +50,7 @@ void BulletCarPlant::Advance(const std::array<double, kCarWheels>& brake_torque_
   World& w = *world_;
   for (int i = 0; i < kCarWheels; ++i) w.car->SetBrakeTorque(i, brake_torque_nm[i]);
   w.car->SetSteering(steer_rad);
+  w.car->PlanWheels();
   w.bullet.StepOnce(w.def.physics_step_s);
   if (!w.car->fault().empty()) throw std::runtime_error("bullet plant: " + w.car->fault());
 }

@@ -5,15 +5,18 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include "brakelab/controller/absmc.h"
 #include "brakelab/controller/basic_controllers.h"
 #include "brakelab/controller/validate.h"
+#include "brakelab/plugin/bullet_car_plant.h"
 #include "brakelab/tests/support/braking_fixture.h"
 #include "brakelab/tests/support/car_schemes.h"
 #include "brakelab/tests/support/nan_tire.h"
@@ -487,6 +490,36 @@ TEST(BulletCar, TakesABrakeTorqueSetBetweenTwoStepsInTheVeryNextStep) {
                 0.05 * std::abs(expected))
         << scheme.name;
     EXPECT_EQ(after.wheels[kFrontLeft].brake_torque_nm, kTorque) << scheme.name;
+  }
+}
+
+TEST(BulletCar, MovesAsTheRePlanDoesWhenItsOwnerPlansEachStepOnce) {
+  // BulletCarPlant defers each step's wheel plans until its torques are set (one run of the
+  // wheel substeps per step); a user's world re-plans on every SetBrakeTorque. Same physics: only
+  // the order in which the impulses add differs.
+  CarWorld user(kCoarse);
+  BulletCarWorldDef wd;
+  wd.physics_step_s = kCoarse.step_s;
+  wd.wheel_substeps = kCoarse.substeps;
+  wd.solver_iterations = kCarSolverIterations;
+  BulletCarPlant plant(CarDef{}, testing::PresetRoad(), wd);
+  for (int k = 0; k < 800; ++k) {
+    std::array<double, kCarWheels> tb{};
+    for (int i = 0; i < kCarWheels; ++i) {
+      tb[i] = 900.0 + 500.0 * std::sin(2.0 * std::numbers::pi * 25.0 * k * kCoarse.step_s + i);
+      user.car->SetBrakeTorque(i, tb[i]);
+    }
+    user.car->SetSteering(0.01);
+    user.Step();
+    plant.Advance(tb, 0.01);
+  }
+  const CarState a = user.car->State(), b = plant.State();
+  EXPECT_NEAR(b.x_m, a.x_m, 1e-9 * a.x_m);
+  EXPECT_NEAR(b.y_m, a.y_m, 1e-9);
+  EXPECT_NEAR(b.yaw_rad, a.yaw_rad, 1e-10);
+  for (int i = 0; i < kCarWheels; ++i) {
+    EXPECT_NEAR(b.wheels[i].omega_radps, a.wheels[i].omega_radps, 1e-9) << i;
+    EXPECT_NEAR(b.wheels[i].slip, a.wheels[i].slip, 1e-9) << i;
   }
 }
 
