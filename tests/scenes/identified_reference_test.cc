@@ -148,12 +148,12 @@ TEST(IdentifiedReference, StopsTheCarWithinThreePercentOfTheIdealOnSurfacesItWas
   ExpectStopsWithin(Vehicle::kCar, "analytic", 12, 20261220, true, 1.03);
 }
 
-// The Bullet car's worst of 90 draws with oracle sensors is 1.031 (scenes/README.md, "The ECU"):
+// The Bullet car's worst of 90 draws with oracle sensors is 1.027 (scenes/README.md, "The ECU"):
 // a brake torque set between two steps re-plans the coming substep, so it acts in the next solve
 // as in the analytic plant. Before that it acted one step late, and the ECU's μ̂, read from a
 // torque one step ahead of ω, fell as the dither raised the slip (worst 1.36).
-TEST(IdentifiedReference, StopsTheCarWithinThreeAndAHalfPercentOfTheIdealOnTheBulletPlant) {
-  ExpectStopsWithin(Vehicle::kCar, "bullet", 4, 91, true, 1.035);
+TEST(IdentifiedReference, StopsTheCarWithinThreePercentOfTheIdealOnTheBulletPlant) {
+  ExpectStopsWithin(Vehicle::kCar, "bullet", 4, 91, true, 1.03);
 }
 
 // On the ECU's own sensors (tone wheels through their observers, v̂ from the wheels alone) the
