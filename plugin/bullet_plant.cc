@@ -47,7 +47,9 @@ BulletPlant::BulletPlant(const QuarterCarDef& def, Road road, const BulletWorldD
   BulletQuarterCarPlacement place;
   place.wheel_substeps = wdef.wheel_substeps;
   w.car = BulletQuarterCar::Attach(w.bullet.world, def, std::move(road), place);
-  // The brake of each Advance then acts over that same step, as in the analytic plant.
+  // The brake of each Advance then acts over that same step, as in the analytic plant; Advance
+  // plans each step once its torque is set.
+  w.car->DeferPlans();
   w.car->PlanFirstStep(wdef.physics_step_s);
 }
 
@@ -56,6 +58,7 @@ BulletPlant::~BulletPlant() = default;
 void BulletPlant::Advance(double brake_torque_nm) {
   World& w = *world_;
   w.car->SetBrakeTorque(brake_torque_nm);
+  w.car->PlanPending();
   w.bullet.StepOnce(w.def.physics_step_s);
   if (!w.car->fault().empty()) throw std::runtime_error("bullet plant: " + w.car->fault());
 }

@@ -54,6 +54,9 @@ class BulletQuarterCar {
   // BulletWheel::PlanFirstStep: a brake torque set before the first stepSimulation then acts in
   // its first substep (of step_s).
   void PlanFirstStep(double step_s) { wheel_->PlanFirstStep(step_s); }
+  // BulletWheel::DeferPlans and PlanPending: the owner of the step loop plans each step once.
+  void DeferPlans() { wheel_->DeferPlans(); }
+  void PlanPending() { wheel_->PlanPending(); }
 
   // Optional: run `loop` inside every wheel substep (BulletWheel::SetControlLoop).
   void SetControlLoop(std::unique_ptr<ControlLoop> loop, const SlipReferenceDef& reference = {}) {

@@ -142,7 +142,7 @@ void BulletWheel::SetBrakeTorque(double torque_nm) {
   const double tb = std::isfinite(torque_nm) ? std::max(torque_nm, 0.0) : 0.0;
   const bool changed = tb != brake_torque_nm_;
   brake_torque_nm_ = tb;
-  if (!changed || !plan_.valid || loop_ || !fault_.empty()) return;
+  if (!changed || !plan_.valid || pending_ || loop_ || !fault_.empty()) return;
   // Take the planned tire impulse back and plan the substep again with the new torque.
   wheel_->applyImpulse(Forward(chassis_) * plan_.tire_impulse_ns, -kUp * def_.radius_m);
   ApplyPlan();
@@ -152,6 +152,16 @@ void BulletWheel::PlanFirstStep(double step_s) {
   RequirePositive(step_s, "sim.physics_step_s");
   if (plan_.valid) return;
   plan_ = {true, step_s, 0.0, 0.0, relax_, ledger_, 0.0};
+  if (deferred_) {
+    pending_ = true;
+  } else {
+    ApplyPlan();
+  }
+}
+
+void BulletWheel::PlanPending() {
+  if (!pending_) return;
+  pending_ = false;
   ApplyPlan();
 }
 
@@ -216,7 +226,33 @@ void BulletWheel::updateAction(btCollisionWorld*, btScalar step_s) {
   const double accel = started_ ? (solved_.hub_speed_mps - previous.hub_speed_mps) / h : 0.0;
   started_ = true;
   plan_ = {true, h, fz, accel, relax_, ledger_, 0.0};
+  if (deferred_) {
+    // The owner plans once it has set the step's torque (PlanPending); what State() reports at
+    // the solved state does not depend on that torque.
+    const Instant now =
+        InstantAt(road_.TireAt(solved_.x_m), solved_.omega_radps, solved_.hub_speed_mps, fz);
+    if (std::isfinite(now.fx_n) && std::isfinite(now.slip)) Record(now, fz);
+    pending_ = true;
+    return;
+  }
   ApplyPlan();
+}
+
+BulletWheel::Instant BulletWheel::InstantAt(const TireModel& tire, double omega_radps, double v_mps,
+                                            double fz_n) const {
+  const WheelVelocity wv{v_mps, 0.0, omega_radps * def_.radius_m};
+  Instant i;
+  i.slip = relax_.TireSlipRatioAt(wv, def_.slip_speed_floor_mps);
+  i.mu = tire.Mu(i.slip);
+  i.fx_n = fz_n * i.mu;
+  return i;
+}
+
+void BulletWheel::Record(const Instant& now, double fz_n) {
+  last_slip_ = now.slip;
+  last_mu_ = now.mu;
+  last_fx_n_ = now.fx_n;
+  last_fz_n_ = fz_n;
 }
 
 bool BulletWheel::WheelSubsteps(double step_s, double fz, double accel_mps2,
@@ -247,9 +283,8 @@ bool BulletWheel::WheelSubsteps(double step_s, double fz, double accel_mps2,
       brake_torque_nm_ = std::isfinite(tb) ? std::max(tb, 0.0) : 0.0;
     }
     const WheelVelocity wv{v, 0.0, omega * r};
-    const double slip = relax_.TireSlipRatioAt(wv, def_.slip_speed_floor_mps);
-    const double mu = tire.Mu(slip);
-    const double fx = fz * mu;
+    const Instant now = InstantAt(tire, omega, v, fz);
+    const double slip = now.slip, fx = now.fx_n;
     if (!std::isfinite(fx) || !std::isfinite(slip)) {
       std::ostringstream os;
       os << "tire callback: non-finite value at t = " << t << " s (Fz = " << fz
@@ -257,12 +292,7 @@ bool BulletWheel::WheelSubsteps(double step_s, double fz, double accel_mps2,
       fault_ = os.str();
       return false;
     }
-    if (k == 0) {
-      last_slip_ = slip;
-      last_mu_ = mu;
-      last_fx_n_ = fx;
-      last_fz_n_ = fz;
-    }
+    if (k == 0) Record(now, fz);
     ledger_.tire_impulse_ns += fx * h;
     ledger_.slip_work_j += fx * (v - omega * r) * h;
     relax_.Track(wv, h, def_.slip_speed_floor_mps, tire);

@@ -85,6 +85,14 @@ class BulletWheel final : public btActionInterface {
   // starts one substep late. BulletPlant calls it. No normal load is known yet: Fx = 0 in it.
   void PlanFirstStep(double step_s);
 
+  // For the owner of the step loop (BulletPlant): from now on updateAction leaves the coming
+  // substep's plan to PlanPending, which the owner calls once it has set that step's torque, so
+  // the wheel substeps run once a step (a re-plan on every torque change runs them twice). The
+  // physics is the re-plan's.
+  void DeferPlans() { deferred_ = true; }
+  // Plans the coming substep if updateAction (or PlanFirstStep) left it pending.
+  void PlanPending();
+
   // Optional: run `loop` inside every wheel substep (zero-order hold at its control period), so the
   // ABS runs at its own rate however the caller steps the world. It measures the hub speed and ω.
   // Pass nullptr to go back to SetBrakeTorque. The loop's physics_step_s must equal the wheel
@@ -122,6 +130,13 @@ class BulletWheel final : public btActionInterface {
   Solved Capture(const Solved& previous, double step_s) const;
   // Plans the coming substep from plan_ (restoring the states it saved) and applies it.
   void ApplyPlan();
+  // The tire's slip, μ and Fx at ω, v and the load Fz, from the relaxation state now.
+  struct Instant {
+    double slip = 0.0, mu = 0.0, fx_n = 0.0;
+  };
+  Instant InstantAt(const TireModel& tire, double omega_radps, double v_mps, double fz_n) const;
+  // What State() reports: the values at the solved state.
+  void Record(const Instant& now, double fz_n);
   // Runs the spin / tire / brake loop over the Bullet substep `step_s` in def_.substeps parts;
   // returns false (and sets fault_) on a non-finite value.
   bool WheelSubsteps(double step_s, double fz_n, double accel_mps2, double& tire_impulse_ns,
@@ -155,6 +170,8 @@ class BulletWheel final : public btActionInterface {
     double tire_impulse_ns = 0.0;  // applied to the wheel
   };
   Plan plan_;
+  bool deferred_ = false;  // DeferPlans
+  bool pending_ = false;   // deferred: plan_ holds the coming substep's inputs, not yet applied
   WheelLedger ledger_;
   std::string fault_;
 };
