@@ -227,6 +227,31 @@ void AdhesionMarkdown(std::ostream& md, const AdhesionResult& a, const AdhesionP
   md << "\n";
 }
 
+// report.md's run table: each controller's comparison metrics (plugin/core/metrics.h), distance,
+// slip RMS, brake cycles and valve activity among them, side by side.
+void RunMetricsMarkdown(std::ostream& md,
+                        const std::vector<std::pair<std::string, const RunResult*>>& runs,
+                        bool car) {
+  if (runs.empty()) return;
+  md << "| run |";
+  std::string rule = "|---|";
+  for (const MetricDef& m : Metrics()) {
+    if (!(m.uses & kInComparison) || !Reports(m, car)) continue;
+    md << " " << m.label << " |";  // MetricText carries the unit
+    rule += "---|";
+  }
+  md << "\n" << rule << "\n";
+  for (const auto& [label, run] : runs) {
+    md << "| " << label << " |";
+    for (const MetricDef& m : Metrics()) {
+      if (!(m.uses & kInComparison) || !Reports(m, car)) continue;
+      md << " " << MetricText(m, run->summary) << " |";
+    }
+    md << "\n";
+  }
+  md << "\n";
+}
+
 // report.md's strategy table: each run's stop, heading, yaw and offset.
 void StrategyMarkdown(std::ostream& md,
                       const std::vector<std::pair<std::string, const RunResult*>>& runs) {
@@ -896,6 +921,13 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
         for (const std::string& o : t.overrides) md << " `--set " << o << "`";
       }
       md << ".\n\n";
+      {
+        std::vector<std::pair<std::string, const RunResult*>> judged_runs;
+        for (size_t c = 0; c < nc; ++c) {
+          if (!failures[i * nc + c]) judged_runs.emplace_back(controllers[c], &results[i * nc + c]);
+        }
+        RunMetricsMarkdown(md, judged_runs, bases[i].is_car());
+      }
       if (auto it = adhesion.find(i); it != adhesion.end()) {
         AdhesionMarkdown(md, it->second, t.adhesion, bases[i].is_car(), controllers);
       }

@@ -532,7 +532,12 @@ struct CarBrakingSession::Impl {
       } else {
         EndAirSpell(i);
       }
-      if (window) metrics[i].Add(s.t_s - onset_t, h, w.slip, in[i].slip_ref);
+      if (window) {
+        metrics[i].Add(s.t_s - onset_t, h, w.slip, in[i].slip_ref);
+        const HydraulicModulator* hm = loops[i]->hydraulic();
+        activity[i].Add(h, w.brake_torque_nm,
+                        hm ? static_cast<int>(hm->valve()) : BrakeActivity::kNoValves);
+      }
     }
     sum.max_yaw_rate_degps = std::max(sum.max_yaw_rate_degps, std::abs(s.yaw_rate_radps) * kDeg);
     sum.max_pitch_deg = std::max(sum.max_pitch_deg, std::abs(s.pitch_rad) * kDeg);
@@ -587,6 +592,11 @@ struct CarBrakingSession::Impl {
     for (int i = 0; i < kCarWheels; ++i) {
       WheelSummary& ws = sum.wheels[i];
       ws.slip_rms_error = metrics[i].rms();
+      ws.brake_cycles_per_s = activity[i].cycles_per_s();
+      ws.valve_switches_per_s = activity[i].valve_switches_per_s();
+      sum.brake_cycles_per_s += ws.brake_cycles_per_s / kCarWheels;
+      sum.valve_switches_per_s =
+          (i == 0 ? 0.0 : sum.valve_switches_per_s) + ws.valve_switches_per_s / kCarWheels;
       const long braked = step - onset_step;  // the steps since brake onset
       ws.mean_fz_n = braked > 0 ? fz_sum[i] / static_cast<double>(braked) : s.wheels[i].fz_n;
       EndAirSpell(i);
@@ -668,6 +678,7 @@ struct CarBrakingSession::Impl {
   std::array<BrakeMeasurement, kCarWheels> m{};
   std::vector<double> prev_row, row;
   std::array<SlipMetrics, kCarWheels> metrics;
+  std::array<BrakeActivity, kCarWheels> activity;
   std::array<LockDetector, kCarWheels> lock{};
   std::array<double, kCarWheels> fz_sum{}, airborne_for{};
   bool overturned = false;

@@ -47,6 +47,14 @@ const MetricDef kMetricTable[] = {
      &RunSummary::slip_overshoot_pct, kAll, "slip overshoot", 2},
     {"settling_time_s", "s", "from when |λ − λd| ≤ 5 % λd to the window's end; NaN if never",
      &RunSummary::settling_time_s, kAll, "settling time", 4},
+    {"brake_cycles_per_s", "1/s",
+     "brake cycles per second over the active window: falls of the brake torque by 20 % of its "
+     "running maximum, with as much rise between two (the car: the mean of its wheels)",
+     &RunSummary::brake_cycles_per_s, kAll, "brake cycles", 2},
+    {"valve_switches_per_s", "1/s",
+     "changes of a hydraulic brake's valve mode (build, hold, dump) per second over the active "
+     "window (the car: the mean of its wheels); NaN for a brake without valves",
+     &RunSummary::valve_switches_per_s, kAll, "valve switches", 1},
     {"metrics_window_s", "s", "length of the active window: onset until v < metrics_end_speed",
      &RunSummary::metrics_window_s, kInText, "metrics window", 3},
     {"physics_steps", "", "physics steps the run took (the car: its pre-braking phase's too)",
@@ -86,6 +94,11 @@ const WheelMetricDef kWheelMetricTable[] = {
      &WheelSummary::peak_brake_torque_nm},
     {"mean_fz_n", "N", "mean normal load from brake onset", &WheelSummary::mean_fz_n},
     {"air_time_s", "s", "time with Fz = 0, in spells of at least 5 ms", &WheelSummary::air_time_s},
+    {"brake_cycles_per_s", "1/s", "brake cycles per second over the active window",
+     &WheelSummary::brake_cycles_per_s},
+    {"valve_switches_per_s", "1/s",
+     "valve mode changes per second over the active window; NaN without valves",
+     &WheelSummary::valve_switches_per_s},
 };
 
 struct CsvVisitor {

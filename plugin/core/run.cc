@@ -301,6 +301,9 @@ struct BrakingSession::Impl {
 
     if (in_window && s.v_mps >= def.metrics_end_speed_mps) {
       metrics.Add(s.t_s, h, s.slip, ref.value);
+      const HydraulicModulator* hm = loop.hydraulic();
+      activity.Add(h, s.brake_torque_nm,
+                   hm ? static_cast<int>(hm->valve()) : BrakeActivity::kNoValves);
     } else {
       in_window = false;
     }
@@ -330,6 +333,8 @@ struct BrakingSession::Impl {
     }
     sum.end_reason = EndReasonName(sum.stopped ? EndReason::kStopped : EndReason::kMaxTime);
     metrics.Finish(sum);
+    sum.brake_cycles_per_s = activity.cycles_per_s();
+    sum.valve_switches_per_s = activity.valve_switches_per_s();
     sum.physics_steps = step;
     // A run that did not stop has no stopping distance to rate (docs/design.md §6): NaN, never a
     // ratio that would sort an overturned or unfinished run among the best stops.
@@ -368,6 +373,7 @@ struct BrakingSession::Impl {
   TraceRow prev;
   LockDetector lock;
   SlipMetrics metrics;
+  BrakeActivity activity;
   bool in_window = true;
   double slip_hist[3] = {kNaN, kNaN, kNaN};
   double model_mid = kNaN;

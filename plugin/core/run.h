@@ -5,6 +5,7 @@
 #define BRAKELAB_PLUGIN_CORE_RUN_H_
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -143,8 +144,10 @@ struct WheelSummary {
   bool locked = false;          // ωR < 0.05 v_hub for more than 50 ms above the stop speed
   double slip_rms_error = 0.0;  // RMS of κ − λd over the active window
   double peak_brake_torque_nm = 0.0;
-  double mean_fz_n = 0.0;   // mean normal load over the run
-  double air_time_s = 0.0;  // time with Fz = 0, in spells of at least kAirMinDuration_s
+  double mean_fz_n = 0.0;           // mean normal load over the run
+  double air_time_s = 0.0;          // time with Fz = 0, in spells of at least kAirMinDuration_s
+  double brake_cycles_per_s = 0.0;  // BrakeActivity (slip_metrics.h)
+  double valve_switches_per_s = std::numeric_limits<double>::quiet_NaN();  // NaN: no valves
 };
 
 struct RunSummary {
@@ -163,6 +166,9 @@ struct RunSummary {
   double slip_overshoot_pct = 0.0;  // max(λ − λd) / λd · 100, 0 if λ never passes λd
   double settling_time_s = 0.0;  // from which |λ − λd| ≤ 5 % λd to the window's end; NaN if never
   double metrics_window_s = 0.0;  // length of the active window
+  // BrakeActivity (slip_metrics.h) over the active window; the car: the mean of its wheels'.
+  double brake_cycles_per_s = 0.0;
+  double valve_switches_per_s = std::numeric_limits<double>::quiet_NaN();  // NaN: no valves
   double wall_time_s = 0.0;
   long physics_steps = 0;
   // Controller commands that were not a brake torque and were replaced by the previous one (a C

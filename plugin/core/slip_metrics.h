@@ -44,6 +44,52 @@ class SlipMetrics {
   double sum_sq_ = 0.0, window_ = 0.0, max_over_ = 0.0, last_outside_ = 0.0, end_t_ = 0.0;
 };
 
+// A brake cycle and the valves' activity over the active window (docs/design.md §6, "Brake
+// cycles and valve activity"), shared by both run loops. A cycle is one release: the brake
+// torque falls from a running maximum by kCycleDrop of it; the next cycle is counted only once
+// the torque has risen again from its minimum by as much (a hysteresis, so that a ripple or a
+// dither of a few per cent is no cycle). The valves (a hydraulic brake's modulator): each change
+// of build / hold / dump is a switch.
+class BrakeActivity {
+ public:
+  static constexpr double kCycleDrop = 0.2;
+  static constexpr int kNoValves = 2;  // Add's `valve` for a brake without valves
+  void Add(double h, double torque_nm, int valve) {
+    window_ += h;
+    if (falling_) {
+      low_nm_ = std::min(low_nm_, torque_nm);
+      if (torque_nm - low_nm_ > kCycleDrop * high_nm_) {
+        falling_ = false;
+        high_nm_ = torque_nm;
+      }
+    } else {
+      high_nm_ = std::max(high_nm_, torque_nm);
+      if (high_nm_ > 0.0 && torque_nm < (1.0 - kCycleDrop) * high_nm_) {
+        ++cycles_;
+        falling_ = true;
+        low_nm_ = torque_nm;
+      }
+    }
+    if (valve != kNoValves) {
+      has_valves_ = true;
+      if (valve != last_valve_ && last_valve_ != kNoValves) ++switches_;
+    }
+    last_valve_ = valve;
+  }
+  double cycles_per_s() const { return window_ > 0.0 ? cycles_ / window_ : 0.0; }
+  // NaN for a brake without valves.
+  double valve_switches_per_s() const {
+    if (!has_valves_) return std::numeric_limits<double>::quiet_NaN();
+    return window_ > 0.0 ? switches_ / window_ : 0.0;
+  }
+
+ private:
+  double window_ = 0.0, high_nm_ = 0.0, low_nm_ = 0.0;
+  bool falling_ = false, has_valves_ = false;
+  long cycles_ = 0, switches_ = 0;
+  int last_valve_ = kNoValves;
+};
+
 }  // namespace brakelab
 
 #endif  // BRAKELAB_PLUGIN_CORE_SLIP_METRICS_H_

@@ -2,10 +2,12 @@
 // (controller/README.md, "Hydraulic brakes").
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "brakelab/controller/hydraulic_modulator.h"
+#include "brakelab/scenes/scene_loader.h"
 #include "brakelab/tests/support/refusal.h"
 #include "brakelab/tests/support/scene_run.h"
 
@@ -91,6 +93,32 @@ TEST(HydraulicScene, CarPressureRespectsTheValveRatesOnBothPlantsAtEveryWheel) {
                              std::string(plant) + " " + w);
     }
   }
+}
+
+// The summary's brake activity (plugin/core/slip_metrics.h BrakeActivity): the rule-based ABS
+// releases its brake several times a second and switches its valves in pulses (measured: 13.7 and
+// 4.7 cycles/s, 158 and 150 switches/s on the quarter car and the car, analytic plant), while
+// ABSMC + NDO on a torque brake modulates without releasing (0 and 0.7 cycles/s) and has no valves.
+TEST(HydraulicScene, TheRuleBasedAbsCyclesItsBrakeAndPulsesItsValvesOnBothVehicles) {
+  for (const bool car : {false, true}) {
+    const auto s = LoadScene(Scene(car ? "car_rule_based_hydraulic_100kmh.toml"
+                                       : "rule_based_hydraulic_dry_asphalt_20.toml"),
+                             {"sim.plant=\"analytic\""});
+    const RunResult r = car ? testing::RunCarScene(s) : testing::RunQuarterCarScene(s);
+    SCOPED_TRACE(car ? "car" : "quarter car");
+    EXPECT_TRUE(r.summary.stopped);
+    EXPECT_FALSE(r.summary.wheel_locked);
+    EXPECT_GT(r.summary.brake_cycles_per_s, 2.0);
+    EXPECT_LT(r.summary.brake_cycles_per_s, 25.0);
+    EXPECT_GT(r.summary.valve_switches_per_s, 50.0);
+  }
+}
+
+TEST(HydraulicScene, AbsmcOnATorqueBrakeModulatesWithoutReleasesAndHasNoValves) {
+  const RunResult r = testing::RunQuarterCarScene(
+      LoadScene(Scene("ndo_dry_asphalt_20.toml"), {"sim.plant=\"analytic\""}));
+  EXPECT_LT(r.summary.brake_cycles_per_s, 1.0);
+  EXPECT_TRUE(std::isnan(r.summary.valve_switches_per_s));
 }
 
 }  // namespace
