@@ -54,7 +54,9 @@ void ControlLoop::Release(bool released, double reapply_min_s) {
   if (released && !released_) {
     ratio_before_ = last_ratio_;
     release_torque_nm_ = torque_nm();
-    held_command_nm_ = command_nm_;
+    // A release that comes during a re-apply keeps the T₀ of the first: command_nm_ is the
+    // servo's output then.
+    if (!reapplying_) held_command_nm_ = command_nm_;
   }
   if (!released && released_) {
     reapplying_ = true;

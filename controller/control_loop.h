@@ -51,7 +51,10 @@ class ControlLoop {
   //   T = max(T₀ + J (ω − r₀ v) / kReapplyTime_s, 0),   r₀ = ω/v before the release,
   // so J ω' = R Fx − T ≈ −J (ω − r₀ v)/kReapplyTime_s near T₀: the wheel returns to its slip in a
   // few kReapplyTime_s whatever the curve's slope there. With T₀ alone it returns only as fast as
-  // the tyre's force grows, which on a flat peak (cobblestone, λ* ≈ 0.4) takes 50 ms.
+  // the tyre's force grows, which on a flat peak (cobblestone, λ* ≈ 0.4) takes 50 ms. A
+  // valve-commanding controller (a hydraulic brake's rule-based ABS) has no torque command to
+  // servo: its re-apply demands the torque the brake had when the release began, through the
+  // pressure controller.
   void Release(bool released, double reapply_min_s = 0.0);
   // At a control instant, before Advance, with the measurement the controller is to get: ends a
   // re-apply once its conditions hold. Returns whether the controller is paused this period

@@ -47,7 +47,9 @@ void ValidateSurfaceIdentifierDef(const SurfaceIdentifierDef& def) {
   RequireNonNegative(def.flat_slope, "reference.flat_slope");
   RequireNonNegative(def.rise_slope, "reference.rise_slope");
   RequirePositive(def.jump_error, "reference.jump_error");
-  if (def.wheel_teeth < 0) throw ConfigError("sensors.wheel_teeth", "an integer >= 1");
+  if (def.wheel_teeth < 0) {
+    throw ConfigError("sensors.wheel_teeth", "an integer >= 0 (0: oracle sensors)");
+  }
   if (def.jump_periods < 1) throw ConfigError("reference.jump_periods", "an integer >= 1");
   RequirePositive(def.wheel_inertia_kgm2, "controller.model_wheel_inertia_kgm2");
   RequirePositive(def.wheel_radius_m, "controller.model_wheel_radius_m");
@@ -176,6 +178,7 @@ double SurfaceIdentifier::Update(double brake_torque_nm, double omega_radps, dou
       local_ = Local{};
       misses_ = 0;
       rise_floor_ = 0.0;
+      settled_ = centre_;  // the old surface's λd is no mean to hold on the new one
     }
   }
   // μ̂ less the last fit's inertia term: what the local line reads.

@@ -121,7 +121,7 @@ class SurfaceIdentifier {
   Local local_;
   bool primed_ = false;
   double gate_mps_ = 0.0;
-  double settled_ = 0.0;      // λd's centre averaged over kSettleMemories T_mem
+  double settled_ = 0.0;      // λd's centre, exponentially averaged (τ = kSettleMemories T_mem)
   double hold_left_s_ = 0.0;  // how long the fit still waits after a held period
   double tb_f_ = 0.0, omega_dot_f_ = 0.0, lambda_f_ = 0.0;  // F[Tb], F[ω'], F[λ]
   double omega_prev_ = 0.0, lambda_prev_ = 0.0;             // ω and λ at the last period's end

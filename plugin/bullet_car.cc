@@ -187,8 +187,9 @@ void BulletCar::PlanWheels() {
 }
 
 void BulletCar::Replan(int i) {
-  // The last updateAction planned the coming substep with the old torque; a wheel run by its own
-  // control loop (SetControlLoop) plans inside its substeps instead.
+  // The last updateAction planned the coming substep with the old torque. A wheel run by its own
+  // control loop (SetControlLoop) is not re-planned: its loop sets the brake inside its substeps,
+  // and a drive torque set on it acts from the following step.
   Corner& c = corners_[i];
   if (!c.plan.valid || c.loop || !fault_.empty()) return;
   UnplanWheel(i);
@@ -370,6 +371,13 @@ void BulletCar::updateAction(btCollisionWorld*, btScalar step_s) {
   //    a force would persist over every substep of one stepSimulation call, docs/design.md §4).
   for (Corner& c : corners_) c.plan.valid = false;
   if (deferred_) {
+    if (pending_step_s_ > 0.0) {
+      // The last step ran without its wheels' plans: its tire forces are missing.
+      fault_ =
+          "BulletCar: a step ran without PlanWheels (DeferWheelPlans asks for it before every "
+          "step)";
+      return;
+    }
     pending_step_s_ = h;  // PlanWheels, once the owner has set this step's torques
   } else {
     for (int i = 0; i < kCarWheels; ++i) {
@@ -503,9 +511,11 @@ CarState BulletCar::State() const {
     w.lateral_speed_mps = s.vy_mps;
     // The slips at the solved state (what the coming substep's plan starts from); the forces
     // are the means of the substep the last plan covered.
+    // The relaxation state at the solved instant: before the coming plan's substeps if it is made.
+    const SlipRelaxation& relax = c.plan.valid ? c.plan.relax : c.relax;
     const WheelVelocity wv{s.vx_mps, s.vy_mps, s.omega_radps * def_.wheel_radius_m};
-    w.slip = c.relax.TireSlipRatioAt(wv, def_.slip_speed_floor_mps);
-    w.slip_angle_rad = c.relax.TireSlipAngleAt(wv, def_.slip_speed_floor_mps);
+    w.slip = relax.TireSlipRatioAt(wv, def_.slip_speed_floor_mps);
+    w.slip_angle_rad = relax.TireSlipAngleAt(wv, def_.slip_speed_floor_mps);
     w.mu = a.fz_n > 0.0 ? std::hypot(a.fx_n, a.fy_n) / a.fz_n : 0.0;
     w.fx_n = a.fx_n;
     w.fy_n = a.fy_n;

@@ -68,7 +68,8 @@ class BulletCar final : public btActionInterface {
   // Brake torque capacity [N·m] of one wheel (CarWheel index) for the following substeps
   // (≥ 0; non-finite means 0). Between two steps it re-plans that wheel's coming substep (its
   // spin loop, tire and brake impulses), so that the torque acts from the next solve, as in the
-  // analytic plant. Throws std::out_of_range for a bad index.
+  // analytic plant; from the second step on (the first, before any updateAction, has no plan:
+  // the car is attached rolling free). Throws std::out_of_range for a bad index.
   void SetBrakeTorque(int wheel, double torque_nm);
 
   // Drive torque [N·m, > 0 spins the wheel forward] of one wheel for the following substeps, its
@@ -79,7 +80,7 @@ class BulletCar final : public btActionInterface {
   // For the owner of the step loop (BulletCarPlant): from now on updateAction leaves each
   // wheel's plan for the coming substep to PlanWheels, which the owner calls once it has set
   // that step's torques, so that each step's wheel substeps run once (a re-plan runs them
-  // twice). The physics is the re-plan's.
+  // twice). The physics is the re-plan's. A step taken without PlanWheels is a fault.
   void DeferWheelPlans();
   // Plans every wheel's coming substep, once per step, after DeferWheelPlans (else a no-op).
   void PlanWheels();

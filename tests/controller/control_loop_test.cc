@@ -79,6 +79,31 @@ TEST(ControlLoop, ReappliesItsTorqueWithAServoBackToTheSpeedRatioBeforeTheReleas
   EXPECT_FALSE(loop.Prepare(m));  // back at its ratio: the controller resumes
 }
 
+TEST(ControlLoop, KeepsTheTorqueBeforeTheFirstReleaseWhenAnotherComesDuringTheReapply) {
+  ControlLoopDef def;
+  def.physics_step_s = def.control_period_s = 1e-3;
+  def.wheel_inertia_kgm2 = 0.7;
+  ControlLoop loop(std::make_unique<FixedController>(), def);
+  loop.Reset();
+  BrakeMeasurement m;
+  m.v_mps = 20.0;
+  m.omega_radps = 0.9 * 20.0 / 0.33;
+  loop.Prepare(m);
+  loop.Advance(m);
+  BrakeMeasurement spun = m;
+  spun.omega_radps = 20.0 / 0.33;
+  const double servo =
+      400.0 + 0.7 * (spun.omega_radps - m.omega_radps) / ControlLoop::kReapplyTime_s;
+  for (int release = 0; release < 2; ++release) {
+    loop.Release(true);
+    loop.Prepare(spun);
+    loop.Advance(spun);
+    loop.Release(false);
+    EXPECT_TRUE(loop.Prepare(spun));  // still re-applying
+    EXPECT_NEAR(loop.Advance(spun), servo, 1e-9) << release;
+  }
+}
+
 TEST(ControlLoop, RefusesAControlPeriodThatIsNotAWholeNumberOfPhysicsSteps) {
   EXPECT_THROW(StepsPerControlPeriod(1.5e-4, 1e-4), ConfigError);
   EXPECT_THROW(StepsPerControlPeriod(0.5e-4, 1e-4), ConfigError);

@@ -523,6 +523,18 @@ TEST(BulletCar, MovesAsTheRePlanDoesWhenItsOwnerPlansEachStepOnce) {
   }
 }
 
+TEST(BulletCar, SaysSoWhenAStepRanWithoutTheWheelPlansItDeferred) {
+  CarWorld cw(kCoarse);
+  cw.car->DeferWheelPlans();
+  cw.Step();
+  cw.car->PlanWheels();
+  cw.Step();
+  EXPECT_TRUE(cw.car->fault().empty());
+  cw.Step();  // no PlanWheels before it: that step had no tire forces
+  cw.Step();
+  EXPECT_NE(cw.car->fault().find("PlanWheels"), std::string::npos) << cw.car->fault();
+}
+
 TEST(BulletCar, GivesTheSameMotionWhetherTheWorldTakesOneOrManySubstepsPerCall) {
   CarWorld one(kFine), many(kFine);
   one.SetAllBrakes(500.0);
