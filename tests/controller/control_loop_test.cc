@@ -54,53 +54,55 @@ class FixedController final : public BrakeController {
   std::string Name() const override { return "fixed"; }
 };
 
+// A 400 N·m controller's loop with the ECU's J = 0.7 kg·m², and a wheel at 20 m/s at its ratio
+// before a release (`braked`, slip 0.1) or rolling free after it (`spun`).
+struct ReapplyCase {
+  ControlLoop loop{std::make_unique<FixedController>(), [] {
+                     ControlLoopDef def;
+                     def.physics_step_s = def.control_period_s = 1e-3;
+                     def.wheel_inertia_kgm2 = 0.7;
+                     return def;
+                   }()};
+  BrakeMeasurement braked = At(0.9 * 20.0 / 0.33), spun = At(20.0 / 0.33);
+  // T₀ + J (ω − r₀ v)/τr for the free-rolling wheel.
+  double servo_nm =
+      400.0 + 0.7 * (spun.omega_radps - braked.omega_radps) / ControlLoop::kReapplyTime_s;
+  static BrakeMeasurement At(double omega_radps) {
+    BrakeMeasurement m;
+    m.v_mps = 20.0;
+    m.omega_radps = omega_radps;
+    return m;
+  }
+};
+
 TEST(ControlLoop, ReappliesItsTorqueWithAServoBackToTheSpeedRatioBeforeTheRelease) {
   // T = T₀ + J (ω − r₀ v)/τr: a wheel still spinning faster than its ratio before the release
   // gets more than T₀, one back at it gets T₀, and the controller stays paused until then.
-  ControlLoopDef def;
-  def.physics_step_s = def.control_period_s = 1e-3;
-  def.wheel_inertia_kgm2 = 0.7;
-  ControlLoop loop(std::make_unique<FixedController>(), def);
-  loop.Reset();
-  BrakeMeasurement m;
-  m.v_mps = 20.0;
-  m.omega_radps = 0.9 * 20.0 / 0.33;  // the ratio before the release
-  EXPECT_FALSE(loop.Prepare(m));
-  EXPECT_DOUBLE_EQ(loop.Advance(m), 400.0);
-  loop.Release(true);
-  EXPECT_TRUE(loop.Prepare(m));
-  EXPECT_DOUBLE_EQ(loop.Advance(m), 0.0);
-  loop.Release(false);
-  BrakeMeasurement spun = m;
-  spun.omega_radps = 20.0 / 0.33;  // rolling free
-  EXPECT_TRUE(loop.Prepare(spun));
-  const double error = spun.omega_radps - m.omega_radps;
-  EXPECT_NEAR(loop.Advance(spun), 400.0 + 0.7 * error / ControlLoop::kReapplyTime_s, 1e-9);
-  EXPECT_FALSE(loop.Prepare(m));  // back at its ratio: the controller resumes
+  ReapplyCase c;
+  c.loop.Reset();
+  EXPECT_FALSE(c.loop.Prepare(c.braked));
+  EXPECT_DOUBLE_EQ(c.loop.Advance(c.braked), 400.0);
+  c.loop.Release(true);
+  EXPECT_TRUE(c.loop.Prepare(c.braked));
+  EXPECT_DOUBLE_EQ(c.loop.Advance(c.braked), 0.0);
+  c.loop.Release(false);
+  EXPECT_TRUE(c.loop.Prepare(c.spun));
+  EXPECT_NEAR(c.loop.Advance(c.spun), c.servo_nm, 1e-9);
+  EXPECT_FALSE(c.loop.Prepare(c.braked));  // back at its ratio: the controller resumes
 }
 
 TEST(ControlLoop, KeepsTheTorqueBeforeTheFirstReleaseWhenAnotherComesDuringTheReapply) {
-  ControlLoopDef def;
-  def.physics_step_s = def.control_period_s = 1e-3;
-  def.wheel_inertia_kgm2 = 0.7;
-  ControlLoop loop(std::make_unique<FixedController>(), def);
-  loop.Reset();
-  BrakeMeasurement m;
-  m.v_mps = 20.0;
-  m.omega_radps = 0.9 * 20.0 / 0.33;
-  loop.Prepare(m);
-  loop.Advance(m);
-  BrakeMeasurement spun = m;
-  spun.omega_radps = 20.0 / 0.33;
-  const double servo =
-      400.0 + 0.7 * (spun.omega_radps - m.omega_radps) / ControlLoop::kReapplyTime_s;
+  ReapplyCase c;
+  c.loop.Reset();
+  c.loop.Prepare(c.braked);
+  c.loop.Advance(c.braked);
   for (int release = 0; release < 2; ++release) {
-    loop.Release(true);
-    loop.Prepare(spun);
-    loop.Advance(spun);
-    loop.Release(false);
-    EXPECT_TRUE(loop.Prepare(spun));  // still re-applying
-    EXPECT_NEAR(loop.Advance(spun), servo, 1e-9) << release;
+    c.loop.Release(true);
+    c.loop.Prepare(c.spun);
+    c.loop.Advance(c.spun);
+    c.loop.Release(false);
+    EXPECT_TRUE(c.loop.Prepare(c.spun));  // still re-applying
+    EXPECT_NEAR(c.loop.Advance(c.spun), c.servo_nm, 1e-9) << release;
   }
 }
 
