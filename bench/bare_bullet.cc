@@ -79,8 +79,7 @@ struct BareCar : GroundWorld {
   std::unique_ptr<btRigidBody> wheels[4];
   std::unique_ptr<btHinge2Constraint> joints[4];
 
-  BareCar(double step_s, int solver_iterations)
-      : GroundWorld(9.81, solver_iterations), h(step_s) {
+  BareCar(double step_s, int solver_iterations) : GroundWorld(9.81, solver_iterations), h(step_s) {
     const double v0 = 100.0 / 3.6;
     btRigidBody::btRigidBodyConstructionInfo cci(1013.3, nullptr, &chassis_shape,
                                                  btVector3(207.3, 1565.8, 1791.6));
@@ -134,7 +133,8 @@ struct BareCar : GroundWorld {
 // y = +-0.6935 m, radius 0.344 m, corner springs of 22 000 N/m and dampers of 1700 N·s/m (Bullet
 // scales its per-corner stiffness and damping by the chassis mass: k/m, c/m), rest length at
 // the static deflection, a 400 N·m brake on each wheel (setBrake takes the impulse at the
-// contact per step: T h / R). The ground is a plane the rays hit; the chassis collides with nothing.
+// contact per step: T h / R). The ground is a plane the rays hit; the chassis collides with
+// nothing.
 struct RaycastCar : GroundWorld {
   static constexpr double kMassKg = 1093.3, kRadiusM = 0.344, kCgHeightM = 0.574;
   static constexpr double kStiffnessNpm = 22000.0, kDampingNspm = 1700.0, kGravity = 9.81;

@@ -159,7 +159,8 @@ double SpeedEstimator::Update(double t_s, std::span<const EstimatorWheel> wheels
     anchor_t_s_ = t_s;
     return v_;
   }
-  const double model = std::clamp(-scale_ * force / def_.mass_kg, -def_.max_decel_mps2, def_.max_decel_mps2);
+  const double model =
+      std::clamp(-scale_ * force / def_.mass_kg, -def_.max_decel_mps2, def_.max_decel_mps2);
   const double u = scale_learnt_ ? std::min(kLearntScaleUncertainty, def_.decel_uncertainty)
                                  : def_.decel_uncertainty;
   const double model_bound = u * std::abs(model) + def_.accel_margin_mps2;

@@ -20,11 +20,11 @@ namespace brakelab {
 
 struct WheelLoadDef {
   std::vector<double> transfer_n_per_mps2;  // k_i, the steady transfer per unit d; empty: none
-  double mass_kg = 342.0;                           // m̂, the ECU's nominal mass
-  double pitch_frequency_hz = 0.0;                  // ωp/2π; 0: the transfer follows d̂ at once
-  double pitch_damping_ratio = 0.3;                 // ζp
-  double damper_lead_s = 0.0;                       // τc = c/k of a corner at the pitch's ω
-  double min_load_fraction = 0.1;                   // f_min: the floor under F̂z,i / Fz,i
+  double mass_kg = 342.0;                   // m̂, the ECU's nominal mass
+  double pitch_frequency_hz = 0.0;          // ωp/2π; 0: the transfer follows d̂ at once
+  double pitch_damping_ratio = 0.3;         // ζp
+  double damper_lead_s = 0.0;               // τc = c/k of a corner at the pitch's ω
+  double min_load_fraction = 0.1;           // f_min: the floor under F̂z,i / Fz,i
 };
 
 // Throws ConfigError; `static_load_n` are the Fz,i at rest (car_def.h order).

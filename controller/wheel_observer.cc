@@ -55,8 +55,8 @@ void WheelObserver::Correct(double error_rad, double interval_s) {
   if (interval_s <= kRampMaxIntervalS) {
     // Four states (the tyre's torque ramping).
     theta_ += (1.0 - r * r * r * r) * error_rad;
-    omega_ = std::max(omega_ + q * q * (11.0 * r * r + 14.0 * r + 11.0) / (6.0 * t) * error_rad,
-                      0.0);
+    omega_ =
+        std::max(omega_ + q * q * (11.0 * r * r + 14.0 * r + 11.0) / (6.0 * t) * error_rad, 0.0);
     d_ += 2.0 * q * q * q * (1.0 + r) / (t * t) * error_rad;
     d_rate_ += q * q * q * q / (t * t * t) * error_rad;
     return;

@@ -1,6 +1,6 @@
-// Off-screen OpenGL contexts (docs/design.md §5). A backend seam: OSMesa (Debian 12's Mesa 22.3, a core
-// 3.3 context through OSMesaCreateContextAttribs, llvmpipe) and EGL (surfaceless, for Mesa ≥ 25.1
-// without OSMesa, or a GPU). Both render into an FBO owned by the renderer.
+// Off-screen OpenGL contexts (docs/design.md §5). A backend seam: OSMesa (Debian 12's Mesa 22.3, a
+// core 3.3 context through OSMesaCreateContextAttribs, llvmpipe) and EGL (surfaceless, for Mesa
+// ≥ 25.1 without OSMesa, or a GPU). Both render into an FBO owned by the renderer.
 #ifndef BRAKELAB_RENDER_GL_CONTEXT_H_
 #define BRAKELAB_RENDER_GL_CONTEXT_H_
 

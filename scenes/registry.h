@@ -114,7 +114,7 @@ ControllerType AbsmcControllerType();
 ControllerType BangBangControllerType();
 ControllerType PidControllerType();
 ControllerType RuleBasedControllerType();  // scenes/controller_rule_based.cc
-ControllerType PluginControllerType();  // scenes/controller_plugin.cc: a C plug-in (dlopen)
+ControllerType PluginControllerType();     // scenes/controller_plugin.cc: a C plug-in (dlopen)
 // The plug-in library a scene runs (controller.library resolved as the loader opens it), or ""
 // if its controller is not a plug-in: messages about a misbehaving plug-in name it.
 std::string PluginLibraryPath(const Scene& scene);

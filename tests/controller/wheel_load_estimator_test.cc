@@ -61,8 +61,8 @@ TEST(WheelLoadEstimator, AddsTheDampersShareInStepWithThePitchRate) {
   const double hz = 1.5, zeta = 0.3, lead = 0.064, t = 0.1;
   const double wp = 2.0 * std::numbers::pi * hz, wd = wp * std::sqrt(1.0 - zeta * zeta);
   const double decay = std::exp(-zeta * wp * t);
-  const double x = 1.0 - decay * (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) *
-                                                         std::sin(wd * t));
+  const double x =
+      1.0 - decay * (std::cos(wd * t) + zeta / std::sqrt(1.0 - zeta * zeta) * std::sin(wd * t));
   const double x_rate = wp / std::sqrt(1.0 - zeta * zeta) * decay * std::sin(wd * t);
   WheelLoadDef d = Car(hz, zeta);
   d.damper_lead_s = lead;

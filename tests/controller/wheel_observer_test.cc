@@ -101,7 +101,8 @@ TEST(WheelObserver, FollowsATyreTorqueThatBuildsWithoutLag) {
   // that held d constant would lag the build-up by about 3/ωo and read ω about 0.2 rad/s low.
   const double w0 = 80.0, rfx0 = 600.0, build = 4000.0, tb = 1000.0;
   auto omega = [&](double t) { return w0 + ((rfx0 - tb) * t + 0.5 * build * t * t) / kJ; };
-  const std::vector<Sample> r = Drive(omega, [&](double) { return tb; }, 0.15);
+  const std::vector<Sample> r = Drive(
+      omega, [&](double) { return tb; }, 0.15);
   for (const Sample& s : r) {
     if (s.t_s >= 0.1) {
       EXPECT_NEAR(s.observer_radps, s.omega_radps, 1e-3) << s.t_s;

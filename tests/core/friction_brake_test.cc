@@ -2,9 +2,9 @@
 // step their spin with (docs/design.md §4).
 #include "brakelab/plugin/core/friction_brake.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace brakelab {
 namespace {

@@ -139,10 +139,10 @@ TEST(EcuScene, TheCarsIdentifierFollowsItsWheelsLoadsThroughThePitch) {
   // third of the stop. Read against the static loads, μ̂ rises at a steady slip, the fit takes
   // that for a curve past its peak, and λd falls to 0.06 (ratio 1.074); with the loads through
   // the pitch mode (controller/wheel_load_estimator.h) it stays near λ*.
-  const Scene s = Load("car_dry_100kmh.toml",
-                       {"sensors.oracle=true", "reference.type=\"identified\"",
-                        "road.surface=\"dry_asphalt\"", "tire.theta=0.95",
-                        "vehicle.initial_speed_mps=10.9"});
+  const Scene s =
+      Load("car_dry_100kmh.toml",
+           {"sensors.oracle=true", "reference.type=\"identified\"", "road.surface=\"dry_asphalt\"",
+            "tire.theta=0.95", "vehicle.initial_speed_mps=10.9"});
   const RunResult r = testing::RunCarScene(s);
   EXPECT_FALSE(r.summary.wheel_locked);
   EXPECT_LE(r.summary.distance_ratio, 1.04);
@@ -178,10 +178,10 @@ TEST(EcuScene, TheToneWheelTuningHoldsSlipThroughTheMuJump) {
 TEST(EcuScene, WithoutTheObserverTheSameTuningStopsFarLonger) {
   // The period reading alone (up to 1.5 edge intervals old) destabilises the 1 kHz loop: the
   // wheel cycles between lock and release instead of holding its slip.
-  const double with = testing::RunQuarterCarScene(Load("ecu_tonewheel_dry_asphalt_20.toml"))
-                          .summary.distance_ratio;
-  const double without = testing::RunQuarterCarScene(Load("ecu_tonewheel_dry_asphalt_20.toml",
-                                                          {"sensors.observer=false"}))
+  const double with =
+      testing::RunQuarterCarScene(Load("ecu_tonewheel_dry_asphalt_20.toml")).summary.distance_ratio;
+  const double without = testing::RunQuarterCarScene(
+                             Load("ecu_tonewheel_dry_asphalt_20.toml", {"sensors.observer=false"}))
                              .summary.distance_ratio;
   EXPECT_GT(without, with + 0.1);
 }
