@@ -69,6 +69,10 @@ class ControlLoop {
   // The hydraulic brake under brake.type = "hydraulic" (its pressure and valves for the trace),
   // else nullptr.
   const HydraulicModulator* hydraulic() const { return hydraulic_ ? &*hydraulic_ : nullptr; }
+  // The hydraulic brake's valve mode now; none for a torque brake.
+  std::optional<ValveMode> valve() const {
+    return hydraulic_ ? std::optional<ValveMode>(hydraulic_->valve()) : std::nullopt;
+  }
   const BrakeController& controller() const { return *controller_; }
   int steps_per_period() const { return steps_per_period_; }
 

@@ -25,8 +25,8 @@ constexpr double kMuNoise = 0.001;
 constexpr double kLocalSpread = 0.2;  // the slope-sign test's widest steady spread of λ, × λd
 constexpr double kRiseFit = 0.5;      // the slope-sign test's least r² of its line
 constexpr double kHoldFilterSpans = 3.0;  // a hold lasts this many filter τ past its end
-constexpr double kSettleMemories =
-    2.5;  // below the gate λd holds its centre's mean over this many T_mem
+// Below the gate λd holds its centre's exponential mean, of time constant this many T_mem.
+constexpr double kSettleMemories = 2.5;
 
 }  // namespace
 
@@ -147,9 +147,9 @@ double SurfaceIdentifier::Update(double brake_torque_nm, double omega_radps, dou
     return slip_;
   }
   if (v_mps <= gate_mps_ && samples_ > 0.0) {
-    // Below the gate λd goes to the average of its centre over the last kSettleMemories T_mem
-    // and stays there: the data said that much, and a momentary wander of the fit, at the moment
-    // the updates stop, would otherwise be held to the stop.
+    // Below the gate λd goes to its centre's exponential mean (settled_) and stays there: the data
+    // said that much, and a momentary wander of the fit, at the moment the updates stop, would
+    // otherwise be held to the stop.
     const double step = def_.slip_rate_ps * period_s * centre_;
     centre_ += std::clamp(settled_ - centre_, -step, step);
     slip_ = centre_;

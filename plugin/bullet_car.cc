@@ -250,6 +250,10 @@ BulletCar::Solved BulletCar::Capture(const Corner& c) const {
   // d/dt[(hub − mount)·zc] = (v_hub − v_mount)·zc: hub − mount stays along zc (x, y held).
   s.travel_rate_mps = (s.v_hub - v_mount).dot(zc);
   s.loaded_radius_m = s.hub.z() - options_.ground_z_m;
+  // c.relax is the relaxation state at this instant: Capture runs before the coming plan.
+  const WheelVelocity wv{s.vx_mps, s.vy_mps, s.omega_radps * def_.wheel_radius_m};
+  s.slip = c.relax.TireSlipRatioAt(wv, def_.slip_speed_floor_mps);
+  s.slip_angle_rad = c.relax.TireSlipAngleAt(wv, def_.slip_speed_floor_mps);
   return s;
 }
 
@@ -509,13 +513,10 @@ CarState BulletCar::State() const {
     w.omega_radps = s.omega_radps;
     w.hub_speed_mps = s.vx_mps;
     w.lateral_speed_mps = s.vy_mps;
-    // The slips at the solved state (what the coming substep's plan starts from); the forces
-    // are the means of the substep the last plan covered.
-    // The relaxation state at the solved instant: before the coming plan's substeps if it is made.
-    const SlipRelaxation& relax = c.plan.valid ? c.plan.relax : c.relax;
-    const WheelVelocity wv{s.vx_mps, s.vy_mps, s.omega_radps * def_.wheel_radius_m};
-    w.slip = relax.TireSlipRatioAt(wv, def_.slip_speed_floor_mps);
-    w.slip_angle_rad = relax.TireSlipAngleAt(wv, def_.slip_speed_floor_mps);
+    // The slips at the solved state; the forces are the means of the substep the last plan
+    // covered.
+    w.slip = s.slip;
+    w.slip_angle_rad = s.slip_angle_rad;
     w.mu = a.fz_n > 0.0 ? std::hypot(a.fx_n, a.fy_n) / a.fz_n : 0.0;
     w.fx_n = a.fx_n;
     w.fy_n = a.fy_n;

@@ -128,6 +128,8 @@ class BulletCar final : public btActionInterface {
     double travel_m = 0.0;              // suspension: hub above its rest point along chassis z
     double travel_rate_mps = 0.0;       // its rate
     double loaded_radius_m = 0.0;       // hub above the road
+    // The tire's slips at this state (what the coming substep's plan starts from): State()'s.
+    double slip = 0.0, slip_angle_rad = 0.0;
   };
   // What the tire and brake did over the coming substep (means over the wheel substeps).
   struct Applied {

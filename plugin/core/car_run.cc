@@ -534,9 +534,7 @@ struct CarBrakingSession::Impl {
       }
       if (window) {
         metrics[i].Add(s.t_s - onset_t, h, w.slip, in[i].slip_ref);
-        const HydraulicModulator* hm = loops[i]->hydraulic();
-        activity[i].Add(h, w.brake_torque_nm,
-                        hm ? static_cast<int>(hm->valve()) : BrakeActivity::kNoValves);
+        activity[i].Add(h, w.brake_torque_nm, loops[i]->valve());
       }
     }
     sum.max_yaw_rate_degps = std::max(sum.max_yaw_rate_degps, std::abs(s.yaw_rate_radps) * kDeg);
@@ -588,16 +586,15 @@ struct CarBrakingSession::Impl {
                                                 : EndReason::kMaxTime);
     // The car's slip metrics pool its wheels: RMS over all four, the worst overshoot, the last
     // wheel to settle.
-    double sum_sq = 0.0, window = 0.0;
+    double sum_sq = 0.0, window = 0.0, cycles_per_s = 0.0, valve_switches_per_s = 0.0;
     for (int i = 0; i < kCarWheels; ++i) {
       WheelSummary& ws = sum.wheels[i];
       ws.slip_rms_error = metrics[i].rms();
       ws.brake_cycles_per_s = activity[i].cycles_per_s();
       ws.valve_switches_per_s = activity[i].valve_switches_per_s();
-      sum.brake_cycles_per_s += ws.brake_cycles_per_s / kCarWheels;
-      sum.valve_switches_per_s =
-          (i == 0 ? 0.0 : sum.valve_switches_per_s) + ws.valve_switches_per_s / kCarWheels;
-      const long braked = step - onset_step;  // the steps since brake onset
+      cycles_per_s += ws.brake_cycles_per_s / kCarWheels;
+      valve_switches_per_s += ws.valve_switches_per_s / kCarWheels;  // NaN without valves
+      const long braked = step - onset_step;                         // the steps since brake onset
       ws.mean_fz_n = braked > 0 ? fz_sum[i] / static_cast<double>(braked) : s.wheels[i].fz_n;
       EndAirSpell(i);
       sum.max_air_time_s = std::max(sum.max_air_time_s, ws.air_time_s);
@@ -612,6 +609,8 @@ struct CarBrakingSession::Impl {
                                           : std::max(sum.settling_time_s, settle));
     }
     sum.metrics_window_s = metrics[0].window_s();
+    sum.brake_cycles_per_s = cycles_per_s;
+    sum.valve_switches_per_s = valve_switches_per_s;
     sum.slip_rms_error = window > 0.0 ? std::sqrt(sum_sq / window) : 0.0;
     sum.heading_change_deg = (s.yaw_rad - yaw0) * kDeg;
     double x_end = s.x_m, y_end = s.y_m;

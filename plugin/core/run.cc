@@ -301,9 +301,7 @@ struct BrakingSession::Impl {
 
     if (in_window && s.v_mps >= def.metrics_end_speed_mps) {
       metrics.Add(s.t_s, h, s.slip, ref.value);
-      const HydraulicModulator* hm = loop.hydraulic();
-      activity.Add(h, s.brake_torque_nm,
-                   hm ? static_cast<int>(hm->valve()) : BrakeActivity::kNoValves);
+      activity.Add(h, s.brake_torque_nm, loop.valve());
     } else {
       in_window = false;
     }

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
+#include "brakelab/controller/brake_controller.h"
 #include "brakelab/plugin/core/run.h"
 
 namespace brakelab {
@@ -53,8 +55,8 @@ class SlipMetrics {
 class BrakeActivity {
  public:
   static constexpr double kCycleDrop = 0.2;
-  static constexpr int kNoValves = 2;  // Add's `valve` for a brake without valves
-  void Add(double h, double torque_nm, int valve) {
+  // One physics step of `h` at `torque_nm`, the valves in `valve` (none: a brake without valves).
+  void Add(double h, double torque_nm, std::optional<ValveMode> valve) {
     window_ += h;
     if (falling_) {
       low_nm_ = std::min(low_nm_, torque_nm);
@@ -70,24 +72,21 @@ class BrakeActivity {
         low_nm_ = torque_nm;
       }
     }
-    if (valve != kNoValves) {
-      has_valves_ = true;
-      if (valve != last_valve_ && last_valve_ != kNoValves) ++switches_;
-    }
-    last_valve_ = valve;
+    if (valve && last_valve_ && *valve != *last_valve_) ++switches_;
+    if (valve) last_valve_ = valve;
   }
   double cycles_per_s() const { return window_ > 0.0 ? cycles_ / window_ : 0.0; }
   // NaN for a brake without valves.
   double valve_switches_per_s() const {
-    if (!has_valves_) return std::numeric_limits<double>::quiet_NaN();
+    if (!last_valve_) return std::numeric_limits<double>::quiet_NaN();
     return window_ > 0.0 ? switches_ / window_ : 0.0;
   }
 
  private:
   double window_ = 0.0, high_nm_ = 0.0, low_nm_ = 0.0;
-  bool falling_ = false, has_valves_ = false;
+  bool falling_ = false;
   long cycles_ = 0, switches_ = 0;
-  int last_valve_ = kNoValves;
+  std::optional<ValveMode> last_valve_;  // none until a valve mode is seen
 };
 
 }  // namespace brakelab

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "brakelab/controller/brake_controller.h"
 #include "brakelab/plugin/core/run.h"
@@ -18,8 +19,7 @@ TEST(BrakeActivity, CountsOneCycleForEveryReleaseOfATorqueThatCyclesAtAKnownRate
   BrakeActivity a;
   for (int k = 0; k < 20000; ++k) {
     const double t = k * kStep;
-    a.Add(kStep, 600.0 + 400.0 * std::cos(2.0 * std::numbers::pi * 8.0 * t),
-          BrakeActivity::kNoValves);
+    a.Add(kStep, 600.0 + 400.0 * std::cos(2.0 * std::numbers::pi * 8.0 * t), std::nullopt);
   }
   EXPECT_NEAR(a.cycles_per_s(), 8.0, 0.5 + 1e-9);
 }
@@ -29,19 +29,19 @@ TEST(BrakeActivity, CountsNoCycleInARippleOfAFewPercent) {
   BrakeActivity a;
   for (int k = 0; k < 20000; ++k) {
     a.Add(kStep, 800.0 * (1.0 + 0.08 * std::sin(2.0 * std::numbers::pi * 25.0 * k * kStep)),
-          BrakeActivity::kNoValves);
+          std::nullopt);
   }
   EXPECT_EQ(a.cycles_per_s(), 0.0);
 }
 
 TEST(BrakeActivity, CountsEveryValveModeChangeAndReportsNanWithoutValves) {
   BrakeActivity valves, none;
-  const int pattern[] = {static_cast<int>(ValveMode::kBuild), static_cast<int>(ValveMode::kHold),
-                         static_cast<int>(ValveMode::kDump), static_cast<int>(ValveMode::kHold)};
+  const ValveMode pattern[] = {ValveMode::kBuild, ValveMode::kHold, ValveMode::kDump,
+                               ValveMode::kHold};
   // 100 modes of 10 ms each over 1 s: 99 changes.
   for (int k = 0; k < 10000; ++k) {
     valves.Add(kStep, 500.0, pattern[(k / 100) % 4]);
-    none.Add(kStep, 500.0, BrakeActivity::kNoValves);
+    none.Add(kStep, 500.0, std::nullopt);
   }
   EXPECT_NEAR(valves.valve_switches_per_s(), 99.0, 1e-6);
   EXPECT_TRUE(std::isnan(none.valve_switches_per_s()));
