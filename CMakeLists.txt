@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(brakelab VERSION 0.1.0 LANGUAGES CXX)
 
 # docs/design.md §1: one project, one target per folder, dependencies point one way:
-#   controller <- plugin/tire <- plugin/core <- plugin (Bullet) <- scenes <- app
+#   common <- controller <- tire <- vehicle <- sim, plugin (Bullet) <- config <- app
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -71,11 +71,17 @@ if(NOT IS_SYMLINK ${BRAKELAB_INCLUDE_DIR}/brakelab)
   file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${BRAKELAB_INCLUDE_DIR}/brakelab SYMBOLIC)
 endif()
 
+add_subdirectory(common)
 add_subdirectory(controller)
-add_subdirectory(plugin/tire)
-add_subdirectory(plugin/core)
+add_subdirectory(tire)
+add_subdirectory(vehicle)
+add_subdirectory(sim)
 add_subdirectory(plugin)
-add_subdirectory(scenes)
+add_subdirectory(config)
+include(brakelab_moved)  # the old header paths and target names, for one release
+brakelab_install_moved_headers()
+brakelab_old_target(core brakelabTargets brakelab_vehicle brakelab_sim)
+brakelab_old_target(scenes brakelabScenesTargets brakelab_config)
 if(BRAKELAB_RENDER)
   add_subdirectory(render)
 endif()

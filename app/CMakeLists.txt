@@ -6,12 +6,12 @@ add_custom_target(brakelab_version
   BYPRODUCTS ${version_header}
   COMMENT "" VERBATIM)
 add_library(brakelab_app commands.cc fd_io.cc figures.cc output.cc parallel_runs.cc progress.cc
-  out_dir.cc publish.cc regtest_command.cc scene_session.cc sweep_command.cc version.cc
+  out_dir.cc publish.cc regtest_command.cc sweep_command.cc version.cc
   worker_pool.cc)
 add_dependencies(brakelab_app brakelab_version)
 target_include_directories(brakelab_app PUBLIC $<BUILD_INTERFACE:${BRAKELAB_INCLUDE_DIR}>
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(brakelab_app PUBLIC brakelab_scenes
+target_link_libraries(brakelab_app PUBLIC brakelab_config
   PRIVATE tomlplusplus::tomlplusplus  # the regtest suite files (app/regtest_command.cc)
           Threads::Threads)           # the trace's formatting thread (app/output.h)
 

@@ -12,11 +12,11 @@
 #include "brakelab/app/parallel_runs.h"
 #include "brakelab/app/publish.h"
 #include "brakelab/app/regtest_command.h"
-#include "brakelab/controller/validate.h"
-#include "brakelab/plugin/core/run.h"
-#include "brakelab/scenes/registry.h"
-#include "brakelab/scenes/scene_loader.h"
-#include "brakelab/scenes/sweep.h"
+#include "brakelab/common/config_error.h"
+#include "brakelab/config/registry.h"
+#include "brakelab/config/scene_loader.h"
+#include "brakelab/config/sweep.h"
+#include "brakelab/sim/run.h"
 
 namespace brakelab {
 namespace {
@@ -150,7 +150,7 @@ int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& 
   std::ostringstream csv;
   const bool car = base->is_car();
   csv << "controller," << MetricColumns(kInComparison, car) << "\n";
-  // Columns of the comparison (csv and table) come from the metrics table (plugin/core/metrics.h).
+  // Columns of the comparison (csv and table) come from the metrics table (sim/metrics.h).
   std::vector<const MetricDef*> columns;
   std::string table = "controller";
   table.resize(12, ' ');

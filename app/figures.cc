@@ -11,7 +11,7 @@
 #include <string_view>
 
 #include "brakelab/app/output.h"
-#include "brakelab/plugin/core/car_def.h"
+#include "brakelab/vehicle/car_def.h"
 
 namespace brakelab {
 namespace {

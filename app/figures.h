@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "brakelab/plugin/core/run.h"
+#include "brakelab/sim/run.h"
 
 namespace brakelab {
 

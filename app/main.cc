@@ -16,7 +16,7 @@
 #include "brakelab/app/render_command.h"  // options only in `brakelab`; RenderCommand in brakelab-render
 #include "brakelab/app/sweep_command.h"
 #include "brakelab/app/version.h"
-#include "brakelab/scenes/scene_loader.h"  // EditDistance
+#include "brakelab/config/scene_loader.h"  // EditDistance
 
 namespace {
 

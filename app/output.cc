@@ -19,7 +19,7 @@
 #include "brakelab/app/fd_io.h"
 #include "brakelab/app/publish.h"
 #include "brakelab/app/version.h"
-#include "brakelab/scenes/registry.h"
+#include "brakelab/config/registry.h"
 
 namespace brakelab {
 

@@ -19,10 +19,10 @@
 #include <thread>
 #include <vector>
 
-#include "brakelab/plugin/core/metrics.h"
-#include "brakelab/plugin/core/run.h"
-#include "brakelab/plugin/core/text_format.h"
-#include "brakelab/scenes/scene.h"
+#include "brakelab/common/text_format.h"
+#include "brakelab/config/scene.h"
+#include "brakelab/sim/metrics.h"
+#include "brakelab/sim/run.h"
 
 namespace brakelab {
 
@@ -36,7 +36,7 @@ std::string TraceFileName(TraceFormat format);
 // trace beside each summary.json, app/publish.h).
 std::vector<std::string> OtherTraceFileNames(TraceFormat format);
 
-// A trace written to its file as the run produces it (TraceSink, plugin/core/run.h).
+// A trace written to its file as the run produces it (TraceSink, sim/run.h).
 class TraceFileWriter : public TraceSink {
  public:
   // Writes everything handed over and closes the file. Throws std::runtime_error.
@@ -46,7 +46,7 @@ class TraceFileWriter : public TraceSink {
 // The streaming writer of `format` (CsvTraceWriter or NpyTraceWriter) to `path`.
 std::unique_ptr<TraceFileWriter> MakeTraceWriter(TraceFormat format, std::filesystem::path path);
 
-// A trace streamed to `path` as the run produces it (TraceSink, plugin/core/run.h): each row is
+// A trace streamed to `path` as the run produces it (TraceSink, sim/run.h): each row is
 // formatted as TraceCsv formats it, so the file is byte for byte what TraceCsv would return, and
 // written out once kBufferBytes have gathered, so memory stays bounded however long the run.
 // The formatting (shortest round-trip text, a quarter of a car run's instructions) runs on its

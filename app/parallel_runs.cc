@@ -11,12 +11,12 @@
 #include <type_traits>
 #include <variant>
 
-#include "brakelab/app/scene_session.h"
 #include "brakelab/app/worker_pool.h"
-#include "brakelab/plugin/core/car_run.h"
-#include "brakelab/plugin/core/metrics.h"
-#include "brakelab/plugin/core/text_format.h"
-#include "brakelab/scenes/registry.h"
+#include "brakelab/common/text_format.h"
+#include "brakelab/config/registry.h"
+#include "brakelab/config/scene_session.h"
+#include "brakelab/sim/car_run.h"
+#include "brakelab/sim/metrics.h"
 
 namespace brakelab {
 namespace {
@@ -76,7 +76,7 @@ class Reader {
 };
 
 // Every metric of the table travels, so a parallel run's summary is the sequential one's.
-// (The summary's metrics and each wheel's, from their tables in plugin/core/metrics.h.)
+// (The summary's metrics and each wheel's, from their tables in sim/metrics.h.)
 template <typename S>
 struct EncodeField {
   Writer& w;
@@ -160,12 +160,6 @@ void RunEachInAWorker(size_t count, int jobs, const std::function<RunResult(size
 }
 
 }  // namespace
-
-RunResult RunScene(const Scene& scene, TraceSink* sink) {
-  SceneSession session(scene, CommandSource::kScene, sink);
-  while (!session.done()) session.Step();
-  return session.TakeResult();
-}
 
 RunResult RunInWorker(const std::function<RunResult()>& body) {
   std::vector<RunResult> results;

@@ -12,8 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "brakelab/plugin/core/run.h"
-#include "brakelab/scenes/scene.h"
+#include "brakelab/config/scene.h"
+#include "brakelab/config/scene_session.h"  // RunScene, which every run here calls
+#include "brakelab/sim/run.h"
 
 namespace brakelab {
 
@@ -26,10 +27,6 @@ class RunFailure : public std::runtime_error {
  private:
   size_t index_;
 };
-
-// Builds the scene's plant, control loop and road, and runs it (throws what RunBraking throws).
-// The trace goes to `sink` if given, else into the result (RunBraking, plugin/core/run.h).
-RunResult RunScene(const Scene& scene, TraceSink* sink = nullptr);
 
 // Runs `body` in one forked worker process and returns what it returned, for a run whose code
 // may take the process down (a C plug-in that crashes, aborts or calls exit()). Throws

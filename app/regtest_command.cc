@@ -16,10 +16,10 @@
 #include "brakelab/app/output.h"
 #include "brakelab/app/parallel_runs.h"
 #include "brakelab/app/publish.h"
-#include "brakelab/controller/validate.h"
-#include "brakelab/scenes/key_reader.h"
-#include "brakelab/scenes/registry.h"
-#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/common/config_error.h"
+#include "brakelab/config/key_reader.h"
+#include "brakelab/config/registry.h"
+#include "brakelab/config/scene_loader.h"
 
 namespace brakelab {
 namespace {
@@ -227,7 +227,7 @@ void AdhesionMarkdown(std::ostream& md, const AdhesionResult& a, const AdhesionP
   md << "\n";
 }
 
-// report.md's run table: each controller's comparison metrics (plugin/core/metrics.h), distance,
+// report.md's run table: each controller's comparison metrics (sim/metrics.h), distance,
 // slip RMS, brake cycles and valve activity among them, side by side.
 void RunMetricsMarkdown(std::ostream& md,
                         const std::vector<std::pair<std::string, const RunResult*>>& runs,

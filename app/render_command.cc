@@ -19,11 +19,11 @@
 #include "brakelab/app/parallel_runs.h"
 #include "brakelab/app/progress.h"
 #include "brakelab/app/publish.h"
-#include "brakelab/plugin/core/run.h"
+#include "brakelab/config/registry.h"
+#include "brakelab/config/scene_loader.h"
 #include "brakelab/render/renderer.h"
 #include "brakelab/render/video_writer.h"
-#include "brakelab/scenes/registry.h"
-#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/sim/run.h"
 
 namespace brakelab {
 namespace {

@@ -26,9 +26,9 @@
 #include "brakelab/app/progress.h"
 #include "brakelab/app/publish.h"
 #include "brakelab/app/worker_pool.h"
-#include "brakelab/plugin/core/run.h"
-#include "brakelab/scenes/scene_loader.h"
-#include "brakelab/scenes/sweep.h"
+#include "brakelab/config/scene_loader.h"
+#include "brakelab/config/sweep.h"
+#include "brakelab/sim/run.h"
 
 namespace brakelab {
 namespace {
@@ -36,7 +36,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // results.csv: run id, the axes, status and error, then the sweep's metrics
-// (plugin/core/metrics.h).
+// (sim/metrics.h).
 // The columns follow the base scene's vehicle: the car adds its heading, yaw-rate and lateral
 // metrics (a sweep cannot vary vehicle.type, so every run has the base's layout).
 bool SweepIsCar(const Sweep& sw) {

@@ -22,7 +22,7 @@ struct SweepOptions {
   std::function<void(long run_id)> before_run;
 };
 
-// The most shards a sweep may be cut into: a sweep has at most 1 000 000 runs (scenes/sweep.cc).
+// The most shards a sweep may be cut into: a sweep has at most 1 000 000 runs (config/sweep.cc).
 inline constexpr long kMaxShards = 1000000;
 
 // Parses "K/M" with 1 <= K <= M <= kMaxShards; on a malformed value returns false and says why.

@@ -12,14 +12,14 @@
 #include <memory>
 
 #include "brakelab/bench/bare_bullet.h"
+#include "brakelab/config/scene_loader.h"
 #include "brakelab/controller/absmc.h"
 #include "brakelab/plugin/bullet_car.h"
 #include "brakelab/plugin/bullet_plant.h"
-#include "brakelab/plugin/core/analytic_plant.h"
-#include "brakelab/plugin/core/car_run.h"
-#include "brakelab/plugin/core/run.h"
-#include "brakelab/plugin/tire/burckhardt_tire.h"
-#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/sim/car_run.h"
+#include "brakelab/sim/run.h"
+#include "brakelab/tire/burckhardt_tire.h"
+#include "brakelab/vehicle/analytic_plant.h"
 
 namespace brakelab {
 namespace {

@@ -13,11 +13,11 @@
 
 #include "brakelab/app/parallel_runs.h"
 #include "brakelab/app/render_command.h"
-#include "brakelab/plugin/core/car_run.h"
-#include "brakelab/plugin/core/run.h"
+#include "brakelab/config/scene_loader.h"
 #include "brakelab/render/renderer.h"
 #include "brakelab/render/video_writer.h"
-#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/sim/car_run.h"
+#include "brakelab/sim/run.h"
 
 namespace brakelab {
 namespace {

@@ -16,7 +16,7 @@
 
 #include "brakelab/bench/bare_bullet.h"
 #include "brakelab/plugin/bullet_car.h"
-#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/tire/burckhardt_tire.h"
 
 namespace brakelab {
 namespace {

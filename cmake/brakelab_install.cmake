@@ -20,7 +20,7 @@ function(brakelab_package_library target name)
   endif()
   add_library(brakelab::${name} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
-  # The headers are C++20 (std::span in plugin/core/metrics.h, ...): consumers need it too.
+  # The headers are C++20 (std::span in sim/metrics.h, ...): consumers need it too.
   target_compile_features(${target} PUBLIC cxx_std_20)
   file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
   foreach(x IN LISTS P_EXCLUDE)

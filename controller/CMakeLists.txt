@@ -5,5 +5,5 @@ add_library(brakelab_controller basic_controllers.cc actuator.cc hydraulic_modul
   speed_estimator.cc surface_identifier.cc wheel_load_estimator.cc wheel_observer.cc)
 target_include_directories(brakelab_controller PUBLIC
   $<BUILD_INTERFACE:${BRAKELAB_INCLUDE_DIR}>)
-target_link_libraries(brakelab_controller PUBLIC Eigen3::Eigen)
+target_link_libraries(brakelab_controller PUBLIC brakelab_common Eigen3::Eigen)
 brakelab_package_library(brakelab_controller controller)

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "brakelab/common/config_error.h"
 #include "brakelab/controller/slip.h"
 #include "brakelab/controller/slip_rate_estimator.h"
-#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

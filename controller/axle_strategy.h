@@ -10,7 +10,7 @@
 //                        rises at a rate a driver can counter-steer, and stays below what the
 //                        rear axle's side force can hold with the steering straight
 //                        (docs/design.md §10, "Why the car spins").
-// Wheels are indexed front-left, front-right, rear-left, rear-right (plugin/core/car_def.h).
+// Wheels are indexed front-left, front-right, rear-left, rear-right (vehicle/car_def.h).
 #ifndef BRAKELAB_CONTROLLER_AXLE_STRATEGY_H_
 #define BRAKELAB_CONTROLLER_AXLE_STRATEGY_H_
 

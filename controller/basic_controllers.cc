@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 
 namespace brakelab {
 namespace {

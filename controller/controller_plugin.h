@@ -6,7 +6,7 @@
  * of the same ABI version). Only C types cross the boundary: doubles, ints, char arrays and an
  * opaque instance pointer. This header is only types; it compiles as C99 and as C++.
  *
- * The host (scenes/controller_plugin.cc) calls, per wheel and per run:
+ * The host (config/controller_plugin.cc) calls, per wheel and per run:
  *   create once → reset once before the run → compute every control period → destroy.
  * An instance is used by one thread at a time; distinct instances may run in parallel threads,
  * so a plug-in keeps its state in the instance, not in globals.

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 
 namespace brakelab {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 
 namespace brakelab {
 namespace {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "brakelab/common/config_error.h"
 #include "brakelab/controller/slip.h"
-#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

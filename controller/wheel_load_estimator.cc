@@ -5,7 +5,7 @@
 #include <numbers>
 #include <utility>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 
 namespace brakelab {
 

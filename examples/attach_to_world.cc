@@ -8,7 +8,7 @@
 #include "brakelab/controller/basic_controllers.h"
 #include "brakelab/controller/control_loop.h"
 #include "brakelab/plugin/bullet_quarter_car.h"
-#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/tire/burckhardt_tire.h"
 
 int main() {
   // Your world: any btDiscreteDynamicsWorld with gravity along −z and a ground to drive on.

@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "brakelab/controller/validate.h"
-#include "brakelab/plugin/core/friction_brake.h"
+#include "brakelab/common/config_error.h"
+#include "brakelab/vehicle/friction_brake.h"
 
 namespace brakelab {
 namespace {

@@ -25,10 +25,10 @@
 #include "brakelab/controller/control_loop.h"
 #include "brakelab/controller/slip_reference.h"
 #include "brakelab/plugin/bullet_wheel.h"
-#include "brakelab/plugin/core/car_def.h"
-#include "brakelab/plugin/core/car_state.h"
-#include "brakelab/plugin/tire/relaxation.h"
-#include "brakelab/plugin/tire/road.h"
+#include "brakelab/tire/relaxation.h"
+#include "brakelab/tire/road.h"
+#include "brakelab/vehicle/car_def.h"
+#include "brakelab/vehicle/car_state.h"
 
 namespace brakelab {
 

@@ -6,9 +6,9 @@
 
 #include <memory>
 
-#include "brakelab/plugin/core/car_def.h"
-#include "brakelab/plugin/core/car_plant.h"
-#include "brakelab/plugin/tire/road.h"
+#include "brakelab/tire/road.h"
+#include "brakelab/vehicle/car_def.h"
+#include "brakelab/vehicle/car_plant.h"
 
 namespace brakelab {
 

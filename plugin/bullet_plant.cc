@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 #include "brakelab/plugin/bullet_quarter_car.h"
 #include "brakelab/plugin/bullet_world.h"
 

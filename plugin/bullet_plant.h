@@ -7,9 +7,9 @@
 
 #include <memory>
 
-#include "brakelab/plugin/core/plant.h"
-#include "brakelab/plugin/core/quarter_car_def.h"
-#include "brakelab/plugin/tire/road.h"
+#include "brakelab/tire/road.h"
+#include "brakelab/vehicle/plant.h"
+#include "brakelab/vehicle/quarter_car_def.h"
 
 namespace brakelab {
 

@@ -1,6 +1,6 @@
 #include "brakelab/plugin/bullet_quarter_car.h"
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 
 namespace brakelab {
 namespace {

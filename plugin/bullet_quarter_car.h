@@ -19,9 +19,9 @@
 #include "brakelab/controller/control_loop.h"
 #include "brakelab/controller/slip_reference.h"
 #include "brakelab/plugin/bullet_wheel.h"
-#include "brakelab/plugin/core/plant.h"
-#include "brakelab/plugin/core/quarter_car_def.h"
-#include "brakelab/plugin/tire/road.h"
+#include "brakelab/tire/road.h"
+#include "brakelab/vehicle/plant.h"
+#include "brakelab/vehicle/quarter_car_def.h"
 
 namespace brakelab {
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "brakelab/controller/validate.h"
-#include "brakelab/plugin/core/friction_brake.h"
+#include "brakelab/common/config_error.h"
+#include "brakelab/vehicle/friction_brake.h"
 
 namespace brakelab {
 namespace {

@@ -18,9 +18,9 @@
 
 #include "brakelab/controller/control_loop.h"
 #include "brakelab/controller/slip_reference.h"
-#include "brakelab/plugin/core/quarter_car_def.h"
-#include "brakelab/plugin/tire/relaxation.h"
-#include "brakelab/plugin/tire/road.h"
+#include "brakelab/tire/relaxation.h"
+#include "brakelab/tire/road.h"
+#include "brakelab/vehicle/quarter_car_def.h"
 
 namespace brakelab {
 

@@ -1,6 +1,6 @@
 // The `brakelab` Python module (python/README.md): run, sweep and validate scenes in-process with
 // the same code paths as the CLI (app/commands.h, app/sweep_command.h), the summary built from
-// the metrics table (plugin/core/metrics.h) and the trace handed to NumPy without a copy.
+// the metrics table (sim/metrics.h) and the trace handed to NumPy without a copy.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -26,13 +26,13 @@
 #include "brakelab/app/parallel_runs.h"
 #include "brakelab/app/sweep_command.h"
 #include "brakelab/app/version.h"
-#include "brakelab/plugin/core/metrics.h"
-#include "brakelab/plugin/core/run.h"
+#include "brakelab/config/registry.h"
+#include "brakelab/config/scene.h"
+#include "brakelab/config/scene_loader.h"
+#include "brakelab/config/sweep.h"
 #include "brakelab/python/module.h"
-#include "brakelab/scenes/registry.h"
-#include "brakelab/scenes/scene.h"
-#include "brakelab/scenes/scene_loader.h"
-#include "brakelab/scenes/sweep.h"
+#include "brakelab/sim/metrics.h"
+#include "brakelab/sim/run.h"
 
 namespace py = pybind11;
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "brakelab/plugin/core/run.h"
-#include "brakelab/scenes/scene.h"
+#include "brakelab/config/scene.h"
+#include "brakelab/sim/run.h"
 
 namespace brakelab {
 

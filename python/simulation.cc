@@ -1,6 +1,6 @@
 // brakelab.Simulation, a scene stepped one control period at a time by a controller in Python,
 // and brakelab.run(path, controller=f), the same loop driven by a callable (python/README.md,
-// "Controllers in the loop"). Both step app/scene_session.h's SceneSession with external
+// "Controllers in the loop"). Both step config/scene_session.h's SceneSession with external
 // commands, the construction and loop `brakelab run` uses with the scene's controller.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "brakelab/app/scene_session.h"
+#include "brakelab/config/scene_loader.h"
+#include "brakelab/config/scene_session.h"
 #include "brakelab/python/module.h"
-#include "brakelab/scenes/scene_loader.h"
 
 namespace brakelab {
 namespace {
@@ -42,7 +42,7 @@ constexpr Field<BrakeMeasurement> kObservationFields[] = {
     {"held", &BrakeMeasurement::held},
 };
 
-// The plants' true states (PlantState, plugin/core/plant.h; CarState, plugin/core/car_state.h).
+// The plants' true states (PlantState, vehicle/plant.h; CarState, vehicle/car_state.h).
 constexpr Field<PlantState> kQuarterStateFields[] = {
     {"t_s", &PlantState::t_s},
     {"theta", &PlantState::theta},

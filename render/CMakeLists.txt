@@ -9,7 +9,7 @@ pkg_check_modules(BRAKELAB_FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavforma
 find_package(Freetype REQUIRED)
 add_library(brakelab_render gl_context.cc gl_api.cc renderer.cc video_writer.cc)
 target_include_directories(brakelab_render PUBLIC $<BUILD_INTERFACE:${BRAKELAB_INCLUDE_DIR}>)
-target_link_libraries(brakelab_render PUBLIC brakelab_core
+target_link_libraries(brakelab_render PUBLIC brakelab_sim
   PRIVATE PkgConfig::BRAKELAB_OSMESA PkgConfig::BRAKELAB_EGL PkgConfig::BRAKELAB_FFMPEG
           Freetype::Freetype)
 # gl_api.h includes the GL headers and is used inside render/ only: not installed.

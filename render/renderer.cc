@@ -35,7 +35,7 @@ constexpr float kPi = std::numbers::pi_v<float>;
 constexpr const char* kFontPath = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 constexpr double kLaneSpacing_m = 3.5;
 // The car's road strip: three 3.5 m lanes (edge lines at ±5.25 m) and a 1.75 m shoulder of the
-// same surface each side. The physics road is unbounded in y (plugin/tire/road.h), so the
+// same surface each side. The physics road is unbounded in y (tire/road.h), so the
 // surface is drawn past the lines: a car that drifts off the lane is still on that surface.
 constexpr float kCarLaneHalf_m = 1.75f, kCarEdge_m = 5.25f, kCarStripHalf_m = 7.0f;
 // Tire force arrows: metres per newton (1 m per 2.5 kN; a 3 kN wheel load at μ 1.1 gives 1.3 m).
@@ -230,7 +230,7 @@ void main() {
 #endif
 })";
 
-// The car trace's columns (plugin/core/car_run.cc), looked up once by name.
+// The car trace's columns (sim/car_run.cc), looked up once by name.
 constexpr const char* kWheelColumnNames[] = {"omega_radps",    "slip", "slip_ref",
                                              "slip_angle_deg", "mu",   "fx_n",
                                              "fy_n",           "fz_n", "brake_torque_nm"};
@@ -1143,7 +1143,7 @@ struct Renderer::Impl {
     const float h = static_cast<float>(c.cg_height_m), r = static_cast<float>(c.radius_m);
     const float x = static_cast<float>(f.x_m), y = static_cast<float>(f.y_m);
     const float yaw = static_cast<float>(f.yaw_rad);
-    // Body attitude as the Bullet car reports it (plugin/core/car_state.h): R = Rz(ψ) Ry(θ) Rx(φ),
+    // Body attitude as the Bullet car reports it (vehicle/car_state.h): R = Rz(ψ) Ry(θ) Rx(φ),
     // θ > 0 nose down, φ > 0 right side down, about the CG at its height at rest.
     const Eigen::Affine3f b = Eigen::Translation3f(x, y, h) *
                               Eigen::AngleAxisf(yaw, Vec3::UnitZ()) *

@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "brakelab/plugin/core/car_def.h"
-#include "brakelab/plugin/core/run.h"
 #include "brakelab/render/gl_context.h"
+#include "brakelab/sim/run.h"
+#include "brakelab/vehicle/car_def.h"
 
 namespace brakelab {
 
-// A road segment along x: from start_m to the next segment's start (plugin/tire/road.h).
+// A road segment along x: from start_m to the next segment's start (tire/road.h).
 struct RoadStripe {
   double start_m = 0.0;
   std::string label;  // surface preset name ("custom", "tabulated" otherwise)
@@ -32,7 +32,7 @@ struct RoadPatchStripe {
 };
 
 // One vehicle on its own lane: its trace and what the view derives from it. The quarter car
-// sets `trace`; the 4-wheel car sets `table` (plugin/core/car_run.cc's columns) and `car`, from
+// sets `trace`; the 4-wheel car sets `table` (sim/car_run.cc's columns) and `car`, from
 // which the body is proportioned and the hubs placed (DeriveMassProperties).
 struct RenderLane {
   std::string label;  // controller name, shown on the lane and in the HUD

@@ -6,5 +6,6 @@ project(brakelab_consumer LANGUAGES CXX)
 find_package(brakelab 0.1 CONFIG REQUIRED)
 
 add_executable(consumer main.cc)
-# brakelab::plugin brings brakelab::core, ::tire, ::controller, Bullet (double) and Eigen.
+# brakelab::plugin brings brakelab::vehicle, ::tire, ::controller, ::common, Bullet (double) and
+# Eigen; the run loops are brakelab::sim.
 target_link_libraries(consumer PRIVATE brakelab::plugin)

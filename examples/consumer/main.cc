@@ -12,7 +12,7 @@
 #include "brakelab/controller/control_loop.h"
 #include "brakelab/plugin/bullet_car.h"
 #include "brakelab/plugin/bullet_quarter_car.h"
-#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/tire/burckhardt_tire.h"
 
 namespace {
 
@@ -46,7 +46,7 @@ bool Check(const char* what, double got, double expected, double rel_tol) {
 }
 
 // Quarter car, constant brake torque Tb below the friction limit: the wheel rolls at a small,
-// constant slip λ, so J ω' = R Fx − Tb with ω' = v'/R and m v' = −Fx (plugin/core/README.md)
+// constant slip λ, so J ω' = R Fx − Tb with ω' = v'/R and m v' = −Fx (vehicle/README.md)
 // give Fx = Tb / (R + J/(m R)) (part of Tb spins the wheel down), a constant deceleration, and
 // x = (v0² − v²) m / (2 Fx). ω' = (1 − λ) v'/R exactly; dropping (1 − λ) costs 0.1 % here.
 // Checked down to 1 m/s: below the slip speed floor the regularised slip lets the force fade.

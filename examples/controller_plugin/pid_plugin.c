@@ -6,7 +6,7 @@
  *   e  = λd − λ,   Tb = clamp(kp e + I − kd x2, 0, Tmax),   I += ki e Ts unless saturated in the
  *   direction e pushes, then I is clamped to [−Tmax, 2 Tmax].
  * Written in the same operation order, so with the same gains its runs match the built-in's bit
- * for bit (tests/scenes/controller_plugin_test.cc). */
+ * for bit (tests/config/controller_plugin_test.cc). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -8,7 +8,7 @@ endif()
 brakelab_test(app_test SOURCES run_command_test.cc sweep_command_test.cc parallel_runs_test.cc
   out_dir_test.cc car_runs_test.cc controller_plugin_runs_test.cc regtest_test.cc
   trace_stream_test.cc trace_npy_test.cc plugin_misbehaviour_test.cc render_signals_test.cc
-  scene_session_test.cc worker_pool_test.cc
+  worker_pool_test.cc
   LIBS brakelab_app ${app_filter})
 add_dependencies(app_test brakelab pid_plugin test_crash_plugin test_misbehave_plugin)
 if(BRAKELAB_RENDER)

@@ -12,8 +12,8 @@
 #include "brakelab/app/commands.h"
 #include "brakelab/app/parallel_runs.h"
 #include "brakelab/app/sweep_command.h"
-#include "brakelab/plugin/core/metrics.h"
-#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/config/scene_loader.h"
+#include "brakelab/sim/metrics.h"
 
 namespace brakelab {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <cstring>
 
-#include "brakelab/plugin/core/metrics.h"
-#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/config/scene_loader.h"
+#include "brakelab/sim/metrics.h"
 
 namespace brakelab {
 namespace {
@@ -24,7 +24,7 @@ void ExpectSameRuns(const std::vector<RunResult>& a, const std::vector<RunResult
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(HashTrace(a[i].trace), HashTrace(b[i].trace)) << i;
-    // Every metric of the table (plugin/core/metrics.h) except the wall-clock time.
+    // Every metric of the table (sim/metrics.h) except the wall-clock time.
     std::string differs;
     EXPECT_TRUE(SameMetrics(a[i].summary, b[i].summary, &differs)) << i << ": " << differs;
     EXPECT_EQ(0, std::memcmp(&a[i].ledger, &b[i].ledger, sizeof(PlantLedger))) << i;

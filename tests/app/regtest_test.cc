@@ -11,7 +11,7 @@
 #include "brakelab/app/commands.h"
 #include "brakelab/app/figures.h"
 #include "brakelab/app/regtest_command.h"
-#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/config/scene_loader.h"
 #include "brakelab/tests/support/refusal.h"
 
 namespace brakelab {

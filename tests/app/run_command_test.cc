@@ -16,9 +16,9 @@
 #include "brakelab/app/out_dir.h"
 #include "brakelab/app/publish.h"
 #include "brakelab/app/version.h"
-#include "brakelab/plugin/core/metrics.h"
-#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/sim/metrics.h"
 #include "brakelab/tests/app/brakelab_process.h"
+#include "brakelab/tire/burckhardt_tire.h"
 
 namespace brakelab {
 namespace {

@@ -18,7 +18,7 @@
 #include "brakelab/app/commands.h"
 #include "brakelab/app/output.h"
 #include "brakelab/app/parallel_runs.h"
-#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/config/scene_loader.h"
 #include "brakelab/tests/app/brakelab_process.h"
 
 namespace brakelab {

@@ -15,7 +15,7 @@
 #include "brakelab/app/output.h"
 #include "brakelab/app/parallel_runs.h"
 #include "brakelab/app/publish.h"
-#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/config/scene_loader.h"
 #include "brakelab/tests/app/brakelab_process.h"
 
 namespace brakelab {
@@ -30,7 +30,7 @@ fs::path FreshDir(const std::string& name) {
   return d;
 }
 
-// summary.json without its one non-deterministic line (wall_time_s, plugin/core/metrics.cc).
+// summary.json without its one non-deterministic line (wall_time_s, sim/metrics.cc).
 std::string WithoutWallTime(const std::string& json) {
   std::istringstream in(json);
   std::string out, line;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 
 namespace brakelab {
 namespace {

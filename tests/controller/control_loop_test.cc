@@ -5,8 +5,8 @@
 #include <memory>
 #include <vector>
 
+#include "brakelab/common/config_error.h"
 #include "brakelab/controller/basic_controllers.h"
-#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 
 namespace brakelab {
 namespace {

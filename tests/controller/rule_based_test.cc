@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 
 namespace brakelab {
 namespace {

@@ -9,9 +9,9 @@
 #include <utility>
 #include <vector>
 
+#include "brakelab/common/config_error.h"
 #include "brakelab/controller/speed_estimator.h"
 #include "brakelab/controller/surface_identifier.h"
-#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {
@@ -320,7 +320,7 @@ TEST(SurfaceIdentifier, BrakesWithinOnePercentOfThePeakFrictionOfCurvesItWasNeve
 TEST(SurfaceIdentifier, UsesNearlyThePeakFrictionOfTheNewSurface150MsAfterAMuJump) {
   // Dry asphalt → snow and snow → dry asphalt after 0.5 s. This wheel's slip does not react to
   // the jump (a braked wheel's does, and sweeps the new curve: λd within 0.02 of λ* in 0.15 s on
-  // the μ-jump scenes, tests/scenes/identified_reference_test.cc), so only the dither shows the
+  // the μ-jump scenes, tests/config/identified_reference_test.cc), so only the dither shows the
   // new curve: 0.15 s after the jump the friction used is within 3 % of the new maximum.
   const auto dry = Burckhardt(1.2801, 23.99, 0.52), snow = Burckhardt(0.1946, 94.129, 0.0646);
   for (const auto& [from, to] : {std::pair{dry, snow}, std::pair{snow, dry}}) {

@@ -8,9 +8,9 @@
 #include <numbers>
 #include <vector>
 
+#include "brakelab/common/config_error.h"
 #include "brakelab/controller/sensors.h"
 #include "brakelab/controller/speed_estimator.h"
-#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

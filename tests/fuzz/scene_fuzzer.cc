@@ -10,8 +10,8 @@
 #include <string>
 #include <string_view>
 
-#include "brakelab/scenes/scene_loader.h"
-#include "brakelab/scenes/sweep.h"
+#include "brakelab/config/scene_loader.h"
+#include "brakelab/config/sweep.h"
 
 namespace {
 

@@ -17,10 +17,14 @@ refuse() { if [ -e "$prefix/$1" ]; then echo "should not be installed: $1"; fail
 expect bin/brakelab
 expect include/brakelab/plugin/bullet_quarter_car.h
 expect include/brakelab/plugin/bullet_car.h
-expect include/brakelab/plugin/core/run.h
-expect include/brakelab/plugin/tire/road.h
+expect include/brakelab/sim/run.h
+expect include/brakelab/tire/road.h
 expect include/brakelab/controller/control_loop.h
+expect include/brakelab/config/scene_loader.h
+# The old paths forward to the new ones for one release (cmake/brakelab_moved.cmake).
+expect include/brakelab/plugin/core/run.h
 expect include/brakelab/scenes/scene_loader.h
+grep -q "brakelab/sim/run.h" "$prefix/include/brakelab/plugin/core/run.h" || { echo "plugin/core/run.h does not forward"; fail=1; }
 expect lib/cmake/brakelab/brakelabConfig.cmake
 expect lib/cmake/brakelab/brakelabConfigVersion.cmake
 expect lib/libbrakelab_plugin.a

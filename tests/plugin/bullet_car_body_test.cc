@@ -1,5 +1,5 @@
 // The Bullet car's body against the linear pitch-plane and roll-plane closed forms of
-// plugin/core/body_modes.h (docs/design.md §9, "Body pitch and roll: closed forms and the Bullet
+// vehicle/body_modes.h (docs/design.md §9, "Body pitch and roll: closed forms and the Bullet
 // car"): a braking step and a steering step, each measured for its frequency, damping, overshoot
 // and steady value. Both step schemes, as in bullet_car_test.cc.
 #include <gtest/gtest.h>
@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "brakelab/plugin/bullet_car.h"
-#include "brakelab/plugin/core/body_modes.h"
 #include "brakelab/tests/support/braking_fixture.h"
 #include "brakelab/tests/support/car_schemes.h"
 #include "brakelab/tests/support/step_features.h"
 #include "brakelab/tests/support/user_world.h"
+#include "brakelab/vehicle/body_modes.h"
 
 namespace brakelab {
 namespace {

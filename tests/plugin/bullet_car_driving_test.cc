@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "brakelab/plugin/bullet_car_plant.h"
-#include "brakelab/plugin/core/body_modes.h"
-#include "brakelab/plugin/core/double_track_plant.h"
 #include "brakelab/tests/support/driving.h"
+#include "brakelab/vehicle/body_modes.h"
+#include "brakelab/vehicle/double_track_plant.h"
 
 namespace brakelab {
 namespace {
@@ -46,7 +46,7 @@ TEST(BulletCarDriving, CoastsDownUnderDragAsTheClosedFormOfTheQuadraticLaw) {
 }
 
 // A constant drive torque: (m + 4 J/R²) v' = Σ T/R, and the body squats by
-// −a (m h + 4 J/R)/(k_e L² − G) (plugin/core/body_modes.h), 200 N·m per rear wheel for 3 s.
+// −a (m h + 4 J/R)/(k_e L² − G) (vehicle/body_modes.h), 200 N·m per rear wheel for 3 s.
 // Measured 3.6 mm/s above the closed form: the squat loads the rear tires, so their lever (the
 // hubs' height) is 0.8 mm short of R (+0.23 % force), less the driven wheels' slip (−2.6 mm/s).
 // The pitch: 0.7 % short, the braking step's settled-geometry margin (1.5 %, docs/design.md §9).

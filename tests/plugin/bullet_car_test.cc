@@ -13,9 +13,9 @@
 #include <numbers>
 #include <string>
 
+#include "brakelab/common/config_error.h"
 #include "brakelab/controller/absmc.h"
 #include "brakelab/controller/basic_controllers.h"
-#include "brakelab/controller/validate.h"
 #include "brakelab/plugin/bullet_car_plant.h"
 #include "brakelab/tests/support/braking_fixture.h"
 #include "brakelab/tests/support/car_schemes.h"

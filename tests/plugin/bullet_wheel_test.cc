@@ -8,9 +8,9 @@
 #include <memory>
 #include <vector>
 
-#include "brakelab/plugin/tire/burckhardt_tire.h"
 #include "brakelab/tests/support/braking_fixture.h"
 #include "brakelab/tests/support/user_world.h"
+#include "brakelab/tire/burckhardt_tire.h"
 
 namespace brakelab {
 namespace {

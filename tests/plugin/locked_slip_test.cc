@@ -1,14 +1,14 @@
-// Tire relaxation below the speed floor (plugin/tire/relaxation.h TireSlipRatio; docs/design.md
+// Tire relaxation below the speed floor (tire/relaxation.h TireSlipRatio; docs/design.md
 // §9): a sliding wheel reads slip 1 at every speed down to the stop, on both vehicles and both
 // plants, and the low-speed end of a rolling stop is stable.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 #include "brakelab/plugin/bullet_car_plant.h"
-#include "brakelab/plugin/core/double_track_plant.h"
 #include "brakelab/tests/support/braking_fixture.h"
+#include "brakelab/vehicle/double_track_plant.h"
 
 namespace brakelab {
 namespace {

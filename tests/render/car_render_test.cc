@@ -15,9 +15,9 @@
 #include "brakelab/app/commands.h"
 #include "brakelab/app/parallel_runs.h"
 #include "brakelab/app/render_command.h"
+#include "brakelab/config/scene_loader.h"
 #include "brakelab/render/renderer.h"
 #include "brakelab/render/video_writer.h"
-#include "brakelab/scenes/scene_loader.h"
 #include "brakelab/tests/render/run_and_render.h"
 #include "brakelab/tests/support/braking_fixture.h"
 

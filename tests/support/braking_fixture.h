@@ -9,9 +9,9 @@
 #include "brakelab/controller/basic_controllers.h"
 #include "brakelab/controller/control_loop.h"
 #include "brakelab/plugin/bullet_plant.h"
-#include "brakelab/plugin/core/analytic_plant.h"
-#include "brakelab/plugin/core/run.h"
-#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/sim/run.h"
+#include "brakelab/tire/burckhardt_tire.h"
+#include "brakelab/vehicle/analytic_plant.h"
 
 namespace brakelab::testing {
 

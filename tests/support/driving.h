@@ -7,11 +7,11 @@
 #include <cmath>
 #include <memory>
 
-#include "brakelab/plugin/core/car_plant.h"
-#include "brakelab/plugin/core/driver.h"
-#include "brakelab/plugin/core/powertrain.h"
-#include "brakelab/plugin/tire/burckhardt_tire.h"
-#include "brakelab/plugin/tire/road.h"
+#include "brakelab/tire/burckhardt_tire.h"
+#include "brakelab/tire/road.h"
+#include "brakelab/vehicle/car_plant.h"
+#include "brakelab/vehicle/driver.h"
+#include "brakelab/vehicle/powertrain.h"
 
 namespace brakelab::testing {
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "brakelab/plugin/tire/tire_model.h"
+#include "brakelab/tire/tire_model.h"
 
 namespace brakelab::testing {
 

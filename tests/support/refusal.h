@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/config/scene_loader.h"
 
 namespace brakelab::testing {
 

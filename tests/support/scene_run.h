@@ -5,9 +5,9 @@
 #include <array>
 #include <memory>
 
-#include "brakelab/plugin/core/car_run.h"
-#include "brakelab/plugin/core/run.h"
-#include "brakelab/scenes/scene_loader.h"
+#include "brakelab/config/scene_loader.h"
+#include "brakelab/sim/car_run.h"
+#include "brakelab/sim/run.h"
 
 namespace brakelab::testing {
 

@@ -1,5 +1,5 @@
 // A step response's features, read the same way off a plant's trace and off a closed form
-// (tests/plugin/bullet_car_body_test.cc, tests/core/double_track_plant_test.cc).
+// (tests/plugin/bullet_car_body_test.cc, tests/vehicle/double_track_plant_test.cc).
 #ifndef BRAKELAB_TESTS_SUPPORT_STEP_FEATURES_H_
 #define BRAKELAB_TESTS_SUPPORT_STEP_FEATURES_H_
 

@@ -1,11 +1,11 @@
-#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/tire/burckhardt_tire.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 
 namespace brakelab {
 namespace {

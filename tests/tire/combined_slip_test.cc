@@ -1,4 +1,4 @@
-// TireModel::Force, the resultant-slip combined force every curve inherits (plugin/tire/README.md,
+// TireModel::Force, the resultant-slip combined force every curve inherits (tire/README.md,
 // "Combined slip"), on the seven Burckhardt presets and on a tabulated curve.
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "brakelab/plugin/tire/burckhardt_tire.h"
-#include "brakelab/plugin/tire/tabulated_tire.h"
+#include "brakelab/tire/burckhardt_tire.h"
+#include "brakelab/tire/tabulated_tire.h"
 
 namespace brakelab {
 namespace {

@@ -1,4 +1,4 @@
-#include "brakelab/plugin/tire/pacejka_tire.h"
+#include "brakelab/tire/pacejka_tire.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 
 namespace brakelab {
 namespace {

@@ -1,12 +1,12 @@
-#include "brakelab/plugin/tire/relaxation.h"
+#include "brakelab/tire/relaxation.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
+#include "brakelab/common/config_error.h"
 #include "brakelab/controller/slip.h"
-#include "brakelab/controller/validate.h"
 
 namespace brakelab {
 namespace {

@@ -1,11 +1,11 @@
-#include "brakelab/plugin/tire/road.h"
+#include "brakelab/tire/road.h"
 
 #include <gtest/gtest.h>
 
 #include <memory>
 
-#include "brakelab/controller/validate.h"
-#include "brakelab/plugin/tire/burckhardt_tire.h"
+#include "brakelab/common/config_error.h"
+#include "brakelab/tire/burckhardt_tire.h"
 
 namespace brakelab {
 namespace {

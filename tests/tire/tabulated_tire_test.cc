@@ -1,10 +1,10 @@
-#include "brakelab/plugin/tire/tabulated_tire.h"
+#include "brakelab/tire/tabulated_tire.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "brakelab/controller/validate.h"
+#include "brakelab/common/config_error.h"
 
 namespace brakelab {
 namespace {

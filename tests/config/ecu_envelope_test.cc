@@ -1,0 +1,132 @@
+// The ECU on its own sensors with nothing but `sensors.oracle = false` set (docs/design.md §10,
+// "Sensors and speed estimation"), on cases no scene uses: a preset at θ in [0.5, 1] from 10 to
+// 40 m/s, on both vehicles and both plants, with the slip reference at the true λ*
+// (`reference.type = "optimal"`, so that what is measured is the ECU's speed estimate, not the
+// surface identification). Every stop holds its wheels out of lock above 15 km/h, stays within
+// 5 % of the ideal stop, and keeps |v̂ − v| within the slip error the estimator accepts,
+// ε v + 0.05 m/s, while the car is faster than the speed below which it stops re-anchoring.
+// Half the quarter-car draws also carry an accelerometer with a bias up to its 0.5 m/s² bound
+// and an ECU whose nominal mass is up to 4 % off. Seeded: the same draws every time.
+// BRAKELAB_ECU_ENVELOPE_CASES=N runs N analytic cases per vehicle instead of the CI size.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "brakelab/config/scene_loader.h"
+#include "brakelab/tests/support/scene_run.h"
+#include "brakelab/tire/burckhardt_tire.h"
+
+namespace brakelab {
+namespace {
+
+std::string Set(const std::string& key, double value) {
+  std::ostringstream os;
+  os.precision(17);
+  os << key << "=" << value;
+  return os.str();
+}
+
+int Cases(int ci_default) {
+  const char* n = std::getenv("BRAKELAB_ECU_ENVELOPE_CASES");
+  return n ? std::max(1, std::atoi(n)) : ci_default;
+}
+
+struct Draw {
+  std::vector<std::string> sets;
+  std::string description;
+};
+
+Draw DrawCase(std::mt19937_64& rng, bool car, bool perturb_ecu) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto& names = BurckhardtPresetNames();
+  const std::string surface = names[static_cast<size_t>(u(rng) * names.size()) % names.size()];
+  const double theta = 0.5 + 0.5 * u(rng), v0 = 10.0 + 30.0 * u(rng);
+  Draw d;
+  d.sets = {"sensors.oracle=false",   "reference.type=\"optimal\"",
+            "sim.max_time_s=300",     "road.surface=\"" + surface + "\"",
+            Set("tire.theta", theta), Set("vehicle.initial_speed_mps", v0)};
+  std::ostringstream os;
+  os.precision(3);
+  os << surface << " θ " << theta << " from " << v0 << " m/s";
+  if (perturb_ecu && !car) {
+    const double bias = -0.5 + u(rng), mass = 342.0 * (0.96 + 0.08 * u(rng));
+    d.sets.push_back("sensors.accelerometer=true");
+    d.sets.push_back(Set("sensors.accel_bias_mps2", bias));
+    d.sets.push_back("sensors.accel_noise_mps2=0.1");
+    d.sets.push_back(Set("controller.model_mass_kg", mass));
+    os << ", accelerometer bias " << bias << " m/s², nominal mass " << mass << " kg";
+  }
+  d.description = os.str();
+  return d;
+}
+
+struct Outcome {
+  RunSummary summary;
+  std::vector<double> t, v, v_hat;
+};
+
+Outcome Run(const std::string& scene, const std::vector<std::string>& sets, bool car) {
+  const Scene s = LoadScene(std::string(BRAKELAB_SOURCE_DIR) + "/scenes/" + scene, sets);
+  Outcome o;
+  if (car) {
+    const RunResult r = testing::RunCarScene(s);
+    o.summary = r.summary;
+    o.t = r.table.ColumnValues("t_s");
+    o.v = r.table.ColumnValues("v_mps");
+    o.v_hat = r.table.ColumnValues("v_est_mps");
+  } else {
+    const RunResult r = testing::RunQuarterCarScene(s);
+    o.summary = r.summary;
+    for (const TraceRow& row : r.trace) {
+      o.t.push_back(row.t_s);
+      o.v.push_back(row.v_mps);
+      o.v_hat.push_back(row.v_est_mps);
+    }
+  }
+  return o;
+}
+
+void ExpectTheEnvelope(const std::string& scene, bool car, const std::string& plant, int cases,
+                       std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const SensorDef defaults;
+  for (int i = 0; i < cases; ++i) {
+    Draw d = DrawCase(rng, car, i % 2 == 1);
+    d.sets.push_back("sim.plant=\"" + plant + "\"");
+    SCOPED_TRACE(d.description);
+    const Outcome o = Run(scene, d.sets, car);
+    EXPECT_TRUE(o.summary.stopped);
+    EXPECT_FALSE(o.summary.wheel_locked);
+    EXPECT_LE(o.summary.distance_ratio, 1.05);
+    double worst = -1e9;
+    for (size_t k = 0; k < o.v.size() && o.v[k] > defaults.release_min_speed_mps; ++k) {
+      worst =
+          std::max(worst, std::abs(o.v_hat[k] - o.v[k]) - (defaults.release_error * o.v[k] + 0.05));
+    }
+    EXPECT_LE(worst, 0.0) << "|v̂ − v| beyond ε v + 0.05 m/s";
+  }
+}
+
+TEST(EcuEnvelope, HoldsTheQuarterCarsWheelOutOfLockOnTheAnalyticPlant) {
+  ExpectTheEnvelope("ndo_dry_asphalt_20.toml", false, "analytic", Cases(16), 20261);
+}
+
+TEST(EcuEnvelope, HoldsTheQuarterCarsWheelOutOfLockOnBullet) {
+  ExpectTheEnvelope("ndo_dry_asphalt_20.toml", false, "bullet", 2, 20262);
+}
+
+TEST(EcuEnvelope, HoldsTheCarsWheelsOutOfLockOnTheAnalyticPlant) {
+  ExpectTheEnvelope("car_dry_100kmh.toml", true, "analytic", Cases(8), 20263);
+}
+
+TEST(EcuEnvelope, HoldsTheCarsWheelsOutOfLockOnBullet) {
+  ExpectTheEnvelope("car_dry_100kmh.toml", true, "bullet", 2, 20264);
+}
+
+}  // namespace
+}  // namespace brakelab

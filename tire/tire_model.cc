@@ -1,0 +1,33 @@
+#include "brakelab/tire/tire_model.h"
+
+#include <cmath>
+
+namespace brakelab {
+
+// Resultant-slip combined force (tire/README.md, "Combined slip").
+TireForce TireModel::Force(const TireSlip& in) const {
+  TireForce f;
+  if (!(in.fz_n > 0.0)) return f;
+  const double s_long = in.slip_ratio * std::cos(in.slip_angle_rad);
+  const double s_side = std::sin(in.slip_angle_rad);
+  if (s_side == 0.0) {
+    // Exactly the pure-longitudinal force μ(κ) Fz (no rounding through the resultant).
+    f.fx_n = in.fz_n * Mu(in.slip_ratio);
+    return f;
+  }
+  const double s = std::hypot(s_long, s_side);
+  const double mu = Mu(s);  // s > 0 here
+  f.fx_n = in.fz_n * mu * s_long / s;
+  f.fy_n = -in.fz_n * mu * s_side / s;
+  return f;
+}
+
+TireForce TireModel::MirroredForce(const TireSlip& slip) const {
+  if (mirror_symmetric()) return Force(slip);
+  TireForce f = Force(TireSlip{slip.slip_ratio, -slip.slip_angle_rad, slip.fz_n});
+  f.fy_n = -f.fy_n;
+  f.mz_nm = -f.mz_nm;
+  return f;
+}
+
+}  // namespace brakelab
