@@ -77,6 +77,7 @@ add_subdirectory(tire)
 add_subdirectory(vehicle)
 add_subdirectory(sim)
 add_subdirectory(plugin)
+add_subdirectory(regulation)
 add_subdirectory(config)
 include(brakelab_moved)  # the old header paths and target names, for one release
 brakelab_install_moved_headers()

@@ -17,7 +17,6 @@
 #include "brakelab/app/parallel_runs.h"
 #include "brakelab/app/publish.h"
 #include "brakelab/common/config_error.h"
-#include "brakelab/config/key_reader.h"
 #include "brakelab/config/registry.h"
 #include "brakelab/config/scene_loader.h"
 
@@ -26,91 +25,8 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kKmh = 1.0 / 3.6;  // m/s per km/h
-
-std::string Fixed(double x, int decimals) {
-  if (!std::isfinite(x)) return "nan";
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(decimals);
-  os << x;
-  return os.str();
-}
-
-// An array of strings (`set`, `no_lock_wheels`); each element's position is kept for messages.
-std::vector<std::pair<std::string, Pos>> StringArray(KeyReader& r, std::string_view key) {
-  std::vector<std::pair<std::string, Pos>> out;
-  const toml::node* n = r.Get(key);
-  if (!n) return out;
-  const auto* a = n->as_array();
-  if (!a) r.Fail(*n, r.Full(key), "expected an array of strings, got " + TypeName(*n));
-  for (const toml::node& e : *a) {
-    const auto* s = e.as_string();
-    if (!s) r.Fail(e, r.Full(key), "expected an array of strings, found " + TypeName(e));
-    out.emplace_back(s->get(), PosOf(e, r.file()));
-  }
-  return out;
-}
-
-std::vector<std::string> WheelNames(const Scene& scene) {
-  if (!scene.is_car()) return {"wheel"};
-  return {kCarWheelNames.begin(), kCarWheelNames.end()};
-}
-
-// Loads a test's scene; a refused `set` entry is reported at its place in the suite file, any
-// other refusal (the scene file's own) behind the test's `scene` key.
-Scene LoadTestScene(const std::string& path, const std::vector<std::pair<std::string, Pos>>& sets,
-                    const Pos& scene_pos, const std::string& key) {
-  std::vector<std::string> overrides;
-  for (const auto& s : sets) overrides.push_back(s.first);
-  try {
-    return LoadScene(path, overrides);
-  } catch (const SceneError& e) {
-    for (size_t j = 0; j < sets.size(); ++j) {
-      if (e.file() == "--set " + sets[j].first) {
-        const Pos& p = sets[j].second;
-        throw SceneError(p.file, p.line, p.column, e.key(), e.message() + " (set in " + key + ")");
-      }
-    }
-    throw SceneError(scene_pos.file, scene_pos.line, scene_pos.column, key + ".scene",
-                     std::string(e.what()));
-  }
-}
 
 // ---- running ---------------------------------------------------------------------------------
-
-// The ABS (or controller-under-test) stop of a test: the adhesion procedure starts it at
-// 55 km/h and ends it just below 15 km/h (lock is judged above the stop speed, docs/design.md §6).
-Scene AbsStopScene(Scene scene, const RegtestCase& t) {
-  if (t.procedure != RegtestProcedure::kAdhesionUtilisation) return scene;
-  const AdhesionProcedure& a = t.adhesion;
-  (scene.is_car() ? scene.car.initial_speed_mps : scene.vehicle.initial_speed_mps) =
-      a.abs_start_kmh * kKmh;
-  scene.run.stop_speed_mps = std::min(scene.run.stop_speed_mps, 0.9 * a.abs_to_kmh * kKmh);
-  scene.run.max_time_s = std::max(scene.run.max_time_s, 120.0);
-  return scene;
-}
-
-// A single-axle stop without ABS (Annex 6: one axle braked, 50 km/h, ended below 20 km/h): the
-// constant brake at `torque_nm` per wheel on `axle` (0 front, 1 rear; the quarter car: its wheel).
-Scene AxleStopScene(Scene scene, const RegtestCase& t, int axle, double torque_nm) {
-  const AdhesionProcedure& a = t.adhesion;
-  (scene.is_car() ? scene.car.initial_speed_mps : scene.vehicle.initial_speed_mps) =
-      a.axle_start_kmh * kKmh;
-  scene.run.stop_speed_mps = std::min(scene.run.stop_speed_mps, 0.9 * a.axle_to_kmh * kKmh);
-  scene.run.max_time_s = std::max(scene.run.max_time_s, 120.0);
-  scene.controller.type = "constant";
-  if (torque_nm > 0) scene.brake.rate_limit_nmps = torque_nm / a.axle_apply_time_s;
-  ConstantParams& p = scene.controller.MutableParams<ConstantParams>("constant");
-  if (scene.is_car()) {
-    p.torque_nm = axle == 0 ? torque_nm : 0.0;
-    p.rear_torque_nm = axle == 0 ? 0.0 : torque_nm;
-  } else {
-    p.torque_nm = torque_nm;
-    p.rear_torque_nm.reset();
-  }
-  return scene;
-}
 
 bool AxleLocked(const RunSummary& s, int axle) {
   if (!s.is_car()) return s.wheel_locked;
@@ -190,7 +106,7 @@ void AdhesionMarkdown(std::ostream& md, const AdhesionResult& a, const AdhesionP
         "takes the mean of the best runs within 5 % of t_min; the simulation is "
         "deterministic, so the torque is bisected to the highest one that does not lock "
         "the axle (to "
-     << Fixed(100 * p.torque_resolution, 1) << " %) and the best unlocked stop is used.\n";
+     << FormatFixed(100 * p.torque_resolution, 1) << " %) and the best unlocked stop is used.\n";
   if (car) {
     md << "- k_f = (z_m P g − " << p.front_braked_resistance
        << " F_r) / (F_f + (h/E) z_m P g), k_r = (z_m P g − " << p.rear_braked_resistance
@@ -200,28 +116,28 @@ void AdhesionMarkdown(std::ostream& md, const AdhesionResult& a, const AdhesionP
        << "- k_M = (k_f F_f,dyn + k_r F_r,dyn)/(P g), F_f,dyn = F_f + (h/E) z_AL P g, "
           "F_r,dyn = F_r − (h/E) z_AL P g.\n\n"
        << "| quantity | value |\n|---|---|\n"
-       << "| front axle: torque per wheel, z_m, k_f | " << Fixed(a.torque_front, 1) << " N·m, "
-       << Fixed(a.z_front, 4) << ", " << Fixed(a.k_front, 4) << " |\n"
-       << "| rear axle: torque per wheel, z_m, k_r | " << Fixed(a.torque_rear, 1) << " N·m, "
-       << Fixed(a.z_rear, 4) << ", " << Fixed(a.k_rear, 4) << " |\n";
+       << "| front axle: torque per wheel, z_m, k_f | " << FormatFixed(a.torque_front, 1)
+       << " N·m, " << FormatFixed(a.z_front, 4) << ", " << FormatFixed(a.k_front, 4) << " |\n"
+       << "| rear axle: torque per wheel, z_m, k_r | " << FormatFixed(a.torque_rear, 1) << " N·m, "
+       << FormatFixed(a.z_rear, 4) << ", " << FormatFixed(a.k_rear, 4) << " |\n";
   } else {
     md << "- The quarter car has one wheel and no other axle: k = z_m.\n\n"
        << "| quantity | value |\n|---|---|\n"
-       << "| wheel: torque, z_m = k | " << Fixed(a.torque_front, 1) << " N·m, "
-       << Fixed(a.z_front, 4) << " |\n";
+       << "| wheel: torque, z_m = k | " << FormatFixed(a.torque_front, 1) << " N·m, "
+       << FormatFixed(a.z_front, 4) << " |\n";
   }
-  md << "| surface μmax at the start (the true k) | " << Fixed(a.mu_max, 4) << " |\n";
+  md << "| surface μmax at the start (the true k) | " << FormatFixed(a.mu_max, 4) << " |\n";
   // A controller whose run failed has no values (NaN).
   const auto at = [](const std::map<std::string, double>& m, const std::string& c) {
     const auto it = m.find(c);
     return it == m.end() ? kNaN : it->second;
   };
   for (const std::string& c : controllers) {
-    md << "| " << c << ": z_AL, k_M, ε | " << Fixed(at(a.z_al, c), 4) << ", "
-       << Fixed(at(a.k_m, c), 4) << ", " << Fixed(at(a.epsilon, c), 4) << " |\n";
+    md << "| " << c << ": z_AL, k_M, ε | " << FormatFixed(at(a.z_al, c), 4) << ", "
+       << FormatFixed(at(a.k_m, c), 4) << ", " << FormatFixed(at(a.epsilon, c), 4) << " |\n";
     if (car) {
       md << "| " << c << ": ε without the rolling-resistance terms (for information) | "
-         << Fixed(at(a.epsilon_free, c), 4) << " |\n";
+         << FormatFixed(at(a.epsilon_free, c), 4) << " |\n";
     }
   }
   md << "\n";
@@ -261,303 +177,16 @@ void StrategyMarkdown(std::ostream& md,
         "| a wheel locked |\n|---|---|---|---|---|---|\n";
   for (const auto& [label, run] : runs) {
     const RunSummary& r = run->summary;
-    md << "| " << label << " | " << Fixed(r.stopping_distance_m, 2)
-       << (r.stopped ? "" : " (not stopped)") << " | " << Fixed(r.heading_change_deg, 1) << " | "
-       << Fixed(r.max_yaw_rate_degps, 1) << " | " << Fixed(MaxAbsLateralOffset(run->table), 2)
-       << " | " << (r.wheel_locked ? "yes" : "no") << " |\n";
+    md << "| " << label << " | " << FormatFixed(r.stopping_distance_m, 2)
+       << (r.stopped ? "" : " (not stopped)") << " | " << FormatFixed(r.heading_change_deg, 1)
+       << " | " << FormatFixed(r.max_yaw_rate_degps, 1) << " | "
+       << FormatFixed(MaxAbsLateralOffset(run->table), 2) << " | "
+       << (r.wheel_locked ? "yes" : "no") << " |\n";
   }
   md << "\n";
 }
 
 }  // namespace
-
-// ---- pure parts ------------------------------------------------------------------------------
-
-double CrossingTime(const std::vector<double>& t, const std::vector<double>& v, double speed_mps) {
-  for (size_t i = 1; i < t.size() && i < v.size(); ++i) {
-    if (v[i - 1] > speed_mps && v[i] <= speed_mps) {
-      const double f = (v[i - 1] - speed_mps) / (v[i - 1] - v[i]);
-      return t[i - 1] + f * (t[i] - t[i - 1]);
-    }
-  }
-  return kNaN;
-}
-
-double BrakingRate(const std::vector<double>& t, const std::vector<double>& v, double from_kmh,
-                   double to_kmh, double constant_s) {
-  const double t0 = CrossingTime(t, v, from_kmh * kKmh);
-  const double t1 = CrossingTime(t, v, to_kmh * kKmh);
-  if (!std::isfinite(t0) || !std::isfinite(t1) || !(t1 > t0)) return kNaN;
-  return constant_s / (t1 - t0);
-}
-
-double FrontAxleAdhesion(double z_m, const AxleLoads& l, double rear_resistance) {
-  const double force = z_m * l.mass_kg * l.gravity_mps2;
-  return (force - rear_resistance * l.rear_n) / (l.front_n + l.cg_height_m / l.wheelbase_m * force);
-}
-
-double RearAxleAdhesion(double z_m, const AxleLoads& l, double front_resistance) {
-  const double force = z_m * l.mass_kg * l.gravity_mps2;
-  return (force - front_resistance * l.front_n) /
-         (l.rear_n - l.cg_height_m / l.wheelbase_m * force);
-}
-
-double WeightedAdhesion(double k_f, double k_r, double z_al, const AxleLoads& l) {
-  const double transfer = l.cg_height_m / l.wheelbase_m * z_al * l.mass_kg * l.gravity_mps2;
-  return (k_f * (l.front_n + transfer) + k_r * (l.rear_n - transfer)) /
-         (l.mass_kg * l.gravity_mps2);
-}
-
-double MaxAbsLateralOffset(const TraceTable& table) {
-  const auto it = std::find(table.columns.begin(), table.columns.end(), "y_m");
-  if (it == table.columns.end()) return 0.0;
-  const size_t c = static_cast<size_t>(it - table.columns.begin());
-  double m = 0.0;
-  for (size_t i = 0; i < table.rows(); ++i) m = std::max(m, std::abs(table.at(i, c)));
-  return m;
-}
-
-std::vector<RegtestCheck> EvaluateCriteria(const RegtestCriteria& c, const RegtestMeasurement& m) {
-  std::vector<RegtestCheck> out;
-  if (!c.no_lock_wheels.empty()) {
-    RegtestCheck k{"no_lock", "", "", true, 0.0, 0.0};
-    std::string locked, missing, names;
-    for (const std::string& w : c.no_lock_wheels) {
-      names += (names.empty() ? "" : ", ") + w;
-      const auto it = std::find_if(m.wheel_locked.begin(), m.wheel_locked.end(),
-                                   [&](const auto& p) { return p.first == w; });
-      if (it == m.wheel_locked.end()) {
-        missing += (missing.empty() ? "" : ", ") + w;
-      } else if (it->second) {
-        locked += (locked.empty() ? "" : ", ") + w;
-      }
-      k.measured_value += it == m.wheel_locked.end() || it->second;  // failing wheels, against 0
-    }
-    k.pass = locked.empty() && missing.empty();
-    k.measured = !missing.empty() ? "no wheel " + missing
-                 : locked.empty() ? "none locked"
-                                  : locked + " locked";
-    k.limit = names + " unlocked";
-    out.push_back(k);
-  }
-  if (c.max_stopping_distance_m) {
-    RegtestCheck k{"max_stopping_distance_m", "",
-                   "≤ " + Fixed(*c.max_stopping_distance_m, 2) + " m", false};
-    k.pass = m.stopped && m.stopping_distance_m <= *c.max_stopping_distance_m;
-    k.measured = m.stopped ? Fixed(m.stopping_distance_m, 2) + " m" : "did not stop";
-    k.measured_value = m.stopped ? m.stopping_distance_m : kNaN;
-    k.limit_value = *c.max_stopping_distance_m;
-    out.push_back(k);
-  }
-  if (c.max_abs_lateral_offset_m) {
-    RegtestCheck k{"max_abs_lateral_offset_m", Fixed(m.max_abs_lateral_offset_m, 2) + " m",
-                   "≤ " + Fixed(*c.max_abs_lateral_offset_m, 2) + " m", false};
-    k.pass = m.max_abs_lateral_offset_m <= *c.max_abs_lateral_offset_m;
-    k.measured_value = m.max_abs_lateral_offset_m;
-    k.limit_value = *c.max_abs_lateral_offset_m;
-    out.push_back(k);
-  }
-  if (c.min_adhesion_utilisation) {
-    RegtestCheck k{"min_adhesion_utilisation", "", "ε ≥ " + Fixed(*c.min_adhesion_utilisation, 2),
-                   false};
-    k.pass = m.adhesion_utilisation >= *c.min_adhesion_utilisation;  // NaN fails
-    k.measured = std::isfinite(m.adhesion_utilisation) ? "ε = " + Fixed(m.adhesion_utilisation, 3)
-                                                       : "ε not measured";
-    k.measured_value = m.adhesion_utilisation;
-    k.limit_value = *c.min_adhesion_utilisation;
-    out.push_back(k);
-  }
-  if (m.end_reason) {
-    RegtestCheck k{"on_wheels", "", "upright, on 4 wheels", true};
-    std::string lifted;
-    double longest = 0.0;
-    for (const auto& [name, t] : m.air_time_s) {
-      if (t <= 0.0) continue;
-      lifted += (lifted.empty() ? "" : ", ") + name;
-      longest = std::max(longest, t);
-    }
-    const bool overturned = *m.end_reason == EndReasonName(EndReason::kOverturned);
-    k.pass = !overturned && lifted.empty();
-    k.measured = overturned       ? "overturned"
-                 : lifted.empty() ? "on 4 wheels"
-                                  : lifted + " lifted (" + Fixed(longest, 2) + " s)";
-    out.push_back(k);
-  }
-  return out;
-}
-
-// ---- the suite file --------------------------------------------------------------------------
-
-bool LooksLikeRegtestSuite(const std::string& path) {
-  try {
-    const toml::table t = toml::parse(ReadSceneFile(path), path);
-    return t.contains("tests") && !t.contains("base");
-  } catch (...) {
-    return false;
-  }
-}
-
-std::string ResolveSuitePath(const std::string& suite) {
-  std::error_code ec;
-  if (fs::is_regular_file(suite, ec)) return suite;
-  const std::string file = "regtests/" + suite + ".toml";
-  std::vector<fs::path> candidates = {fs::path("scenes") / file};
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    // The build folder inside the source tree (build/brakelab), and <prefix>/share/brakelab.
-    for (fs::path dir = self.parent_path(); !dir.empty() && dir != dir.root_path();
-         dir = dir.parent_path()) {
-      candidates.push_back(dir / "scenes" / file);
-      candidates.push_back(dir / "share" / "brakelab" / "scenes" / file);
-    }
-  }
-  for (const fs::path& p : candidates) {
-    if (fs::is_regular_file(p, ec)) return p.string();
-  }
-  return suite;  // LoadRegtestSuite refuses it, naming it
-}
-
-RegtestSuite LoadRegtestSuite(const std::string& path) {
-  const std::string text = ReadSceneFile(path);
-  toml::table root;
-  try {
-    root = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw SceneError(path, static_cast<int>(b.line), static_cast<int>(b.column), "(syntax)",
-                     std::string(e.description()));
-  }
-  std::map<std::string, Pos> positions;
-  KeyReader top(root, "", path, positions);
-  RegtestSuite suite;
-  suite.source = path;
-  top.String("description", suite.description, {});
-  const auto common = StringArray(top, "set");
-  const toml::node* tests = top.Get("tests");
-  top.Finish();
-  if (!tests || !tests->as_array() || tests->as_array()->empty()) {
-    throw SceneError(path, tests ? PosOf(*tests, path).line : 1,
-                     tests ? PosOf(*tests, path).column : 1, "tests",
-                     "expected an array of tables [[tests]] with at least one test");
-  }
-  const fs::path folder = fs::path(path).parent_path();
-  int index = 0;
-  for (const toml::node& node : *tests->as_array()) {
-    const std::string key = "tests[" + std::to_string(index++) + "]";
-    const auto* table = node.as_table();
-    if (!table) {
-      const Pos p = PosOf(node, path);
-      throw SceneError(p.file, p.line, p.column, key, "expected a table, got " + TypeName(node));
-    }
-    KeyReader r(*table, key + ".", path, positions);
-    RegtestCase t;
-    r.String("name", t.name, {});
-    const toml::node* name_node = r.Get("name");
-    if (t.name.empty() ||
-        t.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_-") != std::string::npos) {
-      const Pos p = name_node ? PosOf(*name_node, path) : PosOf(*table, path);
-      throw SceneError(p.file, p.line, p.column, key + ".name",
-                       "expected a name of a-z, 0-9, _ and - (a folder name)");
-    }
-    for (const RegtestCase& other : suite.tests) {
-      if (other.name == t.name) {
-        const Pos p = PosOf(*name_node, path);
-        throw SceneError(p.file, p.line, p.column, key + ".name",
-                         "expected a name no other test has, got '" + t.name + "' again");
-      }
-    }
-    r.String("regulation", t.regulation, {});
-    std::string scene;
-    r.String("scene", scene, {});
-    const toml::node* scene_node = r.Get("scene");
-    if (!scene_node) {
-      const Pos p = PosOf(*table, path);
-      throw SceneError(p.file, p.line, p.column, key + ".scene",
-                       "expected the scene file (relative to the suite's folder)");
-    }
-    t.scene_path = (fs::path(scene).is_absolute() ? fs::path(scene) : folder / scene)
-                       .lexically_normal()
-                       .string();
-    std::string procedure = "stop";
-    r.String("procedure", procedure, {"stop", "adhesion_utilisation"});
-    t.procedure =
-        procedure == "stop" ? RegtestProcedure::kStop : RegtestProcedure::kAdhesionUtilisation;
-    std::vector<std::pair<std::string, Pos>> sets = common;
-    for (auto& s : StringArray(r, "set")) sets.push_back(std::move(s));
-    for (const auto& s : sets) t.overrides.push_back(s.first);
-    const auto wheels = StringArray(r, "no_lock_wheels");
-    const auto strategies = StringArray(r, "strategies");
-    auto positive = [&](std::string_view k, std::optional<double>& out) {
-      r.OptionalNumber(k, out);
-      if (out && !(std::isfinite(*out) && *out > 0)) {
-        const Pos p = PosOf(*r.Get(k), path);
-        throw SceneError(p.file, p.line, p.column, r.Full(k), "expected a finite number > 0");
-      }
-    };
-    positive("max_stopping_distance_m", t.criteria.max_stopping_distance_m);
-    positive("max_abs_lateral_offset_m", t.criteria.max_abs_lateral_offset_m);
-    positive("min_adhesion_utilisation", t.criteria.min_adhesion_utilisation);
-    r.Finish();
-
-    const Pos scene_pos = PosOf(*scene_node, path);
-    const Scene loaded = LoadTestScene(t.scene_path, sets, scene_pos, key);
-    const std::vector<std::string> names = WheelNames(loaded);
-    for (const auto& [w, p] : wheels) {
-      if (w == "all") {
-        t.criteria.no_lock_wheels = names;
-        continue;
-      }
-      if (std::find(names.begin(), names.end(), w) == names.end()) {
-        std::string list = "all";
-        for (const std::string& n : names) list += ", " + n;
-        throw SceneError(p.file, p.line, p.column, key + ".no_lock_wheels",
-                         "expected one of " + list + " (the scene's " +
-                             VehicleTypeName(loaded.vehicle_type) + "), got '" + w + "'");
-      }
-      if (std::find(t.criteria.no_lock_wheels.begin(), t.criteria.no_lock_wheels.end(), w) ==
-          t.criteria.no_lock_wheels.end()) {
-        t.criteria.no_lock_wheels.push_back(w);
-      }
-    }
-    for (const auto& [name, p] : strategies) {
-      if (!loaded.is_car()) {
-        throw SceneError(
-            p.file, p.line, p.column, key + ".strategies",
-            "expected a car scene (vehicle.type = \"car\"): abs.strategy is the car's");
-      }
-      auto with = sets;
-      with.emplace_back("abs.strategy=\"" + name + "\"", p);
-      LoadTestScene(t.scene_path, with, scene_pos, key);
-      t.strategies.push_back(name);
-    }
-    const bool adhesion = t.procedure == RegtestProcedure::kAdhesionUtilisation;
-    if (t.criteria.min_adhesion_utilisation && !adhesion) {
-      const Pos p = PosOf(*r.Get("min_adhesion_utilisation"), path);
-      throw SceneError(p.file, p.line, p.column, key + ".min_adhesion_utilisation",
-                       "expected procedure = \"adhesion_utilisation\" for this criterion");
-    }
-    if (t.criteria.no_lock_wheels.empty() && !t.criteria.max_stopping_distance_m &&
-        !t.criteria.max_abs_lateral_offset_m && !t.criteria.min_adhesion_utilisation) {
-      const Pos p = PosOf(*table, path);
-      throw SceneError(p.file, p.line, p.column, key,
-                       "expected at least one criterion: no_lock_wheels, max_stopping_distance_m, "
-                       "max_abs_lateral_offset_m, min_adhesion_utilisation");
-    }
-    if (adhesion) {
-      // The annex's speeds must lie inside the run: checked once here so no search starts
-      // from a scene the procedure cannot time.
-      try {
-        ValidateScene(AbsStopScene(loaded, t));
-        ValidateScene(AxleStopScene(loaded, t, 0, loaded.brake.max_torque_nm));
-      } catch (const ConfigError& e) {
-        throw SceneError(scene_pos.file, scene_pos.line, scene_pos.column, key + ".scene",
-                         std::string("the adhesion procedure's runs: ") + e.what());
-      }
-    }
-    suite.tests.push_back(std::move(t));
-  }
-  return suite;
-}
 
 // ---- the command -----------------------------------------------------------------------------
 
@@ -704,8 +333,8 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
           // No reference k without this axle's stop: the test fails for every controller.
           const std::string axle =
               bases[s.test].is_car() ? (s.axle == 0 ? "axle_front" : "axle_rear") : "wheel";
-          search_failures[s.test] = "the " + axle + " stop without ABS at " + Fixed(torque, 1) +
-                                    " N·m: " + *round_failures[j];
+          search_failures[s.test] = "the " + axle + " stop without ABS at " +
+                                    FormatFixed(torque, 1) + " N·m: " + *round_failures[j];
           err << "error: run failed: " << suite.tests[s.test].name << ", "
               << search_failures[s.test] << "\n";
           s.done = true;

@@ -1,5 +1,6 @@
 #include "brakelab/common/text_format.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,14 @@ std::string FormatDouble(double x) {
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof(buf), x);
+  return std::string(buf, res.ptr);
+}
+
+std::string FormatFixed(double x, int decimals) {
+  if (!std::isfinite(x)) return "nan";
+  char buf[400];  // |x| < 1.8e308: 309 digits, the sign, the point and the decimals
+  const auto res = std::to_chars(buf, buf + sizeof(buf), x, std::chars_format::fixed,
+                                 std::clamp(decimals, 0, 17));
   return std::string(buf, res.ptr);
 }
 

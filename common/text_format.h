@@ -11,6 +11,10 @@ namespace brakelab {
 // Shortest decimal text that reads back to the same double (std::to_chars); "nan", "inf".
 std::string FormatDouble(double x);
 
+// Fixed-point text with `decimals` digits after the point (correctly rounded, std::to_chars);
+// "nan" for any non-finite value. For tables a reader compares by eye: "35.69 m".
+std::string FormatFixed(double x, int decimals);
+
 // JSON has no NaN or infinity: those become null.
 std::string JsonNumber(double x);
 

@@ -1,0 +1,2 @@
+brakelab_test(regulation_test SOURCES adhesion_test.cc criteria_test.cc
+  LIBS brakelab_regulation)
