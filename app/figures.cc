@@ -184,21 +184,11 @@ PlotPanel PerRunPanel(const std::vector<NamedRun>& runs, const std::string& titl
 
 std::optional<std::vector<double>> TraceColumnValues(const RunResult& run,
                                                      const std::string& name) {
-  if (!run.table.columns.empty()) {
-    const auto c = FindColumn(run.table, name);
-    if (!c) return std::nullopt;
-    std::vector<double> out(run.table.rows());
-    for (size_t i = 0; i < out.size(); ++i) out[i] = run.table.at(i, *c);
-    return out;
-  }
-  for (const TraceColumn& c : kTraceColumns) {
-    if (name != c.name) continue;
-    std::vector<double> out;
-    out.reserve(run.trace.size());
-    for (const TraceRow& r : run.trace) out.push_back(r.*c.member);
-    return out;
-  }
-  return std::nullopt;
+  const auto c = FindColumn(run.trace, name);
+  if (!c) return std::nullopt;
+  std::vector<double> out(run.trace.rows());
+  for (size_t i = 0; i < out.size(); ++i) out[i] = run.trace.at(i, *c);
+  return out;
 }
 
 std::vector<std::string> WriteCarFigureSources(const std::filesystem::path& dir,
@@ -261,7 +251,8 @@ std::vector<std::string> WriteEstimateFigureSources(const std::filesystem::path&
     names.push_back("speed_estimate");
   }
   // The reference the ECU tracks (identified λ*) against the true λ* under the wheel.
-  const bool car = !runs.empty() && !runs.front().result->table.columns.empty();
+  // The wheels' column prefixes: none for the quarter car's one wheel, fl_ ... rr_ on the car.
+  const bool car = !runs.empty() && !runs.front().result->trace.HasColumn("slip");
   std::vector<std::string> prefixes;
   if (car) {
     for (const std::string_view w : kCarWheelNames) prefixes.push_back(std::string(w) + "_");
@@ -300,11 +291,17 @@ std::vector<std::string> WriteFigureSources(const std::filesystem::path& dir,
                                             const std::vector<NamedRun>& runs,
                                             const std::string& title) {
   std::vector<std::string> names;
+  // The paper's figures are the quarter car's: its rows, read once per run.
+  std::vector<std::vector<TraceRow>> rows;
+  for (const NamedRun& run : runs) rows.push_back(QuarterRows(run.result->trace));
+  auto rows_of = [&](const NamedRun* run) -> const std::vector<TraceRow>& {
+    return rows[static_cast<size_t>(run - runs.data())];
+  };
   for (const Figure& fig : PaperFigures()) {
     std::vector<const NamedRun*> shown;
     for (const NamedRun& run : runs) {
-      const bool has_model =
-          !run.result->trace.empty() && !std::isnan(run.result->trace.back().d_hat);
+      const std::vector<TraceRow>& r = rows_of(&run);
+      const bool has_model = !r.empty() && !std::isnan(r.back().d_hat);
       if (!fig.model_runs_only || has_model) shown.push_back(&run);
     }
     if (shown.empty()) continue;
@@ -315,7 +312,7 @@ std::vector<std::string> WriteFigureSources(const std::filesystem::path& dir,
       dat << "# block " << b << ": " << shown[b]->name << "\n# t_s";
       for (const Series& s : fig.series) dat << "\t" << s.label;
       dat << "\n";
-      for (const TraceRow& r : shown[b]->result->trace) {
+      for (const TraceRow& r : rows_of(shown[b])) {
         dat << FormatDouble(r.t_s);
         for (const Series& s : fig.series)
           dat << "\t" << FormatDouble(s.value(r, shown[b]->wheel_radius_m));
@@ -335,7 +332,7 @@ std::vector<std::string> WriteFigureSources(const std::filesystem::path& dir,
     if (fig.robust_range) {
       std::vector<double> all;
       for (const NamedRun* run : shown) {
-        for (const TraceRow& r : run->result->trace) {
+        for (const TraceRow& r : rows_of(run)) {
           for (const Series& s : fig.series) {
             const double v = s.value(r, run->wheel_radius_m);
             if (std::isfinite(v)) all.push_back(v);
@@ -371,7 +368,7 @@ std::vector<std::string> WriteFigureSources(const std::filesystem::path& dir,
     plot << "\n";
     const std::string full_title = std::string(fig.title) + " - " + title;
     if (fig.zoom_on_reference) {
-      const double ref = shown.front()->result->trace.back().slip_ref;
+      const double ref = rows_of(shown.front()).back().slip_ref;
       gp << "set multiplot layout 2,1 title " << GnuplotQuote(full_title) << "\n"
          << "set title 'full range'\n"
          << plot.str() << "set title 'zoom: reference ±30 %'\n"

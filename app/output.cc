@@ -286,21 +286,6 @@ void CsvTraceWriter::Close() {
   if (close(fd) != 0) WriteFailed(path_);
 }
 
-std::string TraceCsv(const std::vector<TraceRow>& trace, bool hydraulic) {
-  std::string out;
-  const std::vector<TraceColumn> columns = QuarterTraceColumns(hydraulic);
-  std::vector<const char*> names;
-  for (const TraceColumn& c : columns) names.push_back(c.name);
-  AppendCsvHeader(out, names);
-  out.reserve(out.size() + trace.size() * columns.size() * kCsvCharsPerValue);
-  std::vector<double> values(columns.size());
-  for (const TraceRow& r : trace) {
-    for (size_t i = 0; i < columns.size(); ++i) values[i] = r.*columns[i].member;
-    AppendCsvRow(out, values);
-  }
-  return out;
-}
-
 std::string TraceCsv(const TraceTable& table) {
   std::string out;
   AppendCsvHeader(out, table.columns);
@@ -313,28 +298,12 @@ std::string TraceCsv(const TraceTable& table) {
   return out;
 }
 
-std::string TraceCsv(const RunResult& result) {
-  return result.summary.is_car() ? TraceCsv(result.table)
-                                 : TraceCsv(result.trace, result.hydraulic);
-}
+std::string TraceCsv(const RunResult& result) { return TraceCsv(result.trace); }
 
 std::string TraceNpy(const RunResult& result) {
-  if (result.summary.is_car()) {
-    const TraceTable& t = result.table;
-    std::string out = NpyHeader(t.columns, t.rows());
-    AppendNpyRow(out, std::span<const double>(t.values).first(t.rows() * t.columns.size()));
-    return out;
-  }
-  const std::vector<TraceColumn> columns = QuarterTraceColumns(result.hydraulic);
-  std::vector<std::string> names;
-  for (const TraceColumn& c : columns) names.push_back(c.name);
-  std::string out = NpyHeader(names, result.trace.size());
-  out.reserve(out.size() + result.trace.size() * sizeof(double) * names.size());
-  std::vector<double> values(columns.size());
-  for (const TraceRow& r : result.trace) {
-    for (size_t i = 0; i < columns.size(); ++i) values[i] = r.*columns[i].member;
-    AppendNpyRow(out, values);
-  }
+  const TraceTable& t = result.trace;
+  std::string out = NpyHeader(t.columns, t.rows());
+  AppendNpyRow(out, std::span<const double>(t.values).first(t.rows() * t.columns.size()));
   return out;
 }
 

@@ -127,10 +127,8 @@ class NpyTraceWriter final : public TraceFileWriter {
 // 65 535-byte header.
 std::string NpyHeader(const std::vector<std::string>& names, std::uint64_t rows);
 
-std::string TraceCsv(const std::vector<TraceRow>& trace,
-                     bool hydraulic = false);   // the quarter car's
-std::string TraceCsv(const TraceTable& table);  // the car's
-std::string TraceCsv(const RunResult& result);  // whichever the run has
+std::string TraceCsv(const TraceTable& trace);
+std::string TraceCsv(const RunResult& result);  // TraceCsv(result.trace)
 std::string TraceNpy(const RunResult& result);  // NpyTraceWriter's file, whole
 // The trace file's contents in `format` (TraceCsv or TraceNpy).
 std::string TraceFile(const RunResult& result, TraceFormat format);

@@ -21,7 +21,6 @@
 namespace brakelab {
 namespace {
 
-static_assert(std::is_trivially_copyable_v<TraceRow>, "trace rows travel as raw bytes");
 static_assert(std::is_trivially_copyable_v<PlantLedger>, "the ledger travels as raw bytes");
 
 // A result as the bytes a worker returns to the parent (app/worker_pool.h): strings
@@ -106,14 +105,11 @@ std::string Encode(const RunResult& r) {
     for (const WheelMetricDef& m : WheelMetrics())
       std::visit(EncodeField<WheelSummary>{w, ws}, m.field);
   }
-  w.Pod(static_cast<std::uint64_t>(r.table.columns.size()));
-  for (const std::string& c : r.table.columns) w.String(c);
-  w.Pod(static_cast<std::uint64_t>(r.table.values.size()));
-  w.Bytes(r.table.values.data(), r.table.values.size() * sizeof(double));
+  w.Pod(static_cast<std::uint64_t>(r.trace.columns.size()));
+  for (const std::string& c : r.trace.columns) w.String(c);
+  w.Pod(static_cast<std::uint64_t>(r.trace.values.size()));
+  w.Bytes(r.trace.values.data(), r.trace.values.size() * sizeof(double));
   w.Pod(r.ledger);
-  w.Pod(r.hydraulic);
-  w.Pod(static_cast<std::uint64_t>(r.trace.size()));
-  w.Bytes(r.trace.data(), r.trace.size() * sizeof(TraceRow));
   return w.data();
 }
 
@@ -126,14 +122,11 @@ RunResult Decode(const std::string& data) {
     for (const WheelMetricDef& m : WheelMetrics())
       std::visit(DecodeField<WheelSummary>{in, ws}, m.field);
   }
-  r.table.columns.resize(in.Pod<std::uint64_t>());
-  for (std::string& c : r.table.columns) c = in.String();
-  r.table.values.resize(in.Pod<std::uint64_t>());
-  in.Bytes(r.table.values.data(), r.table.values.size() * sizeof(double));
+  r.trace.columns.resize(in.Pod<std::uint64_t>());
+  for (std::string& c : r.trace.columns) c = in.String();
+  r.trace.values.resize(in.Pod<std::uint64_t>());
+  in.Bytes(r.trace.values.data(), r.trace.values.size() * sizeof(double));
   r.ledger = in.Pod<PlantLedger>();
-  r.hydraulic = in.Pod<bool>();
-  r.trace.resize(in.Pod<std::uint64_t>());
-  in.Bytes(r.trace.data(), r.trace.size() * sizeof(TraceRow));
   return r;
 }
 

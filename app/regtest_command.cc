@@ -180,7 +180,7 @@ void StrategyMarkdown(std::ostream& md,
     md << "| " << label << " | " << FormatFixed(r.stopping_distance_m, 2)
        << (r.stopped ? "" : " (not stopped)") << " | " << FormatFixed(r.heading_change_deg, 1)
        << " | " << FormatFixed(r.max_yaw_rate_degps, 1) << " | "
-       << FormatFixed(MaxAbsLateralOffset(run->table), 2) << " | "
+       << FormatFixed(MaxAbsLateralOffset(run->trace), 2) << " | "
        << (r.wheel_locked ? "yes" : "no") << " |\n";
   }
   md << "\n";
@@ -415,7 +415,7 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
       RegtestMeasurement m;
       m.stopped = r.summary.stopped;
       m.stopping_distance_m = r.summary.stopping_distance_m;
-      m.max_abs_lateral_offset_m = MaxAbsLateralOffset(r.table);
+      m.max_abs_lateral_offset_m = MaxAbsLateralOffset(r.trace);
       if (car) {
         m.end_reason = r.summary.end_reason;
         for (const WheelSummary& w : r.summary.wheels) {

@@ -32,12 +32,14 @@ namespace {
 // "Pipelined"): the drawing thread takes them over as the frames need them.
 class SharedTrace final : public TraceSink {
  public:
-  void Columns(const std::vector<std::string>&) override {}
-  void Row(std::span<const double> values) override {
-    TraceRow r;
-    for (size_t i = 0; i < std::size(kTraceColumns); ++i) r.*kTraceColumns[i].member = values[i];
+  void Columns(const std::vector<std::string>& names) override {
     const std::lock_guard lock(mutex_);
-    arrived_.push_back(r);
+    arrived_.columns = names;
+    t_column_ = arrived_.Column("t_s");
+  }
+  void Row(std::span<const double> values) override {
+    const std::lock_guard lock(mutex_);
+    arrived_.AddRow(values);
     changed_.notify_all();
   }
   // The run ended: with its result, or with its error.
@@ -48,18 +50,20 @@ class SharedTrace final : public TraceSink {
     done_ = true;
     changed_.notify_all();
   }
-  // Appends the rows that arrived to `trace`, first waiting until `trace` holds a row past t_s or
-  // the run has ended. Returns whether the run has ended (its error rethrown) and whether rows
-  // were appended.
-  bool Take(std::vector<TraceRow>& trace, double t_s, bool& grew) {
+  // Appends the rows that arrived to `trace` (its columns set on the first call), first waiting
+  // until `trace` holds a row past t_s or the run has ended. Returns whether the run has ended
+  // (its error rethrown) and whether rows were appended.
+  bool Take(TraceTable& trace, double t_s, bool& grew) {
     std::unique_lock lock(mutex_);
+    const auto last_t = [&](const TraceTable& t) { return t.at(t.rows() - 1, t_column_); };
     changed_.wait(lock, [&] {
-      return done_ || (!arrived_.empty() && arrived_.back().t_s > t_s) ||
-             (!trace.empty() && trace.back().t_s > t_s);
+      return done_ || (arrived_.rows() > 0 && last_t(arrived_) > t_s) ||
+             (trace.rows() > 0 && last_t(trace) > t_s);
     });
-    grew = !arrived_.empty();
-    trace.insert(trace.end(), arrived_.begin(), arrived_.end());
-    arrived_.clear();
+    if (trace.columns.empty()) trace.columns = arrived_.columns;
+    grew = !arrived_.values.empty();
+    trace.values.insert(trace.values.end(), arrived_.values.begin(), arrived_.values.end());
+    arrived_.values.clear();
     if (error_) std::rethrow_exception(error_);
     return done_;
   }
@@ -68,7 +72,8 @@ class SharedTrace final : public TraceSink {
  private:
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::vector<TraceRow> arrived_;
+  TraceTable arrived_;
+  size_t t_column_ = 0;
   RunResult result_;
   std::exception_ptr error_;
   bool done_ = false;
@@ -135,7 +140,7 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
     return s.is_car() || !PluginLibraryPath(s).empty();
   });
   std::vector<RunResult> results(scenes.size());
-  std::vector<std::vector<TraceRow>> traces(scenes.size());  // pipelined: the rows drawn from
+  std::vector<TraceTable> traces(scenes.size());  // pipelined: the rows drawn from
   std::vector<std::unique_ptr<SharedTrace>> shared;
   Joined runs;  // declared after what its threads write, so joined before those go
   if (pipelined) {
@@ -189,12 +194,11 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
       lane.label = !folders.empty() ? folders[i]
                    : pipelined      ? BuildController(scenes[i])->Name()
                                     : results[i].summary.controller;
+      lane.trace = pipelined ? &traces[i] : &results[i].trace;
       if (scenes[i].is_car()) {
-        lane.table = &results[i].table;
         lane.car = scenes[i].car;
         lane.wheel_radius_m = scenes[i].car.wheel_radius_m;
       } else {
-        lane.trace = pipelined ? &traces[i] : &results[i].trace;
         lane.wheel_radius_m = scenes[i].vehicle.wheel_radius_m;
       }
       lanes.push_back(std::move(lane));

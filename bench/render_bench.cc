@@ -69,7 +69,7 @@ RenderDef ShowcaseDef(CameraMode camera) {
 RenderLane CarLane(const std::string& label, const RunResult& r) {
   RenderLane l;
   l.label = label;
-  l.table = &r.table;
+  l.trace = &r.trace;
   l.car = SplitMuRuns().scene.car;
   return l;
 }
@@ -136,8 +136,8 @@ void CarSplitTop(benchmark::State& state, bool hud) {
 // --camera top`: its frame count, and one pass over it per repetition (Iterations = frames).
 long ShowcaseFrames() {
   const CarRuns& c = SplitMuRuns();
-  const double end = std::max(c.ndo.table.at(c.ndo.table.rows() - 1, c.ndo.table.Column("t_s")),
-                              c.lock.table.at(c.lock.table.rows() - 1, c.lock.table.Column("t_s")));
+  const double end = std::max(c.ndo.trace.at(c.ndo.trace.rows() - 1, c.ndo.trace.Column("t_s")),
+                              c.lock.trace.at(c.lock.trace.rows() - 1, c.lock.trace.Column("t_s")));
   return static_cast<long>(std::ceil((end + kDefaults.hold_s) * kFps));
 }
 void BM_CarSplitTopVideo720p(benchmark::State& state) {

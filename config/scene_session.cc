@@ -95,15 +95,7 @@ double SceneSession::slip_error_sq_s() const {
   return car_ ? car_->slip_error_sq_s() : quarter_->slip_error_sq_s();
 }
 
-const std::vector<TraceRow>& SceneSession::quarter_trace() const {
-  if (!quarter_) throw std::logic_error("quarter_trace: the scene's vehicle is the car");
-  return quarter_->trace();
-}
-
-const TraceTable& SceneSession::car_trace() const {
-  if (!car_) throw std::logic_error("car_trace: the scene's vehicle is the quarter car");
-  return car_->trace();
-}
+const TraceTable& SceneSession::trace() const { return car_ ? car_->trace() : quarter_->trace(); }
 
 void SceneSession::Step() {
   if (source_ != CommandSource::kScene) {

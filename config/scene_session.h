@@ -48,8 +48,7 @@ class SceneSession {
   const CarState& car_state() const;        // ... the car only
   // Σ (λ − λd)² h over the active window so far, summed over the wheels.
   double slip_error_sq_s() const;
-  const std::vector<TraceRow>& quarter_trace() const;  // the rows so far; the quarter car only
-  const TraceTable& car_trace() const;                 // ... the car only
+  const TraceTable& trace() const;  // the rows so far (only the columns if a sink takes them)
 
   // One control period with the scene's controllers (CommandSource::kScene).
   void Step();

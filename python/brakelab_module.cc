@@ -37,39 +37,7 @@
 namespace py = pybind11;
 
 namespace brakelab {
-namespace {
-
-// Every TraceRow member: kTraceColumns, then kHydraulicTraceColumns (a hydraulic brake's trace
-// shows them; a torque brake's block stops before them).
-constexpr size_t kQuarterColumns = std::size(kTraceColumns) + std::size(kHydraulicTraceColumns);
-
-// The quarter car's trace is a std::vector<TraceRow>: a TraceRow of doubles only and no padding
-// is a row of a rows × kQuarterColumns block, so NumPy can view it in place (python/README.md,
-// "No copies").
-static_assert(std::is_standard_layout_v<TraceRow>);
-static_assert(std::is_trivially_copyable_v<TraceRow>);
-static_assert(sizeof(TraceRow) == kQuarterColumns * sizeof(double),
-              "TraceRow must be exactly its kTraceColumns doubles, without padding");
-
-// Byte offset of a TraceRow member (kTraceColumns holds pointers to members, not offsets).
-size_t OffsetOf(double TraceRow::*member) {
-  static const TraceRow probe{};
-  return static_cast<size_t>(reinterpret_cast<const char*>(&(probe.*member)) -
-                             reinterpret_cast<const char*>(&probe));
-}
-
-// The 2-D block is only honest if kTraceColumns lists the members in declaration order.
-void CheckTraceColumnOrder() {
-  const std::vector<TraceColumn> columns = QuarterTraceColumns(true);
-  for (size_t j = 0; j < columns.size(); ++j) {
-    if (OffsetOf(columns[j].member) != j * sizeof(double)) {
-      throw std::logic_error(std::string("kTraceColumns is not in TraceRow order at ") +
-                             columns[j].name);
-    }
-  }
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::mutex& BulletMutex() {
   static std::mutex m;
@@ -209,7 +177,7 @@ py::dict SummaryDict(const RunSummary& s, const Scene& scene) {
   return d;
 }
 
-TraceView ViewTrace(const std::shared_ptr<const RunResult>& result, bool car) {
+TraceView ViewTrace(const std::shared_ptr<const RunResult>& result) {
   auto keep = std::make_unique<std::shared_ptr<const RunResult>>(result);
   py::capsule owner(keep.get(),
                     [](void* p) { delete static_cast<std::shared_ptr<const RunResult>*>(p); });
@@ -217,35 +185,20 @@ TraceView ViewTrace(const std::shared_ptr<const RunResult>& result, bool car) {
   const auto f64 = py::dtype::of<double>();
   constexpr auto kD = static_cast<py::ssize_t>(sizeof(double));
   TraceView v;
-  if (car) {
-    const TraceTable& t = result->table;
-    const auto rows = static_cast<py::ssize_t>(t.rows());
-    const auto cols = static_cast<py::ssize_t>(t.columns.size());
-    v.block = ReadOnly(py::array(f64, {rows, cols}, {cols * kD, kD}, t.values.data(), owner));
-    for (size_t j = 0; j < t.columns.size(); ++j) {
-      v.columns.push_back(t.columns[j]);
-      v.by_name[py::str(t.columns[j])] =
-          py::array(f64, {rows}, {cols * kD}, t.values.data() + j, v.block);
-    }
-  } else {
-    const std::vector<TraceRow>& tr = result->trace;
-    const auto rows = static_cast<py::ssize_t>(tr.size());
-    const auto* base = reinterpret_cast<const char*>(tr.data());
-    constexpr auto kRow = static_cast<py::ssize_t>(sizeof(TraceRow));
-    const std::vector<TraceColumn> columns = QuarterTraceColumns(result->hydraulic);
-    v.block = ReadOnly(
-        py::array(f64, {rows, static_cast<py::ssize_t>(columns.size())}, {kRow, kD}, base, owner));
-    for (const TraceColumn& c : columns) {
-      v.columns.emplace_back(c.name);
-      v.by_name[py::str(c.name)] =
-          py::array(f64, {rows}, {kRow}, base + OffsetOf(c.member), v.block);
-    }
+  const TraceTable& t = result->trace;
+  const auto rows = static_cast<py::ssize_t>(t.rows());
+  const auto cols = static_cast<py::ssize_t>(t.columns.size());
+  v.block = ReadOnly(py::array(f64, {rows, cols}, {cols * kD, kD}, t.values.data(), owner));
+  for (size_t j = 0; j < t.columns.size(); ++j) {
+    v.columns.push_back(t.columns[j]);
+    v.by_name[py::str(t.columns[j])] =
+        py::array(f64, {rows}, {cols * kD}, t.values.data() + j, v.block);
   }
   return v;
 }
 
 PyRunResult::PyRunResult(const std::shared_ptr<const RunResult>& result, const Scene& scene)
-    : summary_(SummaryDict(result->summary, scene)), trace_(ViewTrace(result, scene.is_car())) {}
+    : summary_(SummaryDict(result->summary, scene)), trace_(ViewTrace(result)) {}
 
 py::object PyRunResult::TraceFrame() const {
   py::module_ pandas;
@@ -463,7 +416,6 @@ py::list MetricsList() {
 
 PYBIND11_MODULE(brakelab, m) {
   using namespace brakelab;
-  CheckTraceColumnOrder();
   // pybind11 loads NumPy's C API on first use, into a function-local static whose initialiser
   // imports numpy. A thread that holds the GIL and waits on that static's guard, while the thread
   // inside the initialiser waits for the GIL in the import, deadlocks them both. Done here, at

@@ -42,7 +42,7 @@ struct TraceView {
   py::dict by_name;  // column name → read-only float64 array
   std::vector<std::string> columns;
 };
-TraceView ViewTrace(const std::shared_ptr<const RunResult>& result, bool car);
+TraceView ViewTrace(const std::shared_ptr<const RunResult>& result);
 
 // One run's outputs (brakelab.Result). The arrays outlive this object safely.
 class PyRunResult {

@@ -355,13 +355,9 @@ class PySimulation {
     auto so_far = std::make_shared<RunResult>();
     {
       py::gil_scoped_release release;
-      if (scene_.is_car()) {
-        so_far->table = session.car_trace();
-      } else {
-        so_far->trace = session.quarter_trace();
-      }
+      so_far->trace = session.trace();
     }
-    return ViewTrace(so_far, scene_.is_car()).by_name;
+    return ViewTrace(so_far).by_name;
   }
 
   const Scene& scene() const { return scene_; }

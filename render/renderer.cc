@@ -365,13 +365,14 @@ struct Renderer::Impl {
     // Body, in the CG frame (x forward, z up from the CG): half width, front and rear ends,
     // sill, belt line and roof heights, the cabin's roof extent.
     float hw, front, rear, zs, zb, zr, roof_front, roof_rear, roof_hw;
-    explicit CarLane(const RenderLane& l) : cols(*l.table), mp(DeriveMassProperties(l.car)) {}
+    explicit CarLane(const RenderLane& l) : cols(*l.trace), mp(DeriveMassProperties(*l.car)) {}
   };
 
   GlApi gl;
   RenderDef def;
   std::vector<RenderLane> lanes;
-  std::vector<std::vector<double>> angles;                    // quarter car: wheel angle per row
+  std::vector<std::vector<TraceRow>> quarter_rows;  // quarter car: its trace's rows (per lane)
+  std::vector<std::vector<double>> angles;          // quarter car: wheel angle per row
   std::vector<std::vector<std::pair<double, double>>> skids;  // quarter car: [x0, x1] per lane
   std::vector<std::unique_ptr<CarLane>> cars;                 // null for a quarter-car lane
   bool car_scene = false;
@@ -429,8 +430,11 @@ struct Renderer::Impl {
     if (lanes.empty()) throw std::invalid_argument("renderer: no lanes");
     for (const RenderLane& lane : lanes) {
       if (lane.is_car()) {
-        if (lane.table->rows() == 0) throw std::invalid_argument("renderer: empty trace");
+        if (!lane.trace || lane.trace->rows() == 0) {
+          throw std::invalid_argument("renderer: empty trace");
+        }
         car_scene = true;
+        quarter_rows.emplace_back();
         angles.emplace_back();
         skids.emplace_back();
         cars.push_back(std::make_unique<CarLane>(lane));
@@ -438,7 +442,10 @@ struct Renderer::Impl {
         continue;
       }
       cars.push_back(nullptr);
-      if (!lane.trace || lane.trace->empty()) throw std::invalid_argument("renderer: empty trace");
+      if (!lane.trace || lane.trace->rows() == 0) {
+        throw std::invalid_argument("renderer: empty trace");
+      }
+      quarter_rows.emplace_back();
       angles.emplace_back();
       skids.emplace_back();
       PrepareQuarter(angles.size() - 1);
@@ -509,7 +516,11 @@ struct Renderer::Impl {
   // trace gives for the rows it has (TraceGrew).
   void PrepareQuarter(size_t k) {
     const RenderLane& lane = lanes[k];
-    const auto& tr = *lane.trace;
+    // The rows as TraceRow, the ones the trace gained since the last call appended.
+    std::vector<TraceRow>& tr = quarter_rows[k];
+    for (size_t i = tr.size(); i < lane.trace->rows(); ++i) {
+      tr.push_back(QuarterRow(*lane.trace, i));
+    }
     std::vector<double>& a = angles[k];
     a.assign(tr.size(), 0.0);
     for (size_t i = 1; i < tr.size(); ++i) {
@@ -532,9 +543,9 @@ struct Renderer::Impl {
   // the ribbons to GL once the context's objects exist).
   std::vector<std::vector<float>> car_skid_v, car_path_v;
   void PrepareCar(const RenderLane& lane, CarLane& c) {
-    const TraceTable& tb = *lane.table;
+    const TraceTable& tb = *lane.trace;
     const CarColumns& k = c.cols;
-    const CarDef& car = lane.car;
+    const CarDef& car = *lane.car;
     c.radius_m = car.wheel_radius_m;
     c.cg_height_m = car.cg_height_m;
     const size_t n = tb.rows();
@@ -1093,7 +1104,7 @@ struct Renderer::Impl {
 
   // The last trace row at or before t (the first row before the trace starts).
   size_t CarRowAt(size_t lane, double t_s) const {
-    const TraceTable& tb = *lanes[lane].table;
+    const TraceTable& tb = *lanes[lane].trace;
     const size_t tc = cars[lane]->cols.t;
     size_t lo = 0, hi = tb.rows();  // first row with t > t_s, by bisection
     while (lo < hi) {
@@ -1110,7 +1121,7 @@ struct Renderer::Impl {
   // The first row at which the car's x reaches x_m (x only grows while the car moves forward;
   // the bisection needs no more than that).
   size_t CarRowAtX(size_t lane, double x_m) const {
-    const TraceTable& tb = *lanes[lane].table;
+    const TraceTable& tb = *lanes[lane].trace;
     const size_t xc = cars[lane]->cols.x;
     size_t lo = 0, hi = tb.rows();
     while (lo < hi) {
@@ -1127,7 +1138,7 @@ struct Renderer::Impl {
   // A column of a car lane over [t0, t1], at most ~300 points (the chart is ~380 px wide).
   std::vector<std::pair<double, double>> CarSeries(size_t lane, size_t column, double t0,
                                                    double t1) const {
-    const TraceTable& tb = *lanes[lane].table;
+    const TraceTable& tb = *lanes[lane].trace;
     const size_t tc = cars[lane]->cols.t;
     const size_t i0 = CarRowAt(lane, t0), i1 = CarRowAt(lane, t1);
     const size_t stride = std::max<size_t>(1, (i1 - i0) / 300);
@@ -1573,7 +1584,7 @@ struct Renderer::Impl {
       std::vector<Series> series;
       for (size_t k = 0; k < lanes.size(); ++k) {
         Series s{{}, kLaneColors[k % std::size(kLaneColors)]}, ref{{}, white, true};
-        for (const TraceRow& r : *lanes[k].trace) {
+        for (const TraceRow& r : quarter_rows[k]) {
           if (r.t_s < t0 || r.t_s > t_s) continue;
           s.pts.push_back({r.t_s, chart == 0 ? r.slip : r.brake_torque_nm});
           if (chart == 0 && k == 0) ref.pts.push_back({r.t_s, r.slip_ref});
@@ -1681,14 +1692,14 @@ void Renderer::TraceGrew() {
 double Renderer::EndTime() const {
   double t = 0.0;
   for (const RenderLane& l : impl_->lanes) {
-    t = std::max(t, l.is_car() ? l.table->at(l.table->rows() - 1, l.table->Column("t_s"))
-                               : l.trace->back().t_s);
+    t = std::max(t, l.trace->Last("t_s"));
   }
   return t;
 }
 
 LaneFrame Renderer::Sample(size_t lane, double t_s) const {
-  const auto& tr = *impl_->lanes.at(lane).trace;
+  if (impl_->lanes.at(lane).is_car()) throw std::invalid_argument("renderer: a car lane");
+  const auto& tr = impl_->quarter_rows[lane];
   const auto& ang = impl_->angles[lane];
   LaneFrame f;
   if (t_s >= tr.back().t_s) {
@@ -1717,7 +1728,7 @@ LaneFrame Renderer::Sample(size_t lane, double t_s) const {
 CarFrame Renderer::SampleCar(size_t lane, double t_s) const {
   const Impl& m = *impl_;
   if (!m.lanes.at(lane).is_car()) throw std::invalid_argument("renderer: not a car lane");
-  const TraceTable& tb = *m.lanes[lane].table;
+  const TraceTable& tb = *m.lanes[lane].trace;
   const Impl::CarLane& c = *m.cars[lane];
   const CarColumns& k = c.cols;
   const size_t last = tb.rows() - 1, i = m.CarRowAt(lane, t_s), j = std::min(i + 1, last);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,16 +32,15 @@ struct RoadPatchStripe {
   std::string label;  // surface preset name
 };
 
-// One vehicle on its own lane: its trace and what the view derives from it. The quarter car
-// sets `trace`; the 4-wheel car sets `table` (sim/car_run.cc's columns) and `car`, from
+// One vehicle on its own lane: its trace (RunResult::trace: the quarter car's columns, or the
+// car's, sim/car_run.cc) and what the view derives from it. The 4-wheel car also sets `car`, from
 // which the body is proportioned and the hubs placed (DeriveMassProperties).
 struct RenderLane {
   std::string label;  // controller name, shown on the lane and in the HUD
-  const std::vector<TraceRow>* trace = nullptr;
+  const TraceTable* trace = nullptr;
   double wheel_radius_m = 0.33;
-  const TraceTable* table = nullptr;
-  CarDef car;
-  bool is_car() const { return table != nullptr; }
+  std::optional<CarDef> car;  // the car's lane; none for the quarter car
+  bool is_car() const { return car.has_value(); }
 };
 
 // side: from the right, following; chase: behind, along the road; top: straight down

@@ -254,7 +254,7 @@ struct CarBrakingSession::Impl {
     }
     sum.plant = plant.Name();
     sum.controller = loops[0]->controller().Name();
-    TraceTable& table = result.table;
+    TraceTable& table = result.trace;
     table.columns = CarTraceColumns(hydraulic);
     // Reserve (address space only, touched as rows arrive) so the trace never moves while
     // growing.
@@ -615,9 +615,9 @@ struct CarBrakingSession::Impl {
     sum.heading_change_deg = (s.yaw_rad - yaw0) * kDeg;
     double x_end = s.x_m, y_end = s.y_m;
     if (sum.stopped) {  // at the interpolated stop row, the trace's last
-      x_end = row[result.table.Column("x_m")];
-      y_end = row[result.table.Column("y_m")];
-      sum.heading_change_deg = row[result.table.Column("yaw_deg")] - yaw0 * kDeg;
+      x_end = row[result.trace.Column("x_m")];
+      y_end = row[result.trace.Column("y_m")];
+      sum.heading_change_deg = row[result.trace.Column("yaw_deg")] - yaw0 * kDeg;
     }
     // To the left of the straight line the car was heading along at brake onset (docs/design.md
     // §6): the road y when the onset was at the start.
@@ -712,7 +712,7 @@ const std::array<BrakeMeasurement, kCarWheels>& CarBrakingSession::measurements(
 const CarState& CarBrakingSession::state() const { return impl_->s; }
 bool CarBrakingSession::done() const { return impl_->done; }
 bool CarBrakingSession::braking() const { return impl_->braking; }
-const TraceTable& CarBrakingSession::trace() const { return impl_->result.table; }
+const TraceTable& CarBrakingSession::trace() const { return impl_->result.trace; }
 
 double CarBrakingSession::slip_error_sq_s() const {
   double sum_sq = 0.0;

@@ -138,7 +138,7 @@ class CarBrakingSession {
 };
 
 // Runs to the stop rule (the CG's speed at def.stop_speed_mps, interpolated): CarBrakingSession
-// stepped until done. The rows go to RunResult.table, or to `sink` if given (RunBraking's
+// stepped until done. The rows go to RunResult.trace, or to `sink` if given (RunBraking's
 // contract). Throws std::runtime_error on a non-finite state or a braked wheel spinning
 // backwards.
 RunResult RunCarBraking(CarPlant& plant, const std::array<ControlLoop*, kCarWheels>& loops,

@@ -1,5 +1,6 @@
 #include "brakelab/sim/run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include <span>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "brakelab/common/config_error.h"
 #include "brakelab/controller/speed_estimator.h"
@@ -83,31 +85,31 @@ void RequireFiniteState(const PlantState& s, const std::string& plant) {
 constexpr double kBackwardsSpinRadps = 1e-3;  // a braked wheel never turns backwards
 constexpr double kEnergyRiseFraction = 1e-3;  // braking only removes energy: E ≤ E0 (1 + this)
 
-// The run's trace rows: kept in the result, or handed to the caller's sink as they come.
+// The run's trace rows: appended to the result's table, or handed to the caller's sink as they
+// come.
 class QuarterTrace {
  public:
-  QuarterTrace(std::vector<TraceRow>& kept, TraceSink* sink, bool hydraulic)
+  QuarterTrace(TraceTable& kept, TraceSink* sink, bool hydraulic)
       : kept_(kept), sink_(sink), columns_(QuarterTraceColumns(hydraulic)) {
-    if (sink_) {
-      std::vector<std::string> names;
-      for (const TraceColumn& c : columns_) names.emplace_back(c.name);
-      sink_->Columns(names);
-    }
+    kept_.columns.clear();
+    for (const TraceColumn& c : columns_) kept_.columns.emplace_back(c.name);
+    if (sink_) sink_->Columns(kept_.columns);
   }
   void Add(const TraceRow& r) {
     last_t_s_ = r.t_s;
-    if (!sink_) {
-      kept_.push_back(r);
-      return;
-    }
     double values[std::size(kTraceColumns) + std::size(kHydraulicTraceColumns)];
     for (size_t i = 0; i < columns_.size(); ++i) values[i] = r.*columns_[i].member;
-    sink_->Row(std::span<const double>(values, columns_.size()));
+    const std::span<const double> row(values, columns_.size());
+    if (sink_) {
+      sink_->Row(row);
+    } else {
+      kept_.AddRow(row);
+    }
   }
   double last_t_s() const { return last_t_s_; }
 
  private:
-  std::vector<TraceRow>& kept_;
+  TraceTable& kept_;
   TraceSink* sink_;
   std::vector<TraceColumn> columns_;
   double last_t_s_ = kNaN;
@@ -190,12 +192,13 @@ struct BrakingSession::Impl {
     x0 = s.x_m;
     sum.ideal_distance_m =
         road.IdealStoppingDistance(x0, s.v_mps, def.stop_speed_mps, def.gravity_mps2);
+    const bool hydraulic = loop.hydraulic() != nullptr;
     if (!sink) {
-      result.trace.reserve(
-          static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)));
+      result.trace.values.reserve(
+          static_cast<size_t>(std::min<long>(max_steps / output_every + 2, 1 << 20)) *
+          QuarterTraceColumns(hydraulic).size());
     }
-    result.hydraulic = loop.hydraulic() != nullptr;
-    trace.emplace(result.trace, sink, result.hydraulic);
+    trace.emplace(result.trace, sink, hydraulic);
     // The ECU's inputs (docs/design.md §10): the true ω and v under sensors.oracle, else the
     // wheel sensor's ω and the estimator's v̂; the identifier's λ* under reference.type =
     // "identified".
@@ -393,7 +396,7 @@ const BrakeMeasurement& BrakingSession::measurement() const { return impl_->m; }
 const PlantState& BrakingSession::state() const { return impl_->s; }
 bool BrakingSession::done() const { return impl_->done; }
 double BrakingSession::slip_error_sq_s() const { return impl_->metrics.sum_sq(); }
-const std::vector<TraceRow>& BrakingSession::trace() const { return impl_->result.trace; }
+const TraceTable& BrakingSession::trace() const { return impl_->result.trace; }
 
 void BrakingSession::Step() { StepOneControlPeriod(*impl_); }
 
@@ -422,11 +425,50 @@ std::vector<double> TraceTable::ColumnValues(const std::string& name) const {
   return out;
 }
 
-std::uint64_t HashTrace(const std::vector<TraceRow>& trace) {
+bool TraceTable::HasColumn(const std::string& name) const {
+  return std::find(columns.begin(), columns.end(), name) != columns.end();
+}
+
+namespace {
+
+// Where each of the quarter car's columns is in `trace` (npos: absent).
+std::vector<std::pair<double TraceRow::*, size_t>> QuarterColumnsIn(const TraceTable& trace) {
+  std::vector<std::pair<double TraceRow::*, size_t>> out;
+  for (const TraceColumn& c : QuarterTraceColumns(/*hydraulic=*/true)) {
+    const auto it = std::find(trace.columns.begin(), trace.columns.end(), c.name);
+    if (it != trace.columns.end()) {
+      out.emplace_back(c.member, static_cast<size_t>(it - trace.columns.begin()));
+    }
+  }
+  return out;
+}
+
+TraceRow RowOf(std::span<const double> values,
+               const std::vector<std::pair<double TraceRow::*, size_t>>& where) {
+  TraceRow r;
+  for (const auto& [member, column] : where) r.*member = values[column];
+  return r;
+}
+
+}  // namespace
+
+TraceRow QuarterRow(const TraceTable& trace, size_t row) {
+  return RowOf(trace.Row(row), QuarterColumnsIn(trace));
+}
+
+std::vector<TraceRow> QuarterRows(const TraceTable& trace) {
+  const auto where = QuarterColumnsIn(trace);
+  std::vector<TraceRow> out;
+  out.reserve(trace.rows());
+  for (size_t i = 0; i < trace.rows(); ++i) out.push_back(RowOf(trace.Row(i), where));
+  return out;
+}
+
+std::uint64_t HashTrace(const TraceTable& trace) {
   std::uint64_t h = 1469598103934665603ull;
-  for (const TraceRow& r : trace) {
-    unsigned char bytes[sizeof(TraceRow)];
-    std::memcpy(bytes, &r, sizeof(TraceRow));
+  for (double v : trace.values) {
+    unsigned char bytes[sizeof v];
+    std::memcpy(bytes, &v, sizeof v);
     for (unsigned char b : bytes) {
       h ^= b;
       h *= 1099511628211ull;

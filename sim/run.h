@@ -195,16 +195,29 @@ struct RunSummary {
   bool is_car() const { return !wheels.empty(); }
 };
 
-// A trace with named columns, row-major: the car's (body columns, then each wheel's prefixed
-// with fl_, fr_, rl_, rr_; sim/car_run.h). The quarter car keeps TraceRow.
+// A trace with named columns, row-major, for both vehicles: the quarter car's columns are
+// QuarterTraceColumns (its one wheel's without a prefix), the car's are its body columns, then
+// each wheel's prefixed with fl_, fr_, rl_, rr_ (sim/car_run.h).
 struct TraceTable {
   std::vector<std::string> columns;
   std::vector<double> values;
   size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
   double at(size_t row, size_t column) const { return values[row * columns.size() + column]; }
+  std::span<const double> Row(size_t row) const {
+    return std::span<const double>(values).subspan(row * columns.size(), columns.size());
+  }
+  void AddRow(std::span<const double> row) { values.insert(values.end(), row.begin(), row.end()); }
   size_t Column(const std::string& name) const;  // throws std::out_of_range if absent
+  bool HasColumn(const std::string& name) const;
   std::vector<double> ColumnValues(const std::string& name) const;
+  double Last(const std::string& name) const { return at(rows() - 1, Column(name)); }
 };
+
+// The quarter car's rows of a trace as TraceRow, its columns found by name (a column the table
+// lacks reads 0: the hydraulic pair on a torque brake), for code that works on the quarter car
+// row by row (the renderer's lanes, the physics tests).
+TraceRow QuarterRow(const TraceTable& trace, size_t row);
+std::vector<TraceRow> QuarterRows(const TraceTable& trace);
 
 // Where a run's trace rows go as it produces them, for a trace too long to hold (docs/design.md
 // §7): sim/ does no I/O, so the caller supplies the sink (app/output.h writes trace.csv
@@ -228,9 +241,7 @@ class DiscardTrace final : public TraceSink {
 };
 
 struct RunResult {
-  std::vector<TraceRow> trace;  // the quarter car's (empty if the rows went to a TraceSink)
-  bool hydraulic = false;       // the quarter car's trace has kHydraulicTraceColumns
-  TraceTable table;             // the car's (columns only if the rows went to a TraceSink)
+  TraceTable trace;  // either vehicle's (only the columns if the rows went to a TraceSink)
   RunSummary summary;
   PlantLedger ledger;  // at the end of the run (not interpolated)
 };
@@ -265,8 +276,8 @@ class BrakingSession {
   // Σ (λ − λd)² h over the slip metrics' active window so far (docs/design.md §6): the integrand
   // of slip_rms_error, for a caller that rates each period.
   double slip_error_sq_s() const;
-  // The rows so far (empty if a sink takes them).
-  const std::vector<TraceRow>& trace() const;
+  // The rows so far (only the columns if a sink takes them).
+  const TraceTable& trace() const;
   // Once done: the summary, the trace (unless a sink took it) and the ledger; std::logic_error
   // before.
   const RunResult& result() const;
@@ -285,8 +296,9 @@ class BrakingSession {
 RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const RunDef& def,
                      TraceSink* sink = nullptr);
 
-// FNV-1a hash of the trace's bytes: equal hashes for bit-identical traces (determinism tests).
-std::uint64_t HashTrace(const std::vector<TraceRow>& trace);
+// FNV-1a hash of the trace's values' bytes: equal hashes for bit-identical traces (determinism
+// tests).
+std::uint64_t HashTrace(const TraceTable& trace);
 
 }  // namespace brakelab
 

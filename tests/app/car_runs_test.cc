@@ -35,11 +35,11 @@ Scene OracleCar(const std::string& file, const std::string& plant,
 }
 
 double At(const RunResult& r, double t_s, const std::string& column) {
-  const size_t t = r.table.Column("t_s"), c = r.table.Column(column);
-  for (size_t i = 0; i < r.table.rows(); ++i) {
-    if (r.table.at(i, t) >= t_s - 1e-9) return r.table.at(i, c);
+  const size_t t = r.trace.Column("t_s"), c = r.trace.Column(column);
+  for (size_t i = 0; i < r.trace.rows(); ++i) {
+    if (r.trace.at(i, t) >= t_s - 1e-9) return r.trace.at(i, c);
   }
-  return r.table.at(r.table.rows() - 1, c);
+  return r.trace.at(r.trace.rows() - 1, c);
 }
 
 class CarOnBothPlants : public ::testing::TestWithParam<const char*> {};
@@ -129,8 +129,8 @@ TEST_P(CarOnBothPlants, KeepsItsHeadingOnSplitMuWithTheProductionStrategyButNotI
 TEST(CarRuns, HoldEqualRearTorquesUnderSelectLow) {
   const RunResult r = RunScene(Car("car_split_mu.toml", "analytic",
                                    {"abs.strategy=\"select_low_rear\"", "sim.max_time_s=1"}));
-  const auto rl = r.table.ColumnValues("rl_brake_torque_nm");
-  const auto rr = r.table.ColumnValues("rr_brake_torque_nm");
+  const auto rl = r.trace.ColumnValues("rl_brake_torque_nm");
+  const auto rr = r.trace.ColumnValues("rr_brake_torque_nm");
   ASSERT_GT(rl.size(), 100u);
   for (size_t i = 0; i < rl.size(); ++i) ASSERT_EQ(rl[i], rr[i]) << i;
 }
@@ -207,11 +207,11 @@ TEST(CarRuns, GiveBitIdenticalResultsInWorkerProcesses) {
   for (size_t i = 0; i < scenes.size(); ++i) {
     std::string differs;
     EXPECT_TRUE(SameMetrics(one[i].summary, two[i].summary, &differs)) << differs;
-    EXPECT_EQ(one[i].table.columns, two[i].table.columns);
+    EXPECT_EQ(one[i].trace.columns, two[i].trace.columns);
     // Bit for bit (NaN columns included, so bytes, not ==).
-    ASSERT_EQ(one[i].table.values.size(), two[i].table.values.size());
-    EXPECT_EQ(0, std::memcmp(one[i].table.values.data(), two[i].table.values.data(),
-                             one[i].table.values.size() * sizeof(double)));
+    ASSERT_EQ(one[i].trace.values.size(), two[i].trace.values.size());
+    EXPECT_EQ(0, std::memcmp(one[i].trace.values.data(), two[i].trace.values.data(),
+                             one[i].trace.values.size() * sizeof(double)));
   }
 }
 

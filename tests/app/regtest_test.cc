@@ -191,9 +191,9 @@ TEST(CompareCommand, WritesTheCarFiguresForACarScene) {
 // A car table with the given columns, every value `row` + the column's index.
 RunResult CarTable(const std::vector<std::string>& columns) {
   RunResult r;
-  r.table.columns = columns;
+  r.trace.columns = columns;
   for (int row = 0; row < 3; ++row) {
-    for (size_t c = 0; c < columns.size(); ++c) r.table.values.push_back(row + 0.1 * c);
+    for (size_t c = 0; c < columns.size(); ++c) r.trace.values.push_back(row + 0.1 * c);
   }
   return r;
 }
@@ -221,7 +221,7 @@ TEST(EstimateFigures, TreatAColumnOfNanOnlyAsAbsent) {
   const fs::path d = FreshDir("estimates_nan");
   fs::create_directories(d);
   RunResult nan = CarTable({"t_s", "v_mps", "v_est_mps"});
-  for (size_t row = 0; row < nan.table.rows(); ++row) nan.table.values[row * 3 + 2] = std::nan("");
+  for (size_t row = 0; row < nan.trace.rows(); ++row) nan.trace.values[row * 3 + 2] = std::nan("");
   EXPECT_TRUE(WriteEstimateFigureSources(d, {{"a", &nan, 0.3}}, "t").empty());
 }
 

@@ -124,7 +124,7 @@ void CheckCarRun(const Scene& s, Outcome& outcome) {
   const bool bullet = s.plant == PlantKind::kBullet;
   const bool quasi_static = !bullet && s.car.load_transfer == LoadTransfer::kQuasiStatic;
   const RunSummary& sum = r.summary;
-  const TraceTable& tr = r.table;
+  const TraceTable& tr = r.trace;
   const CarMassProperties p = DeriveMassProperties(s.car);
   const double g = s.car.gravity_mps2, weight = s.car.mass_kg * g;
   const double v0 = s.car.initial_speed_mps, h = s.physics_step_s;

@@ -87,8 +87,8 @@ TEST(AnalyticCarStep, AgreesWithTheFineReferenceAtEveryRowOnRandomlyDrawnStops) 
     const RunResult fast = RunWith(draw, "adaptive");
     ASSERT_EQ(fine.summary.end_reason, fast.summary.end_reason);
     EXPECT_EQ(fast.summary.wheel_locked, fine.summary.wheel_locked);
-    const TraceTable& a = fine.table;
-    const TraceTable& b = fast.table;
+    const TraceTable& a = fine.trace;
+    const TraceTable& b = fast.trace;
     // The stop row is interpolated between two periods: the runs may end one period apart.
     ASSERT_LE(std::max(a.rows(), b.rows()) - std::min(a.rows(), b.rows()), 1u);
     const size_t rows = std::min(a.rows(), b.rows()) - 1;

@@ -74,7 +74,7 @@ TEST_P(Iso7975OnBothPlants, ReachesItsSteadyTurnBeforeBrakingThenStopsWithNoWhee
   for (const WheelSummary& w : sum.wheels) EXPECT_FALSE(w.locked) << w.name;
   // Every metric from the onset: the stop's time, the ideal stop from the onset's speed along
   // its heading, the heading change and the yaw rate of the braking alone.
-  const TraceTable& t = session.result().table;
+  const TraceTable& t = session.result().trace;
   EXPECT_NEAR(sum.stopping_time_s, t.at(t.rows() - 1, t.Column("t_s")) - on.t_s, 1e-12);
   EXPECT_LT(sum.stopping_time_s, 3.0);
   EXPECT_DOUBLE_EQ(sum.ideal_distance_m,
@@ -101,7 +101,7 @@ TEST(BrakeStart, BrakesAtItsStartTimeAndCountsTheStopFromThere) {
   const RunResult r = testing::RunCarScene(scene);
   EXPECT_NEAR(r.summary.onset.t_s, 1.5, 1e-9);
   ASSERT_TRUE(r.summary.stopped);
-  const TraceTable& t = r.table;
+  const TraceTable& t = r.trace;
   EXPECT_NEAR(r.summary.stopping_time_s, t.at(t.rows() - 1, t.Column("t_s")) - 1.5, 1e-9);
 }
 
@@ -117,7 +117,7 @@ TEST(BrakeStart, EndsAtMaxTimeWithNoStopWhenTheSteadyStateNeverComes) {
   EXPECT_TRUE(std::isnan(r.summary.distance_ratio));
   EXPECT_EQ(r.summary.stopping_distance_m, 0.0);
   EXPECT_EQ(r.summary.peak_brake_torque_nm, 0.0);
-  const TraceTable& t = r.table;
+  const TraceTable& t = r.trace;
   EXPECT_NEAR(t.at(t.rows() - 1, t.Column("t_s")), 5.0, 1e-9);
 }
 

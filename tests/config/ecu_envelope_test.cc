@@ -76,13 +76,13 @@ Outcome Run(const std::string& scene, const std::vector<std::string>& sets, bool
   if (car) {
     const RunResult r = testing::RunCarScene(s);
     o.summary = r.summary;
-    o.t = r.table.ColumnValues("t_s");
-    o.v = r.table.ColumnValues("v_mps");
-    o.v_hat = r.table.ColumnValues("v_est_mps");
+    o.t = r.trace.ColumnValues("t_s");
+    o.v = r.trace.ColumnValues("v_mps");
+    o.v_hat = r.trace.ColumnValues("v_est_mps");
   } else {
     const RunResult r = testing::RunQuarterCarScene(s);
     o.summary = r.summary;
-    for (const TraceRow& row : r.trace) {
+    for (const TraceRow& row : QuarterRows(r.trace)) {
       o.t.push_back(row.t_s);
       o.v.push_back(row.v_mps);
       o.v_hat.push_back(row.v_est_mps);

@@ -72,7 +72,7 @@ TEST(EcuScene, RefusesAnEmptySlipRangeAtTheKey) {
 
 TEST(EcuScene, OracleSensorsGiveTheTrueSpeedInTheTrace) {
   const RunResult r = testing::RunQuarterCarScene(Load("ndo_dry_asphalt_20.toml"));
-  for (const TraceRow& row : r.trace) EXPECT_EQ(row.v_est_mps, row.v_mps) << row.t_s;
+  for (const TraceRow& row : QuarterRows(r.trace)) EXPECT_EQ(row.v_est_mps, row.v_mps) << row.t_s;
 }
 
 // The speed estimator's claim (controller/speed_estimator.h): between re-anchorings its drift is
@@ -92,7 +92,7 @@ TEST(EcuScene, TheEstimateOnIceStaysWithinTheSlipErrorItAccepts) {
   const Scene s = Load("ecu_sensors_ice_20.toml");
   const RunResult r = testing::RunQuarterCarScene(s);
   std::vector<double> v, v_hat, t;
-  for (const TraceRow& row : r.trace) {
+  for (const TraceRow& row : QuarterRows(r.trace)) {
     v.push_back(row.v_mps);
     v_hat.push_back(row.v_est_mps);
     t.push_back(row.t_s);
@@ -115,8 +115,10 @@ TEST(EcuScene, NoisySensorsRepeatBitForBitAndDependOnTheSeed) {
 
 TEST(EcuScene, TheTraceCarriesTheTrueOptimalSlip) {
   const RunResult r = testing::RunQuarterCarScene(Load("ecu_identified_mu_jump_dry_to_ice.toml"));
-  EXPECT_NEAR(r.trace.front().slip_opt_true, std::log(1.2801 * 23.99 / 0.52) / 23.99, 1e-12);
-  EXPECT_NEAR(r.trace.back().slip_opt_true, std::log(0.05 * 306.39 / 0.001) / 306.39, 1e-12);
+  EXPECT_NEAR(QuarterRows(r.trace).front().slip_opt_true, std::log(1.2801 * 23.99 / 0.52) / 23.99,
+              1e-12);
+  EXPECT_NEAR(QuarterRows(r.trace).back().slip_opt_true, std::log(0.05 * 306.39 / 0.001) / 306.39,
+              1e-12);
 }
 
 TEST(EcuScene, TheIdentifiedReferenceFindsIceAfterTheMuJump) {
@@ -125,7 +127,7 @@ TEST(EcuScene, TheIdentifiedReferenceFindsIceAfterTheMuJump) {
   const RunResult r = testing::RunQuarterCarScene(Load("ecu_identified_mu_jump_dry_to_ice.toml"));
   const double ice = std::log(0.05 * 306.39 / 0.001) / 306.39;
   double t_ice = -1.0;
-  for (const TraceRow& row : r.trace) {
+  for (const TraceRow& row : QuarterRows(r.trace)) {
     if (t_ice < 0.0 && row.x_m >= 8.0) t_ice = row.t_s;
     if (t_ice >= 0.0 && row.t_s > t_ice + 0.3 && row.v_mps > 2.5) {
       EXPECT_NEAR(row.slip_ref, ice, 0.01) << row.t_s;
@@ -152,12 +154,12 @@ TEST(EcuScene, TheCarsEstimateFromFourWheelSensorsStaysWithinTheSlipErrorItAccep
   // Four 48-tooth wheels through their angle observers, no accelerometer: the production case.
   const Scene s = Load("car_dry_100kmh.toml", {"sensors.oracle=false"});
   const RunResult r = testing::RunCarScene(s);
-  const std::vector<double> t = r.table.ColumnValues("t_s"), v = r.table.ColumnValues("v_mps"),
-                            v_hat = r.table.ColumnValues("v_est_mps");
+  const std::vector<double> t = r.trace.ColumnValues("t_s"), v = r.trace.ColumnValues("v_mps"),
+                            v_hat = r.trace.ColumnValues("v_est_mps");
   ASSERT_GT(t.size(), 100u);
   ExpectWithinTheAcceptedSlipError(s, v, v_hat, t);
   EXPECT_FALSE(r.summary.wheel_locked);
-  EXPECT_NO_THROW(r.table.Column("fl_slip_opt_true"));
+  EXPECT_NO_THROW(r.trace.Column("fl_slip_opt_true"));
 }
 
 TEST(EcuScene, TheToneWheelTuningHoldsSlipWithoutLockOnDryAsphalt) {

@@ -40,7 +40,7 @@ TEST(HydraulicScene, RefusesAnUnknownBrakeTypeAndAnUnknownHydraulicKey) {
 TEST(HydraulicScene, TorqueBrakesStayTheDefaultWithoutPressureColumns) {
   const brakelab::Scene s = LoadScene(Scene("ecu_1khz.toml"), {"sim.plant=analytic"});
   EXPECT_EQ(s.brake.type, BrakeType::kTorque);
-  EXPECT_FALSE(testing::RunQuarterCarScene(s).hydraulic);
+  EXPECT_FALSE(testing::RunQuarterCarScene(s).trace.HasColumn("pressure_pa"));
   for (const std::string& c : CarTraceColumns()) EXPECT_EQ(c.find("pressure"), std::string::npos);
 }
 
@@ -67,10 +67,10 @@ TEST(HydraulicScene, QuarterCarPressureRespectsTheValveRatesOnBothPlants) {
         LoadScene(Scene("ecu_1khz.toml"), {std::string("sim.plant=") + plant,
                                            "brake.type=\"hydraulic\"", "sim.output_period_s=1e-4"});
     const RunResult r = testing::RunQuarterCarScene(s);
-    ASSERT_TRUE(r.hydraulic);
+    ASSERT_TRUE(r.trace.HasColumn("pressure_pa"));
     EXPECT_TRUE(r.summary.stopped);
     std::vector<double> t, p;
-    for (const TraceRow& row : r.trace) {
+    for (const TraceRow& row : QuarterRows(r.trace)) {
       t.push_back(row.t_s);
       p.push_back(row.pressure_pa);
       ASSERT_TRUE(row.valve == -1.0 || row.valve == 0.0 || row.valve == 1.0);
@@ -86,10 +86,10 @@ TEST(HydraulicScene, CarPressureRespectsTheValveRatesOnBothPlantsAtEveryWheel) {
                   {std::string("sim.plant=") + plant, "brake.type=\"hydraulic\""});
     const RunResult r = testing::RunCarScene(s);
     EXPECT_TRUE(r.summary.stopped);
-    EXPECT_EQ(r.table.columns, CarTraceColumns(true));
-    const std::vector<double> t = r.table.ColumnValues("t_s");
+    EXPECT_EQ(r.trace.columns, CarTraceColumns(true));
+    const std::vector<double> t = r.trace.ColumnValues("t_s");
     for (const char* w : {"fl", "fr", "rl", "rr"}) {
-      ExpectWithinRateLimits(t, r.table.ColumnValues(std::string(w) + "_pressure_pa"),
+      ExpectWithinRateLimits(t, r.trace.ColumnValues(std::string(w) + "_pressure_pa"),
                              std::string(plant) + " " + w);
     }
   }

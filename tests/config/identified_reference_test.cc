@@ -184,10 +184,10 @@ TEST(IdentifiedReference, FindsTheNewOptimalSlipWithin150MsOfAMuJump) {
     const Scene s = LoadScene(std::string(BRAKELAB_SOURCE_DIR) + "/scenes/" + file,
                               {"sim.plant=\"analytic\"", "reference.type=\"identified\""});
     const RunResult r = testing::RunQuarterCarScene(s);
-    const double before = r.trace.front().slip_opt_true;
+    const double before = QuarterRows(r.trace).front().slip_opt_true;
     double t_jump = -1.0, t_found = -1.0, sum_sq = 0.0;
     int n = 0;
-    for (const TraceRow& row : r.trace) {
+    for (const TraceRow& row : QuarterRows(r.trace)) {
       const double error = row.slip_ref - row.slip_opt_true;
       if (t_jump < 0.0 && row.slip_opt_true != before) t_jump = row.t_s;
       if (t_jump < 0.0 || row.v_mps <= 2.5) continue;

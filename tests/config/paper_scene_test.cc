@@ -21,14 +21,14 @@ void ExpectHoldsSlip(const RunResult& r) {
   EXPECT_TRUE(s.stopped);
   EXPECT_FALSE(s.wheel_locked);
   ASSERT_TRUE(std::isfinite(s.settling_time_s)) << "slip never settled into ±5 %";
-  for (const TraceRow& row : r.trace) {
+  for (const TraceRow& row : QuarterRows(r.trace)) {
     if (row.t_s > s.settling_time_s && row.v_mps > 2.0) {
       EXPECT_NEAR(row.slip, 0.1, 0.005) << "t = " << row.t_s;
     }
   }
   EXPECT_LT(s.distance_ratio, 1.10);
   // The wheel never locks above the stop speed.
-  for (const TraceRow& row : r.trace) {
+  for (const TraceRow& row : QuarterRows(r.trace)) {
     if (row.v_mps > 0.5) {
       EXPECT_GT(row.omega_radps * 0.33, 0.05 * row.v_mps) << row.t_s;
     }
@@ -76,10 +76,11 @@ TEST(Baselines, BangBangOscillatesAroundItsThreshold) {
   int crossings = 0;
   double sum = 0.0;
   int n = 0;
-  for (size_t i = 1; i < r.trace.size(); ++i) {
-    if (r.trace[i].v_mps < 2.0 || r.trace[i].t_s < 0.2) continue;
-    if ((r.trace[i].slip - 0.1) * (r.trace[i - 1].slip - 0.1) < 0) ++crossings;
-    sum += r.trace[i].slip;
+  const std::vector<TraceRow> rows = QuarterRows(r.trace);
+  for (size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].v_mps < 2.0 || rows[i].t_s < 0.2) continue;
+    if ((rows[i].slip - 0.1) * (rows[i - 1].slip - 0.1) < 0) ++crossings;
+    sum += rows[i].slip;
     ++n;
   }
   EXPECT_GT(crossings, 20);  // a limit cycle, not convergence
@@ -90,7 +91,7 @@ TEST(Baselines, BangBangOscillatesAroundItsThreshold) {
 TEST(Baselines, PidTracksTheReference) {
   const RunResult r = testing::RunQuarterCarScene(WithController(Paper("analytic"), "pid"));
   EXPECT_FALSE(r.summary.wheel_locked);
-  for (const TraceRow& row : r.trace) {
+  for (const TraceRow& row : QuarterRows(r.trace)) {
     if (row.t_s > 0.5 && row.v_mps > 2.0) {
       EXPECT_NEAR(row.slip, 0.1, 0.01) << row.t_s;
     }

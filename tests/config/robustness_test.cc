@@ -81,7 +81,7 @@ void CheckRun(const Scenario& sc) {
   ASSERT_NO_THROW(r = RunBraking(*plant, *loop, road, s.run));
   // Every run ends, by stopping or at max_time.
   EXPECT_TRUE(r.summary.stopped || std::abs(r.summary.stopping_time_s - s.run.max_time_s) < 1e-3);
-  for (const TraceRow& row : r.trace) {
+  for (const TraceRow& row : QuarterRows(r.trace)) {
     for (double x : {row.t_s, row.x_m, row.v_mps, row.omega_radps, row.slip, row.slip_ref, row.mu,
                      row.fx_n, row.fz_n, row.brake_torque_nm}) {
       ASSERT_TRUE(std::isfinite(x)) << "t = " << row.t_s;
@@ -297,7 +297,7 @@ void CheckSaneRun(const Scene& s, PlantKind kind) {
   double mu_max = 0.0;  // θ included (the tire's own scale)
   for (const RoadSegment& seg : road.segments()) mu_max = std::max(mu_max, seg.tire->MuMax());
   double v_prev = v0;
-  for (const TraceRow& row : r.trace) {
+  for (const TraceRow& row : QuarterRows(r.trace)) {
     for (double x : {row.t_s, row.x_m, row.v_mps, row.omega_radps, row.slip, row.mu, row.fx_n,
                      row.fz_n, row.brake_torque_nm}) {
       ASSERT_TRUE(std::isfinite(x)) << "t = " << row.t_s;

@@ -37,12 +37,12 @@ void ExpectSameCarRun(const RunResult& a, RunResult b) {
   b.summary.controller = a.summary.controller;
   std::string which;
   EXPECT_TRUE(SameMetrics(a.summary, b.summary, &which)) << which;
-  EXPECT_EQ(a.table.columns, b.table.columns);
-  ASSERT_EQ(a.table.values.size(), b.table.values.size());
-  for (size_t i = 0; i < a.table.values.size(); ++i) {
-    const double x = a.table.values[i], y = b.table.values[i];
+  EXPECT_EQ(a.trace.columns, b.trace.columns);
+  ASSERT_EQ(a.trace.values.size(), b.trace.values.size());
+  for (size_t i = 0; i < a.trace.values.size(); ++i) {
+    const double x = a.trace.values[i], y = b.trace.values[i];
     ASSERT_TRUE(x == y || (std::isnan(x) && std::isnan(y)))
-        << a.table.columns[i % a.table.columns.size()] << " row " << i / a.table.columns.size();
+        << a.trace.columns[i % a.trace.columns.size()] << " row " << i / a.trace.columns.size();
   }
 }
 

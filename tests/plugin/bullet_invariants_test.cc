@@ -16,7 +16,7 @@ using testing::Which;
 TEST(BulletPlant, HoldsSpeedAndZeroSlipWithoutBrake) {
   const auto o = FreeRoll(Which::kBullet, 5.0);
   EXPECT_FALSE(o.result.summary.stopped);
-  for (const auto& row : o.result.trace) {
+  for (const auto& row : QuarterRows(o.result.trace)) {
     EXPECT_LT(std::abs(row.v_mps - 20.0), 1e-6);
     EXPECT_LT(std::abs(row.slip), 1e-6);
   }
@@ -50,8 +50,9 @@ TEST(BulletPlant, CarriesTheWholeWeightOnTheContactOnAFlatRoad) {
   const auto o = Brake(Which::kBullet, MakeConstantBrake({1000.0}));
   double sum = 0.0;
   size_t n = 0;
-  for (size_t i = 1; i < o.result.trace.size(); ++i) {  // row 0 precedes the first solve
-    sum += o.result.trace[i].fz_n;
+  const std::vector<TraceRow> rows = QuarterRows(o.result.trace);
+  for (size_t i = 1; i < rows.size(); ++i) {  // row 0 precedes the first solve
+    sum += rows[i].fz_n;
     ++n;
   }
   const double mean = sum / static_cast<double>(n);
@@ -62,12 +63,12 @@ TEST(BulletPlant, GivesABitIdenticalTraceWhenTheSameSceneRunsTwice) {
   const auto a = Brake(Which::kBullet, MakeConstantBrake({1000.0}));
   const auto b = Brake(Which::kBullet, MakeConstantBrake({1000.0}));
   EXPECT_EQ(HashTrace(a.result.trace), HashTrace(b.result.trace));
-  EXPECT_EQ(a.result.trace.size(), b.result.trace.size());
+  EXPECT_EQ(a.result.trace.rows(), b.result.trace.rows());
 }
 
 TEST(BulletPlant, NeverSpinsTheWheelBackwardsUnderFullBrake) {
   const auto o = Brake(Which::kBullet, MakeLockBrake({3000.0}));
-  for (const auto& row : o.result.trace) EXPECT_GE(row.omega_radps, -1e-9);
+  for (const auto& row : QuarterRows(o.result.trace)) EXPECT_GE(row.omega_radps, -1e-9);
 }
 
 // Stopping distance with `iterations` sequential-impulse iterations per substep.

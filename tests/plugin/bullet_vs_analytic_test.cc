@@ -38,7 +38,7 @@ TEST_P(ConstantTorque, BulletAgreesWithAnalyticOnDistanceTimeAndSlip) {
   EXPECT_LT(RelErr(b.result.summary.stopping_distance_m, a.result.summary.stopping_distance_m),
             1e-6);
   EXPECT_LT(RelErr(b.result.summary.stopping_time_s, a.result.summary.stopping_time_s), 1e-6);
-  EXPECT_LT(SlipRmsDifference(a.result.trace, b.result.trace), 1e-3);
+  EXPECT_LT(SlipRmsDifference(QuarterRows(a.result.trace), QuarterRows(b.result.trace)), 1e-3);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperVehicleDryAsphalt, ConstantTorque, ::testing::Values(500.0, 1000.0));
@@ -92,7 +92,7 @@ TEST_P(WheelSubsteps, BulletAtTheCoarseSchemeHoldsTheNormalLoadSteady) {
   // Measured: Fz in [3351.559, 3351.608] N after the first 20 ms (σ = 0.0009 N), m g = 3351.6 N.
   const QuarterCarDef car;
   const double weight_n = car.mass_kg * 9.8;
-  for (const TraceRow& r : RunCoarse(true, GetParam()).trace) {
+  for (const TraceRow& r : QuarterRows(RunCoarse(true, GetParam()).trace)) {
     if (r.t_s < 0.02) continue;
     ASSERT_NEAR(r.fz_n, weight_n, 1.0) << "at t = " << r.t_s << " s";
   }

@@ -29,7 +29,7 @@ void ExpectLockedSlipOfOneToTheStop(Which which) {
   const auto o = Brake(which, MakeLockBrake({3000.0}), {}, PresetRoad(), 1e-4, run);
   ASSERT_TRUE(o.result.summary.stopped);
   int below_floor = 0;
-  for (const TraceRow& row : o.result.trace) {
+  for (const TraceRow& row : QuarterRows(o.result.trace)) {
     if (row.t_s < 0.5) continue;
     EXPECT_NEAR(row.slip, 1.0, kSlipTol) << "t = " << row.t_s << " s, v = " << row.v_mps;
     if (row.v_mps < kDefaultSlipSpeedFloorMps) ++below_floor;
@@ -97,9 +97,10 @@ TEST(TireRelaxation, StopsAConstantTorqueQuarterCarSmoothlyBelowTheFloor) {
   for (Which which : {Which::kAnalytic, Which::kBullet}) {
     const auto o = Brake(which, MakeConstantBrake({1000.0}), {}, PresetRoad(), 1e-4, run);
     ASSERT_TRUE(o.result.summary.stopped);
-    for (size_t i = 1; i < o.result.trace.size(); ++i) {
-      const TraceRow& row = o.result.trace[i];
-      EXPECT_LE(row.v_mps, o.result.trace[i - 1].v_mps) << "t = " << row.t_s;
+    const std::vector<TraceRow> rows = QuarterRows(o.result.trace);
+    for (size_t i = 1; i < rows.size(); ++i) {
+      const TraceRow& row = rows[i];
+      EXPECT_LE(row.v_mps, rows[i - 1].v_mps) << "t = " << row.t_s;
       EXPECT_GE(row.slip, -1e-9);
       EXPECT_LE(row.slip, 1.0 + 1e-9);
     }

@@ -35,9 +35,9 @@ def test_quarter_car_columns_view_the_trace_rows_in_place(brakelab):
     r = brakelab.run(QUARTER, plant="analytic")
     block = r.trace_block
     assert block.shape[1] == len(r.columns) == 16
-    # One TraceRow per row: its 16 columns, then the hydraulic brake's pressure_pa and valve,
-    # which a torque brake's block does not show.
-    assert block.strides == (18 * 8, 8)
+    # The trace table's rows: its 16 columns, row-major (a hydraulic brake adds pressure_pa and
+    # valve as two more columns).
+    assert block.strides == (16 * 8, 8) and block.flags.c_contiguous
     assert not block.flags.owndata and block.base is not None
     for j, name in enumerate(r.columns):
         assert_is_column_j_of(r.trace[name], block, j)

@@ -77,7 +77,7 @@ RenderLane Lane(const std::string& name) {
   const CarRun& r = SplitMu(name);
   RenderLane l;
   l.label = name;
-  l.table = &r.result.table;
+  l.trace = &r.result.trace;
   l.car = r.scene.car;
   return l;
 }
@@ -162,7 +162,7 @@ TEST(CarRenderer, DrawsTheFourWheelsWhereTheTracePutsThem) {
   if (!ctx) GTEST_SKIP() << "no OpenGL backend";
   const CarRun& run = SplitMu("ndo");
   Renderer r(*ctx, CarDef(kW, kH, CameraMode::kTop, false, false), {Lane("ndo")});
-  const TraceTable& tb = run.result.table;
+  const TraceTable& tb = run.result.trace;
   const size_t row = 1000;  // t = 1.0 s: ψ ≈ 40°, the car drifting left
   const double t = tb.at(row, tb.Column("t_s"));
   const auto& img = r.Render(t);
@@ -200,8 +200,9 @@ TEST(Renderer, HidesADistanceLabelBehindTheVehicle) {
   if (!ctx) GTEST_SKIP() << "no OpenGL backend";
   const RunResult run = testing::Brake(testing::Which::kAnalytic, MakeLockBrake({3000.0})).result;
   size_t i = 0;
-  while (i + 1 < run.trace.size() && run.trace[i].x_m < 20.0) ++i;
-  const double t = run.trace[i].t_s;
+  const std::vector<TraceRow> rows = QuarterRows(run.trace);
+  while (i + 1 < rows.size() && rows[i].x_m < 20.0) ++i;
+  const double t = rows[i].t_s;
   RenderDef def;
   def.width = kW;
   def.height = kH;

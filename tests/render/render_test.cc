@@ -108,11 +108,11 @@ TEST(Renderer, SamplesTheStateAtRestAfterTheStop) {
   const RunResult run = LockedRun();
   Renderer r(*ctx, Def(64, 64, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "t", false),
              QuarterLane(run));
-  const LaneFrame f = r.Sample(0, run.trace.back().t_s + 1.0);
+  const LaneFrame f = r.Sample(0, QuarterRows(run.trace).back().t_s + 1.0);
   EXPECT_TRUE(f.stopped);
-  EXPECT_DOUBLE_EQ(f.row.x_m, run.trace.back().x_m);
+  EXPECT_DOUBLE_EQ(f.row.x_m, QuarterRows(run.trace).back().x_m);
   // Between two trace rows the state is interpolated linearly; at a row it is that row.
-  const TraceRow &a = run.trace[500], &b = run.trace[501];
+  const TraceRow a = QuarterRow(run.trace, 500), b = QuarterRow(run.trace, 501);
   EXPECT_DOUBLE_EQ(r.Sample(0, a.t_s).row.x_m, a.x_m);
   EXPECT_NEAR(r.Sample(0, 0.5 * (a.t_s + b.t_s)).row.x_m, 0.5 * (a.x_m + b.x_m), 1e-9);
 }
@@ -209,6 +209,17 @@ TEST(RenderCommand, LeavesTheTraceBitIdenticalToAPlainRun) {
   EXPECT_EQ(traces.run, traces.render);
 }
 
+// The pipelined trace carries every column of the run's, a hydraulic brake's pressure and valve
+// among them, not only the quarter car's first sixteen.
+TEST(RenderCommand, LeavesAHydraulicBrakesTraceBitIdenticalToAPlainRun) {
+  if (!ContextOrSkip(64, 64)) GTEST_SKIP() << "no OpenGL backend";
+  const auto traces =
+      testing::RunAndRender(BRAKELAB_SOURCE_DIR "/scenes/rule_based_hydraulic_dry_asphalt_20.toml",
+                            "side", fs::temp_directory_path() / "brakelab_render_test_hydraulic");
+  ASSERT_NE(traces.run.find("pressure_pa"), std::string::npos);
+  EXPECT_EQ(traces.run, traces.render);
+}
+
 }  // namespace
 }  // namespace brakelab
 
@@ -282,25 +293,33 @@ TEST(Renderer, DrawsAGrowingTraceAsTheWholeTraceDrawsIt) {
   const RunResult run = LockedRun();
   RenderDef def = Def(320, 180, CameraMode::kSide, {{0.0, "dry_asphalt"}}, "grow", true);
   def.torque_range_nm = 3000.0;
-  const double end = run.trace.back().t_s;
+  const double end = QuarterRows(run.trace).back().t_s;
   const std::vector<double> times = {0.0, 0.05, 0.4, 0.5 * end, end - 0.01, end + 0.5};
   std::vector<std::vector<std::uint8_t>> whole;
   {
     Renderer r(*ctx, def, QuarterLane(run));
     for (double t : times) whole.push_back(r.Render(t));
   }
+  // The first n rows of the whole trace.
+  const auto first_rows = [&](size_t n) {
+    TraceTable t;
+    t.columns = run.trace.columns;
+    t.values.assign(run.trace.values.begin(),
+                    run.trace.values.begin() + static_cast<std::ptrdiff_t>(n * t.columns.size()));
+    return t;
+  };
   RunResult growing;
-  growing.trace.assign(run.trace.begin(), run.trace.begin() + 1);
+  growing.trace = first_rows(1);
   Renderer r(*ctx, def, QuarterLane(growing));
   for (size_t k = 0; k < times.size(); ++k) {
     // The rows up to and including the first one past the frame's time.
-    size_t n = growing.trace.size();
-    while (n < run.trace.size() && run.trace[n - 1].t_s <= times[k]) ++n;
-    growing.trace.assign(run.trace.begin(), run.trace.begin() + n);
+    size_t n = growing.trace.rows();
+    while (n < run.trace.rows() && QuarterRow(run.trace, n - 1).t_s <= times[k]) ++n;
+    growing.trace = first_rows(n);
     r.TraceGrew();
     EXPECT_TRUE(r.Render(times[k]) == whole[k]) << "at t = " << times[k] << " s";
   }
-  EXPECT_EQ(growing.trace.size(), run.trace.size());  // the last frames saw the whole trace
+  EXPECT_EQ(growing.trace.rows(), run.trace.rows());  // the last frames saw the whole trace
 }
 
 TEST(Renderer, RefusesToGrowATraceWithoutTheTorqueChartsRange) {

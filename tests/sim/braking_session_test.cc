@@ -31,7 +31,7 @@ std::unique_ptr<BrakeController> Pid() { return MakePid({}); }
 
 void ExpectSameRun(const RunResult& a, const RunResult& b) {
   EXPECT_EQ(HashTrace(a.trace), HashTrace(b.trace));
-  EXPECT_EQ(a.trace.size(), b.trace.size());
+  EXPECT_EQ(a.trace.rows(), b.trace.rows());
   std::string which;
   EXPECT_TRUE(SameMetrics(a.summary, b.summary, &which)) << which;
 }

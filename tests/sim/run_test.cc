@@ -29,7 +29,8 @@ TEST(RunBraking, DoesNotCountALockBelowFifteenKilometresPerHour) {
   car.initial_speed_mps = 14.0 / 3.6;
   const auto o = Brake(Which::kAnalytic, MakeLockBrake({3000.0}), car);
   EXPECT_FALSE(o.result.summary.wheel_locked);
-  EXPECT_EQ(o.result.trace.back().omega_radps, 0.0);  // it did lock, below the threshold
+  EXPECT_EQ(QuarterRows(o.result.trace).back().omega_radps,
+            0.0);  // it did lock, below the threshold
 }
 
 TEST(RunBraking, DoesNotCountALockThatEndsWithinTheMinimumDuration) {
@@ -48,13 +49,13 @@ TEST(RunBraking, DoesNotCountALockThatEndsWithinTheMinimumDuration) {
 TEST(RunBraking, InterpolatesTheStopSpeedCrossingExactly) {
   const auto o = Brake(Which::kAnalytic, MakeConstantBrake({1000.0}));
   ASSERT_TRUE(o.result.summary.stopped);
-  EXPECT_NEAR(o.result.trace.back().v_mps, 0.5, 1e-12);
-  EXPECT_DOUBLE_EQ(o.result.trace.back().t_s, o.result.summary.stopping_time_s);
+  EXPECT_NEAR(QuarterRows(o.result.trace).back().v_mps, 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(QuarterRows(o.result.trace).back().t_s, o.result.summary.stopping_time_s);
 }
 
 TEST(RunBraking, SamplesTheTraceAtTheOutputPeriod) {
   const auto o = Brake(Which::kAnalytic, MakeConstantBrake({1000.0}));
-  const auto& tr = o.result.trace;
+  const std::vector<TraceRow> tr = QuarterRows(o.result.trace);
   ASSERT_GT(tr.size(), 3u);
   EXPECT_NEAR(tr[2].t_s - tr[1].t_s, 1e-3, 1e-12);
 }
@@ -112,11 +113,11 @@ void ExpectSinkGotTheKeptTrace(const KeptAndStreamed& o) {
   ASSERT_EQ(o.sink.columns.size(), std::size(kTraceColumns));
   for (size_t c = 0; c < o.sink.columns.size(); ++c)
     EXPECT_EQ(o.sink.columns[c], kTraceColumns[c].name);
-  EXPECT_TRUE(o.streamed.trace.empty());  // nothing kept
-  ASSERT_EQ(o.sink.rows.size(), o.kept.trace.size());
-  for (size_t r = 0; r < o.kept.trace.size(); ++r) {
+  EXPECT_TRUE(o.streamed.trace.values.empty());  // nothing kept
+  ASSERT_EQ(o.sink.rows.size(), o.kept.trace.rows());
+  for (size_t r = 0; r < o.kept.trace.rows(); ++r) {
     for (size_t c = 0; c < std::size(kTraceColumns); ++c) {
-      const double a = o.kept.trace[r].*kTraceColumns[c].member, b = o.sink.rows[r][c];
+      const double a = o.kept.trace.at(r, c), b = o.sink.rows[r][c];
       ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "row " << r << " " << kTraceColumns[c].name;
     }
   }

@@ -15,7 +15,7 @@ using testing::Which;
 TEST(AnalyticPlant, HoldsSpeedExactlyWithoutBrakeFromFreeRolling) {
   const auto o = FreeRoll(Which::kAnalytic, 5.0);
   EXPECT_FALSE(o.result.summary.stopped);
-  for (const auto& row : o.result.trace) {
+  for (const auto& row : QuarterRows(o.result.trace)) {
     EXPECT_EQ(row.v_mps, 20.0);
     EXPECT_EQ(row.slip, 0.0);
   }
@@ -31,7 +31,7 @@ TEST(AnalyticPlant, StopsALockedWheelInTheSlidingFrictionClosedFormDistance) {
 
 TEST(AnalyticPlant, NeverSpinsTheWheelBackwardsUnderFullBrake) {
   const auto o = Brake(Which::kAnalytic, MakeLockBrake({3000.0}));
-  for (const auto& row : o.result.trace) EXPECT_GE(row.omega_radps, 0.0);
+  for (const auto& row : QuarterRows(o.result.trace)) EXPECT_GE(row.omega_radps, 0.0);
 }
 
 TEST(AnalyticPlant, ClosesTheEnergyLedgerToIntegratorPrecision) {
