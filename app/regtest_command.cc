@@ -186,8 +186,6 @@ void StrategyMarkdown(std::ostream& md,
   md << "\n";
 }
 
-}  // namespace
-
 // ---- the command -----------------------------------------------------------------------------
 
 // The test folders an earlier regtest left in `dir` (the tests its results.csv lists) that this
@@ -210,52 +208,81 @@ void RemoveOldTestFolders(const fs::path& dir, const RegtestSuite& suite) {
   }
 }
 
-int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& err) {
+// The strategy runs beside the judged ones (after them in Regtest::runs), for figures and a
+// table.
+struct StrategyRun {
+  size_t test, controller;
+  std::string strategy;
+};
+
+// One test's verdict for one controller.
+struct Row {
+  size_t test, controller;
+  std::vector<RegtestCheck> checks;
+  std::string error;  // the run failed: every check fails with "run error"
+};
+
+// What one `brakelab regtest` builds, runs and judges, handed from each stage to the next:
+// PlanRegtest, RunRegtest, RunAxleSearches, JudgeRegtest, then the outputs.
+struct Regtest {
+  std::vector<std::string> controllers;  // compare's names
+  std::vector<std::string> folders;      // each controller's run folder
+  RegtestSuite suite;
+  std::vector<Scene> bases;  // per test, the plant chosen
+  std::vector<Scene> runs;   // test-major, controller-minor, then the strategy runs
+  std::vector<StrategyRun> strategy_runs;
+  std::vector<RunResult> results;                    // per run of `runs`
+  std::vector<std::optional<std::string>> failures;  // per run of `runs`
+  std::map<size_t, std::string> search_failures;     // per adhesion test: its axle run's error
+  std::map<size_t, AdhesionResult> adhesion;
+  std::vector<AxleSearch> searches;
+  std::vector<Row> rows;  // test-major, controller-minor
+  bool all_pass = true;
+};
+
+// Reads the suite and builds and validates every scene of every test and controller before
+// anything runs. False (the message on `err`) for bad input.
+bool PlanRegtest(const RegtestOptions& opts, Regtest& rt, std::ostream& err) {
   std::optional<PlantKind> plant;
-  if (!ParsePlantFlag(opts.plant, plant, err)) return kExitBadInput;
-  const std::vector<std::string> controllers =
-      opts.controllers.empty() ? std::vector<std::string>{"ndo"} : opts.controllers;
+  if (!ParsePlantFlag(opts.plant, plant, err)) return false;
+  rt.controllers = opts.controllers.empty() ? std::vector<std::string>{"ndo"} : opts.controllers;
+  const std::vector<std::string>& controllers = rt.controllers;
   // compare's names, plug-in paths included; each run's folder is derived from its name.
   const auto folder_names = RunFolders(controllers, err);
-  if (!folder_names) return kExitBadInput;
-  const std::vector<std::string>& folders = *folder_names;
-  RegtestSuite suite;
+  if (!folder_names) return false;
+  rt.folders = *folder_names;
+  RegtestSuite& suite = rt.suite;
   const std::string suite_path = ResolveSuitePath(opts.suite);
   if (std::error_code ec; !fs::is_regular_file(suite_path, ec)) {
     err << "error: suite '" << opts.suite << "': no such file, and no scenes/regtests/"
         << opts.suite << ".toml here or beside the executable\n";
-    return kExitBadInput;
+    return false;
   }
   try {
     suite = LoadRegtestSuite(suite_path);
   } catch (const SceneError& e) {
     err << "error: " << e.what() << "\n";
-    return kExitBadInput;
+    return false;
   }
 
   // Every scene of every test and controller, built and validated before anything runs.
-  std::vector<Scene> bases;  // per test, the plant chosen
-  std::vector<Scene> runs;   // test-major, controller-minor
+  std::vector<Scene>& bases = rt.bases;
+  std::vector<Scene>& runs = rt.runs;
   for (const RegtestCase& t : suite.tests) {
     Scene base;
     try {
       base = LoadScene(t.scene_path, t.overrides);
     } catch (const SceneError& e) {
       err << "error: " << t.name << ": " << e.what() << "\n";
-      return kExitBadInput;
+      return false;
     }
     if (plant) base.plant = *plant;
     const auto variants = ControllerVariants(AbsStopScene(base, t), controllers, err);
-    if (!variants) return kExitBadInput;
+    if (!variants) return false;
     bases.push_back(base);
     runs.insert(runs.end(), variants->begin(), variants->end());
   }
-  // The strategy runs beside the judged ones (after them in `runs`), for figures and a table.
-  struct StrategyRun {
-    size_t test, controller;
-    std::string strategy;
-  };
-  std::vector<StrategyRun> strategy_runs;
+  std::vector<StrategyRun>& strategy_runs = rt.strategy_runs;
   for (size_t i = 0; i < suite.tests.size(); ++i) {
     const RegtestCase& t = suite.tests[i];
     for (const std::string& strategy : t.strategies) {
@@ -266,117 +293,127 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
         base = LoadScene(t.scene_path, overrides);
       } catch (const SceneError& e) {
         err << "error: " << t.name << ": " << e.what() << "\n";
-        return kExitBadInput;
+        return false;
       }
       base.plant = bases[i].plant;
       const auto variants = ControllerVariants(AbsStopScene(base, t), controllers, err);
-      if (!variants) return kExitBadInput;
+      if (!variants) return false;
       for (size_t c = 0; c < variants->size(); ++c) {
         strategy_runs.push_back({i, c, strategy});
         runs.push_back((*variants)[c]);
       }
     }
   }
-  const auto lock = ClaimOutDir(opts.out_dir, err);
-  if (!lock) return kExitBadInput;
-  const fs::path dir(opts.out_dir);
+  return true;
+}
+
+// Every judged and strategy run, each failure reported on `err` and kept. Throws what the runs'
+// workers throw.
+void RunRegtest(Regtest& rt, int jobs, std::ostream& err) {
+  const std::vector<std::string>& controllers = rt.controllers;
+  const RegtestSuite& suite = rt.suite;
   const size_t nc = controllers.size();
-
-  std::vector<RunResult> results;
-  std::vector<std::optional<std::string>> failures;  // per run of `runs`
-  std::map<size_t, std::string> search_failures;     // per adhesion test: its axle run's error
-  std::map<size_t, AdhesionResult> adhesion;
-  std::vector<AxleSearch> searches;
   const size_t judged = suite.tests.size() * nc;
-  try {
-    results = RunScenesKeepGoing(runs, opts.jobs, failures);
-    for (size_t k = 0; k < runs.size(); ++k) {
-      if (!failures[k]) continue;
-      const std::string which = k < judged
-                                    ? suite.tests[k / nc].name + ", " + controllers[k % nc]
-                                    : suite.tests[strategy_runs[k - judged].test].name + ", " +
-                                          controllers[strategy_runs[k - judged].controller] + ", " +
-                                          strategy_runs[k - judged].strategy;
-      err << "error: run failed: " << which << ": " << *failures[k] << "\n";
-    }
-    // The single-axle searches of every adhesion test advance together, one round at a time.
-    for (size_t i = 0; i < suite.tests.size(); ++i) {
-      if (suite.tests[i].procedure != RegtestProcedure::kAdhesionUtilisation) continue;
-      adhesion[i] = {};
-      for (int axle = 0; axle < (bases[i].is_car() ? 2 : 1); ++axle) {
-        AxleSearch s;
-        s.test = i;
-        s.axle = axle;
-        s.max_torque_nm = bases[i].brake.max_torque_nm;
-        s.hi = 2.0 * s.max_torque_nm;
-        searches.push_back(std::move(s));
-      }
-    }
-    for (;;) {
-      std::vector<size_t> active;
-      std::vector<Scene> round;
-      for (size_t k = 0; k < searches.size(); ++k) {
-        if (searches[k].done) continue;
-        active.push_back(k);
-        const AxleSearch& s = searches[k];
-        round.push_back(AxleStopScene(bases[s.test], suite.tests[s.test], s.axle, s.Candidate()));
-      }
-      if (active.empty()) break;
-      std::vector<std::optional<std::string>> round_failures;
-      std::vector<RunResult> got = RunScenesKeepGoing(round, opts.jobs, round_failures);
-      for (size_t j = 0; j < active.size(); ++j) {
-        AxleSearch& s = searches[active[j]];
-        const AdhesionProcedure& a = suite.tests[s.test].adhesion;
-        const double torque = s.Candidate();
-        ++s.rounds;
-        if (round_failures[j]) {
-          // No reference k without this axle's stop: the test fails for every controller.
-          const std::string axle =
-              bases[s.test].is_car() ? (s.axle == 0 ? "axle_front" : "axle_rear") : "wheel";
-          search_failures[s.test] = "the " + axle + " stop without ABS at " +
-                                    FormatFixed(torque, 1) + " N·m: " + *round_failures[j];
-          err << "error: run failed: " << suite.tests[s.test].name << ", "
-              << search_failures[s.test] << "\n";
-          s.done = true;
-          continue;
-        }
-        if (AxleLocked(got[j].summary, s.axle)) {
-          s.hi = torque;
-        } else {
-          s.lo = torque;
-          s.found_unlocked = true;
-          const double z =
-              RunBrakingRate(got[j], a.axle_from_kmh, a.axle_to_kmh, a.axle_constant_s);
-          if (std::isfinite(z) && !(z <= s.best_z)) {
-            s.best_z = z;
-            s.best_torque_nm = torque;
-            s.best = std::move(got[j]);
-            s.best_scene = round[j];
-          }
-        }
-        s.done = s.rounds >= 30 || s.lo >= s.max_torque_nm ||
-                 (s.found_unlocked && s.hi - s.lo <= a.torque_resolution * s.lo);
-      }
-    }
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitRunFailed;
+  const std::vector<Scene>& runs = rt.runs;
+  const std::vector<StrategyRun>& strategy_runs = rt.strategy_runs;
+  auto& failures = rt.failures;
+  rt.results = RunScenesKeepGoing(runs, jobs, failures);
+  for (size_t k = 0; k < runs.size(); ++k) {
+    if (!failures[k]) continue;
+    const std::string which = k < judged ? suite.tests[k / nc].name + ", " + controllers[k % nc]
+                                         : suite.tests[strategy_runs[k - judged].test].name + ", " +
+                                               controllers[strategy_runs[k - judged].controller] +
+                                               ", " + strategy_runs[k - judged].strategy;
+    err << "error: run failed: " << which << ": " << *failures[k] << "\n";
   }
+}
 
+// The single-axle stops of every adhesion test (Annex 6's reference k), bisected on the brake
+// torque. Throws what the runs' workers throw.
+void RunAxleSearches(Regtest& rt, int jobs, std::ostream& err) {
+  const RegtestSuite& suite = rt.suite;
+  const std::vector<Scene>& bases = rt.bases;
+  auto& adhesion = rt.adhesion;
+  auto& searches = rt.searches;
+  auto& search_failures = rt.search_failures;
+  // The single-axle searches of every adhesion test advance together, one round at a time.
+  for (size_t i = 0; i < suite.tests.size(); ++i) {
+    if (suite.tests[i].procedure != RegtestProcedure::kAdhesionUtilisation) continue;
+    adhesion[i] = {};
+    for (int axle = 0; axle < (bases[i].is_car() ? 2 : 1); ++axle) {
+      AxleSearch s;
+      s.test = i;
+      s.axle = axle;
+      s.max_torque_nm = bases[i].brake.max_torque_nm;
+      s.hi = 2.0 * s.max_torque_nm;
+      searches.push_back(std::move(s));
+    }
+  }
+  for (;;) {
+    std::vector<size_t> active;
+    std::vector<Scene> round;
+    for (size_t k = 0; k < searches.size(); ++k) {
+      if (searches[k].done) continue;
+      active.push_back(k);
+      const AxleSearch& s = searches[k];
+      round.push_back(AxleStopScene(bases[s.test], suite.tests[s.test], s.axle, s.Candidate()));
+    }
+    if (active.empty()) break;
+    std::vector<std::optional<std::string>> round_failures;
+    std::vector<RunResult> got = RunScenesKeepGoing(round, jobs, round_failures);
+    for (size_t j = 0; j < active.size(); ++j) {
+      AxleSearch& s = searches[active[j]];
+      const AdhesionProcedure& a = suite.tests[s.test].adhesion;
+      const double torque = s.Candidate();
+      ++s.rounds;
+      if (round_failures[j]) {
+        // No reference k without this axle's stop: the test fails for every controller.
+        const std::string axle =
+            bases[s.test].is_car() ? (s.axle == 0 ? "axle_front" : "axle_rear") : "wheel";
+        search_failures[s.test] = "the " + axle + " stop without ABS at " + FormatFixed(torque, 1) +
+                                  " N·m: " + *round_failures[j];
+        err << "error: run failed: " << suite.tests[s.test].name << ", " << search_failures[s.test]
+            << "\n";
+        s.done = true;
+        continue;
+      }
+      if (AxleLocked(got[j].summary, s.axle)) {
+        s.hi = torque;
+      } else {
+        s.lo = torque;
+        s.found_unlocked = true;
+        const double z = RunBrakingRate(got[j], a.axle_from_kmh, a.axle_to_kmh, a.axle_constant_s);
+        if (std::isfinite(z) && !(z <= s.best_z)) {
+          s.best_z = z;
+          s.best_torque_nm = torque;
+          s.best = std::move(got[j]);
+          s.best_scene = round[j];
+        }
+      }
+      s.done = s.rounds >= 30 || s.lo >= s.max_torque_nm ||
+               (s.found_unlocked && s.hi - s.lo <= a.torque_resolution * s.lo);
+    }
+  }
   for (const AxleSearch& s : searches) {
     AdhesionResult& a = adhesion[s.test];
     (s.axle == 0 ? a.z_front : a.z_rear) = s.best_z;
     (s.axle == 0 ? a.torque_front : a.torque_rear) = s.best_torque_nm;
   }
+}
 
-  // Verdicts.
-  struct Row {
-    size_t test, controller;
-    std::vector<RegtestCheck> checks;
-    std::string error;  // the run failed: every check fails with "run error"
-  };
-  std::vector<Row> rows;
-  bool all_pass = true;
+// Every test's verdict for every controller (regulation/criteria.h), the adhesion procedure's
+// coefficients with them.
+void JudgeRegtest(Regtest& rt) {
+  const std::vector<std::string>& controllers = rt.controllers;
+  const RegtestSuite& suite = rt.suite;
+  const size_t nc = controllers.size();
+  const std::vector<Scene>& bases = rt.bases;
+  const std::vector<RunResult>& results = rt.results;
+  const auto& failures = rt.failures;
+  auto& search_failures = rt.search_failures;
+  auto& adhesion = rt.adhesion;
+  std::vector<Row>& rows = rt.rows;
+  bool& all_pass = rt.all_pass;
   for (size_t i = 0; i < suite.tests.size(); ++i) {
     const RegtestCase& t = suite.tests[i];
     const bool car = bases[i].is_car();
@@ -444,150 +481,231 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
       rows.push_back(std::move(row));
     }
   }
+}
+
+// Each test's folder: its runs' outputs, the best single-axle stops and the figures' sources
+// (rendered when `render_figures`; the first problem in `figure_problem`). Returns each test's
+// figure names.
+std::map<size_t, std::vector<std::string>> WriteTestFolders(const Regtest& rt, const fs::path& dir,
+                                                            bool render_figures,
+                                                            std::string& figure_problem) {
+  const std::vector<std::string>& controllers = rt.controllers;
+  const RegtestSuite& suite = rt.suite;
+  const size_t nc = controllers.size();
+  const size_t judged = suite.tests.size() * nc;
+  const std::vector<std::string>& folders = rt.folders;
+  const std::vector<Scene>& bases = rt.bases;
+  const std::vector<Scene>& runs = rt.runs;
+  const std::vector<RunResult>& results = rt.results;
+  const auto& failures = rt.failures;
+  const auto& strategy_runs = rt.strategy_runs;
+  const auto& searches = rt.searches;
+  std::map<size_t, std::vector<std::string>> figures;
+  RemoveOldTestFolders(dir, suite);
+  for (size_t i = 0; i < suite.tests.size(); ++i) {
+    const fs::path tdir = dir / suite.tests[i].name;
+    fs::remove_all(tdir);  // an earlier regtest's runs of this test, other controllers' too
+    fs::create_directories(tdir);
+    std::vector<NamedRun> named;
+    for (size_t c = 0; c < nc; ++c) {
+      if (failures[i * nc + c]) continue;
+      WriteRunOutputs(tdir / folders[c], results[i * nc + c], runs[i * nc + c]);
+      named.push_back({folders[c], &results[i * nc + c], bases[i].vehicle.wheel_radius_m});
+    }
+    for (size_t k = 0; k < strategy_runs.size(); ++k) {
+      const StrategyRun& sr = strategy_runs[k];
+      if (sr.test != i || failures[judged + k]) continue;
+      const std::string label = folders[sr.controller] + "_" + sr.strategy;
+      WriteRunOutputs(tdir / label, results[judged + k], runs[judged + k]);
+      named.push_back({label, &results[judged + k], bases[i].vehicle.wheel_radius_m});
+    }
+    for (const AxleSearch& s : searches) {
+      if (s.test != i || !std::isfinite(s.best_z)) continue;
+      WriteRunOutputs(tdir / (bases[i].is_car() ? (s.axle == 0 ? "axle_front" : "axle_rear")
+                                                : "wheel_unlocked"),
+                      s.best, s.best_scene);
+    }
+    const std::string title = suite.tests[i].name + ", " + PlantName(bases[i].plant) + " plant";
+    std::vector<std::string> names = bases[i].is_car() ? WriteCarFigureSources(tdir, named, title)
+                                                       : WriteFigureSources(tdir, named, title);
+    for (const std::string& n : WriteEstimateFigureSources(tdir, named, title)) {
+      names.push_back(n);
+    }
+    if (render_figures && figure_problem.empty()) figure_problem = RenderFigures(tdir, names);
+    figures[i] = names;
+  }
+
+  return figures;
+}
+
+// results.csv: a line per test, controller and criterion.
+std::string ResultsCsv(const Regtest& rt) {
+  const std::vector<std::string>& controllers = rt.controllers;
+  const RegtestSuite& suite = rt.suite;
+  const std::vector<Row>& rows = rt.rows;
+  std::ostringstream csv;
+  // measured_value and limit_value come last, so a reader of the older columns reads on.
+  csv << "test,procedure,controller,criterion,measured,limit,pass,measured_value,limit_value\n";
+  for (const Row& row : rows) {
+    const RegtestCase& t = suite.tests[row.test];
+    for (const RegtestCheck& k : row.checks) {
+      csv << CsvField(t.name) << ","
+          << (t.procedure == RegtestProcedure::kStop ? "stop" : "adhesion_utilisation") << ","
+          << CsvField(controllers[row.controller]) << "," << k.criterion << ","
+          << CsvField(row.error.empty() ? k.measured : k.measured + ": " + row.error) << ","
+          << CsvField(k.limit) << "," << (k.pass ? "true" : "false") << ","
+          << FormatDouble(k.measured_value) << "," << FormatDouble(k.limit_value) << "\n";
+    }
+  }
+
+  return csv.str();
+}
+
+// The verdicts as a table, a line per test and criterion and a column per controller: as text
+// for stdout and as markdown for report.md.
+void VerdictTables(const Regtest& rt, std::string& text, std::string& markdown) {
+  const std::vector<std::string>& controllers = rt.controllers;
+  const RegtestSuite& suite = rt.suite;
+  const size_t nc = controllers.size();
+  const std::vector<Row>& rows = rt.rows;
+  // The table: one line per test and criterion, a column per controller.
+  std::ostringstream table;
+  table << Pad("test", 26) << Pad("criterion", 26);
+  for (const std::string& c : controllers) table << Pad(c, 28);
+  table << "\n";
+  std::ostringstream md_table;
+  md_table << "| test | criterion |";
+  for (const std::string& c : controllers) md_table << " " << c << " |";
+  md_table << "\n|---|---|";
+  for (size_t c = 0; c < nc; ++c) md_table << "---|";
+  md_table << "\n";
+  for (size_t i = 0; i < suite.tests.size(); ++i) {
+    const size_t nk = rows[i * nc].checks.size();
+    for (size_t k = 0; k < nk; ++k) {
+      const RegtestCheck& first = rows[i * nc].checks[k];
+      table << Pad(k == 0 ? suite.tests[i].name : "", 26) << Pad(first.limit, 26);
+      md_table << "| " << (k == 0 ? suite.tests[i].name : "") << " | " << first.limit << " |";
+      for (size_t c = 0; c < nc; ++c) {
+        const RegtestCheck& check = rows[i * nc + c].checks[k];
+        const std::string cell = std::string(check.pass ? "PASS " : "FAIL ") + check.measured;
+        table << Pad(cell, 28);
+        md_table << " " << (check.pass ? "PASS" : "**FAIL**") << " " << check.measured << " |";
+      }
+      table << "\n";
+      md_table << "\n";
+    }
+  }
+
+  text = table.str();
+  markdown = md_table.str();
+}
+
+// report.md: the verdicts, the failed runs, and per test its metrics, adhesion and strategy
+// tables and its figures.
+std::string ReportMarkdown(const Regtest& rt, const std::string& md_table,
+                           const std::map<size_t, std::vector<std::string>>& figures) {
+  const std::vector<std::string>& controllers = rt.controllers;
+  const RegtestSuite& suite = rt.suite;
+  const size_t nc = controllers.size();
+  const size_t judged = suite.tests.size() * nc;
+  const std::vector<Scene>& bases = rt.bases;
+  const std::vector<RunResult>& results = rt.results;
+  const auto& failures = rt.failures;
+  const auto& strategy_runs = rt.strategy_runs;
+  const auto& adhesion = rt.adhesion;
+  const std::vector<Row>& rows = rt.rows;
+  const bool all_pass = rt.all_pass;
+  std::ostringstream md;
+  md << "# brakelab regtest: " << fs::path(suite.source).filename().string() << "\n\n";
+  if (!suite.description.empty()) md << suite.description << "\n\n";
+  md << "Suite `" << suite.source << "`, controllers ";
+  for (size_t c = 0; c < nc; ++c) md << (c ? ", " : "") << "`" << controllers[c] << "`";
+  md << ". Verdict: **" << (all_pass ? "every test passed" : "a test failed") << "**.\n\n"
+     << md_table << "\n";
+  for (const Row& row : rows) {
+    if (row.error.empty()) continue;
+    md << "- **FAILED (run error)** " << suite.tests[row.test].name << ", `"
+       << controllers[row.controller] << "`: " << row.error << "\n";
+  }
+  md << "\n";
+  md << "## Tests\n\n";
+  for (size_t i = 0; i < suite.tests.size(); ++i) {
+    const RegtestCase& t = suite.tests[i];
+    md << "### " << t.name << "\n\n";
+    if (!t.regulation.empty()) md << t.regulation << "\n\n";
+    md << "Scene `" << t.scene_path << "`, " << PlantName(bases[i].plant) << " plant";
+    if (!t.overrides.empty()) {
+      md << ", with";
+      for (const std::string& o : t.overrides) md << " `--set " << o << "`";
+    }
+    md << ".\n\n";
+    {
+      std::vector<std::pair<std::string, const RunResult*>> judged_runs;
+      for (size_t c = 0; c < nc; ++c) {
+        if (!failures[i * nc + c]) judged_runs.emplace_back(controllers[c], &results[i * nc + c]);
+      }
+      RunMetricsMarkdown(md, judged_runs, bases[i].is_car());
+    }
+    if (auto it = adhesion.find(i); it != adhesion.end()) {
+      AdhesionMarkdown(md, it->second, t.adhesion, bases[i].is_car(), controllers);
+    }
+    if (!t.strategies.empty()) {
+      std::vector<std::pair<std::string, const RunResult*>> shown;
+      for (size_t c = 0; c < nc; ++c) {
+        if (failures[i * nc + c]) continue;
+        shown.emplace_back(
+            controllers[c] + ", " + AxleStrategyName(bases[i].strategy.type) + " (the test's)",
+            &results[i * nc + c]);
+      }
+      for (size_t k = 0; k < strategy_runs.size(); ++k) {
+        if (strategy_runs[k].test != i || failures[judged + k]) continue;
+        shown.emplace_back(
+            controllers[strategy_runs[k].controller] + ", " + strategy_runs[k].strategy,
+            &results[judged + k]);
+      }
+      StrategyMarkdown(md, shown);
+    }
+    for (const std::string& f : figures.at(i)) {
+      md << "![" << t.name << ": " << f << "](" << t.name << "/" << f << ".png)\n";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace
+
+int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& err) {
+  Regtest rt;
+  if (!PlanRegtest(opts, rt, err)) return kExitBadInput;
+  const auto lock = ClaimOutDir(opts.out_dir, err);
+  if (!lock) return kExitBadInput;
+  const fs::path dir(opts.out_dir);
+  try {
+    RunRegtest(rt, opts.jobs, err);
+    RunAxleSearches(rt, opts.jobs, err);
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+  JudgeRegtest(rt);
 
   // Outputs: every run, the figures per test, results.csv and report.md (published last).
   std::string figure_problem;
-  std::map<size_t, std::vector<std::string>> figures;
   try {
-    RemoveOldTestFolders(dir, suite);
-    for (size_t i = 0; i < suite.tests.size(); ++i) {
-      const fs::path tdir = dir / suite.tests[i].name;
-      fs::remove_all(tdir);  // an earlier regtest's runs of this test, other controllers' too
-      fs::create_directories(tdir);
-      std::vector<NamedRun> named;
-      for (size_t c = 0; c < nc; ++c) {
-        if (failures[i * nc + c]) continue;
-        WriteRunOutputs(tdir / folders[c], results[i * nc + c], runs[i * nc + c]);
-        named.push_back({folders[c], &results[i * nc + c], bases[i].vehicle.wheel_radius_m});
-      }
-      for (size_t k = 0; k < strategy_runs.size(); ++k) {
-        const StrategyRun& sr = strategy_runs[k];
-        if (sr.test != i || failures[judged + k]) continue;
-        const std::string label = folders[sr.controller] + "_" + sr.strategy;
-        WriteRunOutputs(tdir / label, results[judged + k], runs[judged + k]);
-        named.push_back({label, &results[judged + k], bases[i].vehicle.wheel_radius_m});
-      }
-      for (const AxleSearch& s : searches) {
-        if (s.test != i || !std::isfinite(s.best_z)) continue;
-        WriteRunOutputs(tdir / (bases[i].is_car() ? (s.axle == 0 ? "axle_front" : "axle_rear")
-                                                  : "wheel_unlocked"),
-                        s.best, s.best_scene);
-      }
-      const std::string title = suite.tests[i].name + ", " + PlantName(bases[i].plant) + " plant";
-      std::vector<std::string> names = bases[i].is_car() ? WriteCarFigureSources(tdir, named, title)
-                                                         : WriteFigureSources(tdir, named, title);
-      for (const std::string& n : WriteEstimateFigureSources(tdir, named, title)) {
-        names.push_back(n);
-      }
-      if (opts.figures && figure_problem.empty()) figure_problem = RenderFigures(tdir, names);
-      figures[i] = names;
-    }
-
-    std::ostringstream csv;
-    // measured_value and limit_value come last, so a reader of the older columns reads on.
-    csv << "test,procedure,controller,criterion,measured,limit,pass,measured_value,limit_value\n";
-    for (const Row& row : rows) {
-      const RegtestCase& t = suite.tests[row.test];
-      for (const RegtestCheck& k : row.checks) {
-        csv << CsvField(t.name) << ","
-            << (t.procedure == RegtestProcedure::kStop ? "stop" : "adhesion_utilisation") << ","
-            << CsvField(controllers[row.controller]) << "," << k.criterion << ","
-            << CsvField(row.error.empty() ? k.measured : k.measured + ": " + row.error) << ","
-            << CsvField(k.limit) << "," << (k.pass ? "true" : "false") << ","
-            << FormatDouble(k.measured_value) << "," << FormatDouble(k.limit_value) << "\n";
-      }
-    }
-
-    // The table: one line per test and criterion, a column per controller.
-    std::ostringstream table;
-    table << Pad("test", 26) << Pad("criterion", 26);
-    for (const std::string& c : controllers) table << Pad(c, 28);
-    table << "\n";
-    std::ostringstream md_table;
-    md_table << "| test | criterion |";
-    for (const std::string& c : controllers) md_table << " " << c << " |";
-    md_table << "\n|---|---|";
-    for (size_t c = 0; c < nc; ++c) md_table << "---|";
-    md_table << "\n";
-    for (size_t i = 0; i < suite.tests.size(); ++i) {
-      const size_t nk = rows[i * nc].checks.size();
-      for (size_t k = 0; k < nk; ++k) {
-        const RegtestCheck& first = rows[i * nc].checks[k];
-        table << Pad(k == 0 ? suite.tests[i].name : "", 26) << Pad(first.limit, 26);
-        md_table << "| " << (k == 0 ? suite.tests[i].name : "") << " | " << first.limit << " |";
-        for (size_t c = 0; c < nc; ++c) {
-          const RegtestCheck& check = rows[i * nc + c].checks[k];
-          const std::string cell = std::string(check.pass ? "PASS " : "FAIL ") + check.measured;
-          table << Pad(cell, 28);
-          md_table << " " << (check.pass ? "PASS" : "**FAIL**") << " " << check.measured << " |";
-        }
-        table << "\n";
-        md_table << "\n";
-      }
-    }
-
-    std::ostringstream md;
-    md << "# brakelab regtest: " << fs::path(suite.source).filename().string() << "\n\n";
-    if (!suite.description.empty()) md << suite.description << "\n\n";
-    md << "Suite `" << suite.source << "`, controllers ";
-    for (size_t c = 0; c < nc; ++c) md << (c ? ", " : "") << "`" << controllers[c] << "`";
-    md << ". Verdict: **" << (all_pass ? "every test passed" : "a test failed") << "**.\n\n"
-       << md_table.str() << "\n";
-    for (const Row& row : rows) {
-      if (row.error.empty()) continue;
-      md << "- **FAILED (run error)** " << suite.tests[row.test].name << ", `"
-         << controllers[row.controller] << "`: " << row.error << "\n";
-    }
-    md << "\n";
-    md << "## Tests\n\n";
-    for (size_t i = 0; i < suite.tests.size(); ++i) {
-      const RegtestCase& t = suite.tests[i];
-      md << "### " << t.name << "\n\n";
-      if (!t.regulation.empty()) md << t.regulation << "\n\n";
-      md << "Scene `" << t.scene_path << "`, " << PlantName(bases[i].plant) << " plant";
-      if (!t.overrides.empty()) {
-        md << ", with";
-        for (const std::string& o : t.overrides) md << " `--set " << o << "`";
-      }
-      md << ".\n\n";
-      {
-        std::vector<std::pair<std::string, const RunResult*>> judged_runs;
-        for (size_t c = 0; c < nc; ++c) {
-          if (!failures[i * nc + c]) judged_runs.emplace_back(controllers[c], &results[i * nc + c]);
-        }
-        RunMetricsMarkdown(md, judged_runs, bases[i].is_car());
-      }
-      if (auto it = adhesion.find(i); it != adhesion.end()) {
-        AdhesionMarkdown(md, it->second, t.adhesion, bases[i].is_car(), controllers);
-      }
-      if (!t.strategies.empty()) {
-        std::vector<std::pair<std::string, const RunResult*>> shown;
-        for (size_t c = 0; c < nc; ++c) {
-          if (failures[i * nc + c]) continue;
-          shown.emplace_back(
-              controllers[c] + ", " + AxleStrategyName(bases[i].strategy.type) + " (the test's)",
-              &results[i * nc + c]);
-        }
-        for (size_t k = 0; k < strategy_runs.size(); ++k) {
-          if (strategy_runs[k].test != i || failures[judged + k]) continue;
-          shown.emplace_back(
-              controllers[strategy_runs[k].controller] + ", " + strategy_runs[k].strategy,
-              &results[judged + k]);
-        }
-        StrategyMarkdown(md, shown);
-      }
-      for (const std::string& f : figures[i]) {
-        md << "![" << t.name << ": " << f << "](" << t.name << "/" << f << ".png)\n";
-      }
-      md << "\n";
-    }
+    const auto figures = WriteTestFolders(rt, dir, opts.figures, figure_problem);
+    std::string table, md_table;
+    VerdictTables(rt, table, md_table);
     Publication pub(dir, "report.md");
-    pub.Write("results.csv", csv.str());
-    pub.Write("report.md", md.str());
+    pub.Write("results.csv", ResultsCsv(rt));
+    pub.Write("report.md", ReportMarkdown(rt, md_table, figures));
     pub.Commit();
 
-    out << "suite " << suite.source << "\n" << table.str();
-    for (const Row& row : rows) {
+    const RegtestSuite& suite = rt.suite;
+    const std::vector<std::string>& controllers = rt.controllers;
+    const bool all_pass = rt.all_pass;
+    out << "suite " << suite.source << "\n" << table;
+    for (const Row& row : rt.rows) {
       if (row.error.empty()) continue;
       out << "FAILED (run error): " << suite.tests[row.test].name << ", "
           << controllers[row.controller] << ": " << row.error << "\n";
@@ -602,7 +720,7 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
     err << "error: figures: " << figure_problem << "\n";
     return kExitRunFailed;
   }
-  return all_pass ? kExitOk : kExitRunFailed;
+  return rt.all_pass ? kExitOk : kExitRunFailed;
 }
 
 }  // namespace brakelab
