@@ -251,13 +251,44 @@ std::optional<SceneError> BlameTheSetInput(const std::string& key, const std::st
   return std::nullopt;
 }
 
-Scene ReadScene(const toml::table& root, const std::string& file) {
-  Scene sc;
-  sc.source = file;
-  std::map<std::string, Pos> pos;
-  KeyReader top(root, "", file, pos);
-  top.String("description", sc.description, {});
+// One scene file being read: the scene so far, the positions of the keys read (for the
+// refusals ValidateScene's factories throw) and the top-level table's reader. Each section has its
+// reader below; ReadScene calls them in the file format's order (scenes/README.md).
+struct SceneRead {
+  SceneRead(const toml::table& root, const std::string& f) : file(f), top(root, "", file, pos) {
+    sc.source = file;
+  }
+  // A key only the car has: refused on the quarter car with the reason.
+  void CarOnly(const toml::node& n, const std::string& key) const {
+    if (!sc.is_car()) {
+      const Pos p = PosOf(n, file);
+      throw SceneError(p.file, p.line, p.column, key, "needs vehicle.type = \"car\"");
+    }
+  }
+  // A section only the car has: refused on the quarter car, else read by `read` and finished.
+  template <typename Read>
+  void CarSection(const std::string& name, const Read& read) {
+    const toml::table* t = top.Table(name);
+    if (!t) return;
+    CarOnly(*t, name);
+    KeyReader r(*t, name + ".", file, pos);
+    read(r);
+    r.Finish();
+  }
 
+  Scene sc;
+  const std::string& file;
+  std::map<std::string, Pos> pos;
+  KeyReader top;
+  SurfaceSpec tire_table;  // tire.slip / tire.mu: the tabulated curve for every segment
+};
+
+// [vehicle]: the quarter car's keys, or with type = "car" the car's and its step defaults.
+void ReadVehicle(SceneRead& s) {
+  Scene& sc = s.sc;
+  const std::string& file = s.file;
+  std::map<std::string, Pos>& pos = s.pos;
+  KeyReader& top = s.top;
   if (const toml::table* t = top.Table("vehicle")) {
     KeyReader r(*t, "vehicle.", file, pos);
     std::string type = "quarter_car";
@@ -296,30 +327,19 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     }
     r.Finish();
   }
-  // Keys only the car has: refused on the quarter car with the reason.
-  auto car_only = [&](const toml::node& n, const std::string& key) {
-    if (!sc.is_car()) {
-      const Pos p = PosOf(n, file);
-      throw SceneError(p.file, p.line, p.column, key, "needs vehicle.type = \"car\"");
-    }
-  };
-  // A section only the car has: refused on the quarter car, else read by `read` and finished.
-  auto car_section = [&](const std::string& name, const auto& read) {
-    const toml::table* t = top.Table(name);
-    if (!t) return;
-    car_only(*t, name);
-    KeyReader r(*t, name + ".", file, pos);
-    read(r);
-    r.Finish();
-  };
-  car_section("steering", [&](KeyReader& r) {
+}
+
+// [steering], [driver], [powertrain], [abs]: the car's sections.
+void ReadCarSections(SceneRead& s) {
+  Scene& sc = s.sc;
+  s.CarSection("steering", [&](KeyReader& r) {
     r.Enum("type", sc.steering.type, SteeringTypeNames());
     r.Number("angle_deg", sc.steering.angle_deg);
     r.Number("start_s", sc.steering.start_s);
     r.Number("ramp_time_s", sc.steering.ramp_time_s);
     r.Number("frequency_hz", sc.steering.frequency_hz);
   });
-  car_section("driver", [&](KeyReader& r) {
+  s.CarSection("driver", [&](KeyReader& r) {
     r.Enum("type", sc.driver.type, DriverTypeNames());
     r.Number("lateral_gain_radpm", sc.driver.lateral_gain_radpm);
     r.Number("heading_gain", sc.driver.heading_gain);
@@ -329,20 +349,27 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("turn_radius_m", sc.driver.turn_radius_m);
     r.Number("turn_lateral_acceleration_mps2", sc.driver.turn_lateral_acceleration_mps2);
   });
-  car_section("powertrain", [&](KeyReader& r) {
+  s.CarSection("powertrain", [&](KeyReader& r) {
     r.Enum("drive", sc.powertrain.drive, DriveAxleNames());
     r.Number("target_speed_mps", sc.powertrain.target_speed_mps);
     r.Number("speed_gain_nmspm", sc.powertrain.speed_gain_nmspm);
     r.Number("speed_integral_gain_nmpm", sc.powertrain.speed_integral_gain_nmpm);
     r.Number("max_torque_nm", sc.powertrain.max_torque_nm);
   });
-  car_section("abs", [&](KeyReader& r) {
+  s.CarSection("abs", [&](KeyReader& r) {
     r.Enum("strategy", sc.strategy.type, AxleStrategyNames());
     r.Number("yaw_limit_initial_nm", sc.strategy.yaw_limit_initial_nm);
     r.Number("yaw_limit_rate_nmps", sc.strategy.yaw_limit_rate_nmps);
     r.Number("yaw_limit_max_nm", sc.strategy.yaw_limit_max_nm);
   });
-  SurfaceSpec tire_table;  // tire.slip / tire.mu: the tabulated curve for every segment
+}
+
+// [tire]: the model, θ, the slip floor and relaxation, a tabulated curve for every segment.
+void ReadTire(SceneRead& s) {
+  Scene& sc = s.sc;
+  const std::string& file = s.file;
+  std::map<std::string, Pos>& pos = s.pos;
+  KeyReader& top = s.top;
   if (const toml::table* t = top.Table("tire")) {
     KeyReader r(*t, "tire.", file, pos);
     r.String("model", sc.tire_model, TireModelNames());
@@ -352,10 +379,18 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("relaxation_longitudinal_m", sc.vehicle.relaxation.longitudinal_m);
     r.Number("relaxation_lateral_m", sc.vehicle.relaxation.lateral_m);
     sc.car.relaxation = sc.vehicle.relaxation;
-    r.NumberArray("slip", tire_table.slip);
-    r.NumberArray("mu", tire_table.mu);
+    r.NumberArray("slip", s.tire_table.slip);
+    r.NumberArray("mu", s.tire_table.mu);
     r.Finish();
   }
+}
+
+// [road]: one surface or [[road.segments]] along x; the car's split-μ sides and [[road.patches]].
+void ReadRoad(SceneRead& s) {
+  Scene& sc = s.sc;
+  const std::string& file = s.file;
+  std::map<std::string, Pos>& pos = s.pos;
+  KeyReader& top = s.top;
   if (const toml::table* t = top.Table("road")) {
     KeyReader r(*t, "road.", file, pos);
     const toml::node* seg_node = r.Get("segments");
@@ -397,7 +432,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
       std::string preset;
       r.String(side, preset, BurckhardtPresetNames());
       if (preset.empty()) continue;
-      car_only(*r.Get(side), r.Full(side));
+      s.CarOnly(*r.Get(side), r.Full(side));
       PatchSpec p;
       (std::string(side) == "left_surface" ? p.bounds.y_min_m : p.bounds.y_max_m) = 0.0;
       p.surface.preset = preset;
@@ -405,7 +440,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
       sc.patches.push_back(p);
     }
     if (const toml::node* pn = r.Get("patches")) {
-      car_only(*pn, "road.patches");
+      s.CarOnly(*pn, "road.patches");
       const auto* arr = pn->as_array();
       if (!arr || !arr->is_array_of_tables()) {
         r.Fail(*pn, "road.patches", "expected an array of tables [[road.patches]]");
@@ -427,13 +462,21 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     }
     r.Finish();
   }
+}
+
+// A tabulated tire needs slip/mu tables (from [tire] or each segment); any other model refuses
+// them. The patches' surfaces are checked with them.
+void CheckTabulatedSurfaces(SceneRead& read) {
+  Scene& sc = read.sc;
+  const std::string& file = read.file;
+  std::map<std::string, Pos>& pos = read.pos;
   const TireModelType* tire_type = FindTireModelType(sc.tire_model);
   if (tire_type && tire_type->tabulated) {
     for (size_t i = 0; i < sc.road.size(); ++i) {
       SurfaceSpec& s = sc.road[i];
       if (s.slip.empty() && s.mu.empty()) {
-        s.slip = tire_table.slip;
-        s.mu = tire_table.mu;
+        s.slip = read.tire_table.slip;
+        s.mu = read.tire_table.mu;
         s.table_from_tire = true;
       }
       if (s.slip.empty()) {
@@ -451,13 +494,21 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
                          "slip/mu tables need tire.model = \"tabulated\"");
       }
     }
-    if (!tire_table.slip.empty()) {
+    if (!read.tire_table.slip.empty()) {
       const Pos p = pos["tire.slip"];
       throw SceneError(p.file, p.line, p.column, "tire.slip",
                        "slip/mu tables need tire.model = \"tabulated\"");
     }
   }
   CheckPatchSurfaces(sc, tire_type && tire_type->tabulated, pos, file);
+}
+
+// [brake], with the car's start condition and [brake.hydraulic].
+void ReadBrake(SceneRead& s) {
+  Scene& sc = s.sc;
+  const std::string& file = s.file;
+  std::map<std::string, Pos>& pos = s.pos;
+  KeyReader& top = s.top;
   if (const toml::table* t = top.Table("brake")) {
     KeyReader r(*t, "brake.", file, pos);
     r.Number("max_torque_nm", sc.brake.max_torque_nm);
@@ -467,7 +518,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     // When the car's brakes come on (sim/car_run.h BrakeStartDef): the car only.
     for (const char* key : {"start_s", "start_condition", "steady_speed_tolerance",
                             "steady_lateral_tolerance", "steady_hold_s"}) {
-      if (const toml::node* n = r.Get(key)) car_only(*n, r.Full(key));
+      if (const toml::node* n = r.Get(key)) s.CarOnly(*n, r.Full(key));
     }
     r.Number("start_s", sc.brake_start.start_s);
     r.Enum("start_condition", sc.brake_start.condition, BrakeStartConditionNames());
@@ -496,6 +547,14 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     }
     r.Finish();
   }
+}
+
+// [controller]: the type, every registered type's own keys, the nominal model's.
+void ReadController(SceneRead& s) {
+  Scene& sc = s.sc;
+  const std::string& file = s.file;
+  std::map<std::string, Pos>& pos = s.pos;
+  KeyReader& top = s.top;
   if (const toml::table* t = top.Table("controller")) {
     KeyReader r(*t, "controller.", file, pos);
     ControllerSpec& c = sc.controller;
@@ -510,6 +569,14 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.String("model_surface", c.model_surface, BurckhardtPresetNames());
     r.Finish();
   }
+}
+
+// [reference]: the slip reference and the surface identifier's keys.
+void ReadReference(SceneRead& s) {
+  Scene& sc = s.sc;
+  const std::string& file = s.file;
+  std::map<std::string, Pos>& pos = s.pos;
+  KeyReader& top = s.top;
   if (const toml::table* t = top.Table("reference")) {
     KeyReader r(*t, "reference.", file, pos);
     r.Enum("type", sc.run.reference.type, {"step", "ramp", "optimal", "identified"});
@@ -531,6 +598,14 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Integer("jump_periods", id.jump_periods);
     r.Finish();
   }
+}
+
+// [sensors]: the ECU's sensors and estimators.
+void ReadSensors(SceneRead& s) {
+  Scene& sc = s.sc;
+  const std::string& file = s.file;
+  std::map<std::string, Pos>& pos = s.pos;
+  KeyReader& top = s.top;
   if (const toml::table* t = top.Table("sensors")) {
     KeyReader r(*t, "sensors.", file, pos);
     SensorDef& d = sc.run.sensors;
@@ -564,7 +639,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
       r.Number("yaw_rate_bias_radps", d.yaw_rate_bias_radps);
     } else {
       for (const char* k : {"yaw_rate_noise_radps", "yaw_rate_bias_radps"}) {
-        if (const toml::node* n = r.Get(k)) car_only(*n, r.Full(k));
+        if (const toml::node* n = r.Get(k)) s.CarOnly(*n, r.Full(k));
       }
     }
     int seed = static_cast<int>(d.seed);
@@ -574,6 +649,14 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("observer_bandwidth_radps", d.observer_bandwidth_radps);
     r.Finish();
   }
+}
+
+// [disturbance]: the brake-torque ripple.
+void ReadDisturbance(SceneRead& s) {
+  Scene& sc = s.sc;
+  const std::string& file = s.file;
+  std::map<std::string, Pos>& pos = s.pos;
+  KeyReader& top = s.top;
   if (const toml::table* t = top.Table("disturbance")) {
     KeyReader r(*t, "disturbance.", file, pos);
     DisturbanceDef& d = sc.is_car() ? sc.car.disturbance : sc.vehicle.disturbance;
@@ -582,12 +665,28 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("brake_torque_frequency_hz", d.frequency_hz);
     r.Finish();
   }
+}
+
+// [metrics]: the lock detector.
+void ReadMetrics(SceneRead& s) {
+  Scene& sc = s.sc;
+  const std::string& file = s.file;
+  std::map<std::string, Pos>& pos = s.pos;
+  KeyReader& top = s.top;
   if (const toml::table* t = top.Table("metrics")) {
     KeyReader r(*t, "metrics.", file, pos);
     r.Number("lock_min_speed_mps", sc.run.lock.min_speed_mps);
     r.Number("lock_min_duration_s", sc.run.lock.min_duration_s);
     r.Finish();
   }
+}
+
+// [sim]: the plant, steps, stop rule, trace and gravity.
+void ReadSim(SceneRead& s) {
+  Scene& sc = s.sc;
+  const std::string& file = s.file;
+  std::map<std::string, Pos>& pos = s.pos;
+  KeyReader& top = s.top;
   if (const toml::table* t = top.Table("sim")) {
     KeyReader r(*t, "sim.", file, pos);
     std::string plant = PlantName(sc.plant);
@@ -601,7 +700,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
       r.Enum("analytic_car_step", sc.analytic_car_step,
              std::vector<std::string>(kCarStepSchemeNames.begin(), kCarStepSchemeNames.end()));
     } else if (const toml::node* n = r.Get("analytic_car_step")) {
-      car_only(*n, r.Full("analytic_car_step"));
+      s.CarOnly(*n, r.Full("analytic_car_step"));
     }
     r.Number("stop_speed_mps", sc.run.stop_speed_mps);
     r.Number("max_time_s", sc.run.max_time_s);
@@ -615,10 +714,13 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     r.Number("gravity_mps2", gravity);
     r.Finish();
   }
-  top.Finish();
-  sc.run.gravity_mps2 = sc.is_car() ? sc.car.gravity_mps2 : sc.vehicle.gravity_mps2;
+}
 
-  // Range checks live in the factories (one source of truth); map their key back to a position.
+// Range checks live in the factories (one source of truth); map their key back to a position.
+void ValidateRead(SceneRead& s) {
+  Scene& sc = s.sc;
+  const std::string& file = s.file;
+  std::map<std::string, Pos>& pos = s.pos;
   try {
     ValidateScene(sc);
     FillEcuModel(sc);  // from the validated vehicle and controller model
@@ -643,7 +745,27 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
     throw SceneError(it->second.file, it->second.line, it->second.column, key,
                      "expected " + e.expected());
   }
-  return sc;
+}
+
+Scene ReadScene(const toml::table& root, const std::string& file) {
+  SceneRead s(root, file);
+  s.top.String("description", s.sc.description, {});
+  ReadVehicle(s);
+  ReadCarSections(s);
+  ReadTire(s);
+  ReadRoad(s);
+  CheckTabulatedSurfaces(s);
+  ReadBrake(s);
+  ReadController(s);
+  ReadReference(s);
+  ReadSensors(s);
+  ReadDisturbance(s);
+  ReadMetrics(s);
+  ReadSim(s);
+  s.top.Finish();
+  s.sc.run.gravity_mps2 = s.sc.is_car() ? s.sc.car.gravity_mps2 : s.sc.vehicle.gravity_mps2;
+  ValidateRead(s);
+  return std::move(s.sc);
 }
 
 }  // namespace
