@@ -143,16 +143,49 @@ BodyModes ComputeBodyModes(const CarDef& def) {
   }
   const double sum = pitch_static_modal[0] + pitch_static_modal[1];
   b.pitch_share = {pitch_static_modal[0] / sum, pitch_static_modal[1] / sum};
-  // The step's peak: scan three periods of the slower mode finely (the response is smooth).
+  // The step's peak: the highest of a scan over three periods of the slower mode, then refined
+  // by golden section between that sample's neighbours (the response is smooth, with one maximum
+  // between two samples 1/kScan of a period apart). Every scene load pays for this (the ECU's
+  // model, config/scene.cc), so a fine scan alone would cost more than the run.
   const double period = 1.0 / b.heave_pitch[0].natural_frequency_hz;
-  constexpr int kScan = 30000;
+  constexpr int kScan = 300;
+  const auto response = [&b](double t) { return PitchStepResponseRad(b, 1.0, t); };
   double peak = 0.0, peak_t = 0.0;
+  int best = 0;
   for (int i = 1; i <= kScan; ++i) {
     const double ti = 3.0 * period * i / kScan;
-    const double v = PitchStepResponseRad(b, 1.0, ti);
+    const double v = response(ti);
     if (v > peak) {
       peak = v;
       peak_t = ti;
+      best = i;
+    }
+  }
+  if (best > 0) {
+    const double step = 3.0 * period / kScan;
+    double lo = peak_t - step, hi = std::min(peak_t + step, 3.0 * period);
+    const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
+    double x1 = hi - ratio * (hi - lo), x2 = lo + ratio * (hi - lo);
+    double f1 = response(x1), f2 = response(x2);
+    while (hi - lo > 1e-12 * period) {
+      if (f1 < f2) {
+        lo = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = lo + ratio * (hi - lo);
+        f2 = response(x2);
+      } else {
+        hi = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = hi - ratio * (hi - lo);
+        f1 = response(x1);
+      }
+    }
+    const double t = 0.5 * (lo + hi), v = response(t);
+    if (v > peak) {
+      peak = v;
+      peak_t = t;
     }
   }
   b.pitch_step_peak_time_s = peak_t;

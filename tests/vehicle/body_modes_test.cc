@@ -61,6 +61,34 @@ TEST(BodyModes, SettlesThePitchStepAtTheSteadyPitch) {
   EXPECT_DOUBLE_EQ(PitchStepResponseRad(m, 5.0, 0.0), 0.0);
 }
 
+// The peak of the pitch step against a brute-force scan of 300 000 points over the same three
+// periods: the refined peak is at least as high and its time within the scan's spacing, for the
+// default car and a softer, less damped one.
+TEST(BodyModes, FindsThePitchStepsPeakAsABruteForceScanDoes) {
+  CarDef soft;
+  soft.suspension_stiffness_npm *= 0.6;
+  soft.suspension_damping_nspm *= 0.5;
+  for (const CarDef& d : {CarDef{}, soft}) {
+    const BodyModes m = ComputeBodyModes(d);
+    const double period = 1.0 / m.heave_pitch[0].natural_frequency_hz;
+    constexpr int kScan = 300000;
+    double peak = 0.0, peak_t = 0.0;
+    for (int i = 1; i <= kScan; ++i) {
+      const double t = 3.0 * period * i / kScan;
+      const double v = PitchStepResponseRad(m, 1.0, t);
+      if (v > peak) {
+        peak = v;
+        peak_t = t;
+      }
+    }
+    const double found = (1.0 + m.pitch_step_overshoot) * m.pitch_per_decel_radpmps2;
+    EXPECT_GE(found, peak * (1.0 - 1e-15));
+    EXPECT_LE(found, peak * (1.0 + 1e-9));
+    EXPECT_NEAR(m.pitch_step_peak_time_s, peak_t, 3.0 * period / kScan);
+    EXPECT_GT(m.pitch_step_overshoot, 0.0);
+  }
+}
+
 TEST(BodyModes, SplitsTheCoupledHeaveAndPitchModesApartFromTheUncoupledOnes) {
   // Coupling pushes two eigenvalues apart: the lower mode lies below both the heave (√(4k/m_s))
   // and the pitch frequency, the upper above both.
