@@ -16,6 +16,7 @@
 #include "brakelab/app/render_command.h"  // options only in `brakelab`; RenderCommand in brakelab-render
 #include "brakelab/app/sweep_command.h"
 #include "brakelab/app/version.h"
+#include "brakelab/config/registry.h"      // the compare names
 #include "brakelab/config/scene_loader.h"  // EditDistance
 
 namespace {
@@ -67,9 +68,14 @@ int main(int argc, char** argv) {
       "Run several controllers on one scene; write comparison.csv and the figures (the paper's "
       "Figures 2-6 for the quarter car; speed, slip per wheel, yaw rate and path for the car)");
   compare_cmd->add_option("scene", cmp.scene_path, "Scene file (TOML)")->required();
-  compare_cmd->add_option("--controllers", cmp_list,
-                          "Comma-separated: ndo, rbf, none, lock, bang_bang, pid, constant, ramp, "
-                          "plugin:PATH (a C plug-in, controller/README.md)");
+  // The names `compare` takes, from the controller registry (config/registry.h).
+  std::string compare_names;
+  for (const std::string& n : CompareNames()) compare_names += n + ", ";
+  for (const std::string& n : CompareNamePatterns()) compare_names += n + ", ";
+  compare_names.resize(compare_names.size() - 2);
+  compare_cmd->add_option(
+      "--controllers", cmp_list,
+      "Comma-separated: " + compare_names + " (plugin:PATH: a C plug-in, controller/README.md)");
   compare_cmd->add_option("--plant", cmp_plant, plant_help);
   compare_cmd->add_option("--set", cmp.overrides, "Override a scene key: section.key=value")
       ->allow_extra_args(false);

@@ -29,8 +29,8 @@
 namespace brakelab {
 namespace {
 
-const std::vector<std::string> kControllers = {"constant", "ramp", "lock",      "ndo",
-                                               "rbf",      "none", "bang_bang", "pid"};
+// Every controller `compare` can build by name (config/registry.h), the C plug-in aside.
+const std::vector<std::string> kControllers = CompareNames();
 
 struct Scenario {
   Scene scene;
@@ -138,6 +138,7 @@ std::string WideBase() {
 
 struct WideScenario {
   std::vector<std::string> overrides;
+  std::string controller;        // a compare name (config/registry.h)
   std::set<std::string> beyond;  // the keys drawn past a bound: a refusal must name one of them
   std::string description;
 };
@@ -184,13 +185,10 @@ WideScenario DrawWide(std::mt19937_64& rng, PlantKind plant, long step_budget) {
     return x;
   };
   set("sim.plant", plant == PlantKind::kAnalytic ? "\"analytic\"" : "\"bullet\"");
-  const std::string controller = pick(kControllers);
-  if (controller == "ndo" || controller == "rbf" || controller == "none") {
-    set("controller.type", "\"absmc\"");
-    set("controller.observer", "\"" + controller + "\"");
-  } else {
-    set("controller.type", "\"" + controller + "\"");
-  }
+  // The controller's type by key; a variant's own choice (the ABSMC's observer, the rule-based
+  // ABS's cycle) is made after the load, as `compare` makes it (WithController).
+  w.controller = pick(kControllers);
+  set("controller.type", "\"" + WithController(Scene{}, w.controller).controller.type + "\"");
   const double g = bounded("sim.gravity_mps2", 1.0, kMaxGravityMps2, true);
   const double theta = bounded("tire.theta", 0.05, kMaxTheta, false);
   const double mass = bounded("vehicle.mass_kg", 40.0, kMaxMassKg, true,  // wheel_mass_kg = 20
@@ -269,6 +267,7 @@ WideScenario DrawWide(std::mt19937_64& rng, PlantKind plant, long step_budget) {
   set("sim.max_time_s", Num(max_time));
   if (u(rng) < 0.5) set("disturbance.brake_torque_amplitude_nm", Num(100.0 * u(rng)));
   for (const std::string& o : w.overrides) w.description += o + " ";
+  w.description += "(controller " + w.controller + ")";
   return w;
 }
 
@@ -359,6 +358,7 @@ int CheckWide(std::mt19937_64& rng, PlantKind kind, int cases, long step_budget)
       continue;
     }
     EXPECT_TRUE(w.beyond.empty()) << "accepted a scene beyond a bound";
+    s = WithController(s, w.controller);
     CheckSaneRun(s, kind);
     ++ran;
   }
