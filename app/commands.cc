@@ -182,7 +182,7 @@ int CompareCommand(const CompareOptions& opts, std::ostream& out, std::ostream& 
       }
       csv << "\n";
       table += row + "\n";
-      named.push_back({(*folders)[i], &results[i], scenes[i].vehicle.wheel_radius_m});
+      named.push_back({(*folders)[i], &results[i], scenes[i].wheel_radius_m()});
     }
     WriteFileAtomic(dir / "comparison.csv", csv.str());
     const std::string title = std::filesystem::path(base->source).filename().string() + ", " +

@@ -362,7 +362,7 @@ std::string SummaryJson(const RunResult& result, const Scene& scene) {
   o << "  \"reference\": " << JsonString(SlipReferenceName(scene.run.reference.type)) << ",\n";
   o << "  \"reference_slip\": " << JsonNumber(scene.run.reference.slip) << ",\n";
   o << "  \"controller_params\": " << ControllerParamsJson(scene) << ",\n";
-  o << "  \"initial_speed_mps\": " << JsonNumber(InitialSpeed(scene)) << ",\n";
+  o << "  \"initial_speed_mps\": " << JsonNumber(scene.initial_speed_mps()) << ",\n";
   o << "  \"stop_speed_mps\": " << JsonNumber(scene.run.stop_speed_mps) << ",\n";
   o << "  \"physics_step_s\": " << JsonNumber(scene.physics_step_s) << ",\n";
   o << "  \"control_period_s\": " << JsonNumber(scene.control_period_s) << "\n";

@@ -510,14 +510,14 @@ std::map<size_t, std::vector<std::string>> WriteTestFolders(const Regtest& rt, c
     for (size_t c = 0; c < nc; ++c) {
       if (failures[i * nc + c]) continue;
       WriteRunOutputs(tdir / folders[c], results[i * nc + c], runs[i * nc + c]);
-      named.push_back({folders[c], &results[i * nc + c], bases[i].vehicle.wheel_radius_m});
+      named.push_back({folders[c], &results[i * nc + c], bases[i].wheel_radius_m()});
     }
     for (size_t k = 0; k < strategy_runs.size(); ++k) {
       const StrategyRun& sr = strategy_runs[k];
       if (sr.test != i || failures[judged + k]) continue;
       const std::string label = folders[sr.controller] + "_" + sr.strategy;
       WriteRunOutputs(tdir / label, results[judged + k], runs[judged + k]);
-      named.push_back({label, &results[judged + k], bases[i].vehicle.wheel_radius_m});
+      named.push_back({label, &results[judged + k], bases[i].wheel_radius_m()});
     }
     for (const AxleSearch& s : searches) {
       if (s.test != i || !std::isfinite(s.best_z)) continue;

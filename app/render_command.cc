@@ -195,12 +195,8 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
                    : pipelined      ? BuildController(scenes[i])->Name()
                                     : results[i].summary.controller;
       lane.trace = pipelined ? &traces[i] : &results[i].trace;
-      if (scenes[i].is_car()) {
-        lane.car = scenes[i].car;
-        lane.wheel_radius_m = scenes[i].car.wheel_radius_m;
-      } else {
-        lane.wheel_radius_m = scenes[i].vehicle.wheel_radius_m;
-      }
+      lane.wheel_radius_m = scenes[i].wheel_radius_m();
+      if (scenes[i].is_car()) lane.car = scenes[i].car;
       lanes.push_back(std::move(lane));
     }
     RenderDef def;

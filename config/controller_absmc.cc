@@ -36,7 +36,12 @@ constexpr AbsmcNumber kAbsmcNumbers[] = {
     {"rbf_leakage", [](AbsmcDef& d) -> double& { return d.rbf.leakage; }},
 };
 
-const std::vector<std::string> kObserverNames = {"ndo", "rbf", "none"};
+// A function-local static, not a namespace-scope one: the registry (config/registry.cc) may be
+// built during another translation unit's static initialisation, before this one's.
+const std::vector<std::string>& ObserverNames() {
+  static const std::vector<std::string> names = {"ndo", "rbf", "none"};
+  return names;
+}
 
 ObserverType ObserverFromName(const std::string& name) {
   return name == "ndo"   ? ObserverType::kNdo
@@ -48,14 +53,14 @@ ObserverType ObserverFromName(const std::string& name) {
 
 ControllerType AbsmcControllerType() {
   std::vector<std::pair<std::string, std::function<void(AbsmcDef&)>>> variants;
-  for (const std::string& name : kObserverNames) {
+  for (const std::string& name : ObserverNames()) {
     variants.emplace_back(name, [name](AbsmcDef& d) { d.observer = ObserverFromName(name); });
   }
   return MakeControllerType<AbsmcDef>(
       "absmc", "adaptive backstepping sliding-mode control with an ndo, rbf or no observer",
       [](KeyReader& r, AbsmcDef& d) {
         std::string observer = ObserverName(d.observer);
-        r.String("observer", observer, kObserverNames);
+        r.String("observer", observer, ObserverNames());
         d.observer = ObserverFromName(observer);
         for (const AbsmcNumber& n : kAbsmcNumbers) r.Number(n.key, n.field(d));
         r.Integer("rbf_grid", d.rbf.grid);

@@ -32,7 +32,12 @@ constexpr RuleBasedKey kRuleBasedKeys[] = {
     {"torque_build_rate_nmps", &RuleBasedDef::torque_build_rate_nmps},
     {"torque_dump_rate_nmps", &RuleBasedDef::torque_dump_rate_nmps},
 };
-const std::vector<std::string> kVariantNames = {"bosch", "five_phase"};
+// A function-local static, not a namespace-scope one: the registry (config/registry.cc) may be
+// built during another translation unit's static initialisation, before this one's.
+const std::vector<std::string>& VariantNames() {
+  static const std::vector<std::string> names = {"bosch", "five_phase"};
+  return names;
+}
 
 }  // namespace
 
@@ -44,7 +49,7 @@ ControllerType RuleBasedControllerType() {
       [](KeyReader& r, RuleBasedDef& p) {
         if (const toml::table* t = r.Table("rule_based")) {
           KeyReader rr(*t, r.prefix() + "rule_based.", r.file(), r.positions());
-          rr.Enum("variant", p.variant, kVariantNames);
+          rr.Enum("variant", p.variant, VariantNames());
           for (const RuleBasedKey& k : kRuleBasedKeys) rr.Number(k.name, p.*k.field);
           rr.Finish();
         }
@@ -58,7 +63,7 @@ ControllerType RuleBasedControllerType() {
         return MakeRuleBased(def);
       },
       [](const RuleBasedDef& p, const Scene&, JsonObject& o) {
-        o.String("variant", kVariantNames.at(static_cast<size_t>(p.variant)));
+        o.String("variant", VariantNames().at(static_cast<size_t>(p.variant)));
         for (const RuleBasedKey& k : kRuleBasedKeys) o.Number(k.name, p.*k.field);
       },
       {{"rule_based", [](RuleBasedDef& p) { p.variant = RuleBasedVariant::kBosch; }},

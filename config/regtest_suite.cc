@@ -32,11 +32,6 @@ std::vector<std::pair<std::string, Pos>> StringArray(KeyReader& r, std::string_v
   return out;
 }
 
-std::vector<std::string> WheelNames(const Scene& scene) {
-  if (!scene.is_car()) return {"wheel"};
-  return {kCarWheelNames.begin(), kCarWheelNames.end()};
-}
-
 // Loads a test's scene; a refused `set` entry is reported at its place in the suite file, any
 // other refusal (the scene file's own) behind the test's `scene` key.
 Scene LoadTestScene(const std::string& path, const std::vector<std::pair<std::string, Pos>>& sets,
@@ -62,8 +57,7 @@ Scene LoadTestScene(const std::string& path, const std::vector<std::pair<std::st
 Scene AbsStopScene(Scene scene, const RegtestCase& t) {
   if (t.procedure != RegtestProcedure::kAdhesionUtilisation) return scene;
   const AdhesionProcedure& a = t.adhesion;
-  (scene.is_car() ? scene.car.initial_speed_mps : scene.vehicle.initial_speed_mps) =
-      a.abs_start_kmh * kKmh;
+  scene.initial_speed_mps() = a.abs_start_kmh * kKmh;
   scene.run.stop_speed_mps = std::min(scene.run.stop_speed_mps, 0.9 * a.abs_to_kmh * kKmh);
   scene.run.max_time_s = std::max(scene.run.max_time_s, 120.0);
   return scene;
@@ -71,8 +65,7 @@ Scene AbsStopScene(Scene scene, const RegtestCase& t) {
 
 Scene AxleStopScene(Scene scene, const RegtestCase& t, int axle, double torque_nm) {
   const AdhesionProcedure& a = t.adhesion;
-  (scene.is_car() ? scene.car.initial_speed_mps : scene.vehicle.initial_speed_mps) =
-      a.axle_start_kmh * kKmh;
+  scene.initial_speed_mps() = a.axle_start_kmh * kKmh;
   scene.run.stop_speed_mps = std::min(scene.run.stop_speed_mps, 0.9 * a.axle_to_kmh * kKmh);
   scene.run.max_time_s = std::max(scene.run.max_time_s, 120.0);
   scene.controller.type = "constant";
@@ -201,7 +194,7 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
 
     const Pos scene_pos = PosOf(*scene_node, path);
     const Scene loaded = LoadTestScene(t.scene_path, sets, scene_pos, key);
-    const std::vector<std::string> names = WheelNames(loaded);
+    const std::vector<std::string> names = loaded.WheelNames();
     for (const auto& [w, p] : wheels) {
       if (w == "all") {
         t.criteria.no_lock_wheels = names;

@@ -224,7 +224,7 @@ BurckhardtCoefficients SurfaceCoefficients(const SurfaceSpec& s) {
 std::string SurfaceLabel(const SurfaceSpec& s) { return s.has_coefficients ? "custom" : s.preset; }
 
 void FillEcuModel(Scene& scene) {
-  const int wheels = scene.is_car() ? kCarWheels : 1;
+  const int wheels = scene.wheel_count();
   SurfaceIdentifierDef& id = scene.run.reference.identifier;
   id.normal_load_n.clear();
   // The ECU's nominal vehicle for its speed estimator: each wheel's nominal load, their sum as
@@ -268,12 +268,13 @@ void FillEcuModel(Scene& scene) {
     ecu.normal_load_n.push_back(m.normal_load_n);
     load += m.normal_load_n;
   }
-  ecu.mass_kg = load / (scene.is_car() ? scene.car.gravity_mps2 : scene.vehicle.gravity_mps2);
+  ecu.mass_kg = load / scene.gravity_mps2();
   id.load_transfer.mass_kg = ecu.mass_kg;
 }
 
-double InitialSpeed(const Scene& scene) {
-  return scene.is_car() ? scene.car.initial_speed_mps : scene.vehicle.initial_speed_mps;
+std::vector<std::string> Scene::WheelNames() const {
+  if (!is_car()) return {"wheel"};
+  return {kCarWheelNames.begin(), kCarWheelNames.end()};
 }
 
 const char* VehicleTypeName(VehicleType type) {
@@ -356,7 +357,7 @@ void ValidateScene(const Scene& scene) {
     ValidateQuarterCarDef(scene.vehicle);
   }
   const double mass_kg = car ? scene.car.mass_kg : scene.vehicle.mass_kg;
-  const double v0_mps = InitialSpeed(scene);
+  const double v0_mps = scene.initial_speed_mps();
   const double gravity_mps2 = car ? scene.car.gravity_mps2 : scene.vehicle.gravity_mps2;
   RequireAtMost(mass_kg, car ? kMaxCarMassKg : kMaxMassKg, "vehicle.mass_kg", "a mass", "kg");
   RequireAtMost(v0_mps, kMaxSpeedMps, "vehicle.initial_speed_mps", "a speed", "m/s");
@@ -370,7 +371,7 @@ void ValidateScene(const Scene& scene) {
                 "a torque", "N·m");
   RequireAtMost(scene.controller.Params<RampBrakeDef>("ramp").torque_nm, kMaxTorqueNm,
                 "controller.torque_nm", "a torque", "N·m");
-  const DisturbanceDef& dist = scene.is_car() ? scene.car.disturbance : scene.vehicle.disturbance;
+  const DisturbanceDef& dist = scene.disturbance();
   RequireAtMost(dist.bias_nm, kMaxTorqueNm, "disturbance.brake_torque_bias_nm", "a torque", "N·m");
   RequireAtMost(dist.amplitude_nm, kMaxTorqueNm, "disturbance.brake_torque_amplitude_nm",
                 "a torque", "N·m");

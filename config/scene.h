@@ -117,6 +117,25 @@ struct Scene {
   RunDef run;
   TraceFormat trace_format = TraceFormat::kCsv;
   bool is_car() const { return vehicle_type == VehicleType::kCar; }
+
+  // The facts both vehicles have, from whichever definition holds them: the one place that
+  // chooses between `vehicle` and `car` for them.
+  int wheel_count() const { return is_car() ? kCarWheels : 1; }
+  // The wheels' names in summaries and regtest criteria: "wheel", or fl, fr, rl, rr.
+  std::vector<std::string> WheelNames() const;
+  double wheel_radius_m() const { return is_car() ? car.wheel_radius_m : vehicle.wheel_radius_m; }
+  double initial_speed_mps() const {
+    return is_car() ? car.initial_speed_mps : vehicle.initial_speed_mps;
+  }
+  double& initial_speed_mps() {
+    return is_car() ? car.initial_speed_mps : vehicle.initial_speed_mps;
+  }
+  double gravity_mps2() const { return is_car() ? car.gravity_mps2 : vehicle.gravity_mps2; }
+  double& gravity_mps2() { return is_car() ? car.gravity_mps2 : vehicle.gravity_mps2; }
+  const DisturbanceDef& disturbance() const {
+    return is_car() ? car.disturbance : vehicle.disturbance;
+  }
+  DisturbanceDef& disturbance() { return is_car() ? car.disturbance : vehicle.disturbance; }
 };
 
 const char* PlantName(PlantKind kind);
@@ -184,8 +203,7 @@ std::string SurfaceLabel(const SurfaceSpec& surface);  // the preset's name, or 
 // its candidate surfaces: the seven Burckhardt presets at θ = 1 (docs/design.md §10).
 void FillEcuModel(Scene& scene);
 
-// The vehicle's initial speed and its name ("quarter_car" or "car").
-double InitialSpeed(const Scene& scene);
+// The vehicle type's name ("quarter_car" or "car").
 const char* VehicleTypeName(VehicleType type);
 
 }  // namespace brakelab

@@ -659,7 +659,7 @@ void ReadDisturbance(SceneRead& s) {
   KeyReader& top = s.top;
   if (const toml::table* t = top.Table("disturbance")) {
     KeyReader r(*t, "disturbance.", file, pos);
-    DisturbanceDef& d = sc.is_car() ? sc.car.disturbance : sc.vehicle.disturbance;
+    DisturbanceDef& d = sc.disturbance();
     r.Number("brake_torque_bias_nm", d.bias_nm);
     r.Number("brake_torque_amplitude_nm", d.amplitude_nm);
     r.Number("brake_torque_frequency_hz", d.frequency_hz);
@@ -710,8 +710,7 @@ void ReadSim(SceneRead& s) {
     r.String("trace_format", trace_format,
              std::vector<std::string>(std::begin(kTraceFormatNames), std::end(kTraceFormatNames)));
     sc.trace_format = trace_format == kTraceFormatNames[1] ? TraceFormat::kNpy : TraceFormat::kCsv;
-    double& gravity = sc.is_car() ? sc.car.gravity_mps2 : sc.vehicle.gravity_mps2;
-    r.Number("gravity_mps2", gravity);
+    r.Number("gravity_mps2", sc.gravity_mps2());
     r.Finish();
   }
 }
@@ -763,7 +762,7 @@ Scene ReadScene(const toml::table& root, const std::string& file) {
   ReadMetrics(s);
   ReadSim(s);
   s.top.Finish();
-  s.sc.run.gravity_mps2 = s.sc.is_car() ? s.sc.car.gravity_mps2 : s.sc.vehicle.gravity_mps2;
+  s.sc.run.gravity_mps2 = s.sc.gravity_mps2();
   ValidateRead(s);
   return std::move(s.sc);
 }

@@ -39,7 +39,7 @@ class SceneSession {
   ~SceneSession();
 
   const Scene& scene() const { return scene_; }
-  int wheels() const { return scene_.is_car() ? kCarWheels : 1; }  // fl, fr, rl, rr on the car
+  int wheels() const { return scene_.wheel_count(); }  // fl, fr, rl, rr on the car
   bool done() const;
   double time_s() const;
   // What each wheel's controller is given at the control instant the next Step starts with.

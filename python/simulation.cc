@@ -275,7 +275,7 @@ class PySimulation {
 
   bool done() const { return done_; }
   double time_s() const { return time_s_; }
-  int wheels() const { return scene_.is_car() ? kCarWheels : 1; }
+  int wheels() const { return scene_.wheel_count(); }
 
   // What the controller is given at the next control instant: BrakeMeasurement's fields, floats
   // on the quarter car, arrays of the four wheels on the car (t_s a float on both).
