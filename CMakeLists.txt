@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(brakelab VERSION 0.1.0 LANGUAGES CXX)
 
 # docs/design.md §1: one project, one target per folder, dependencies point one way:
-#   common <- controller <- tire <- vehicle <- sim, plugin (Bullet) <- config <- app
+#   common <- controller, tire; controller, tire <- vehicle <- sim, plugin (Bullet);
+#   sim <- regulation; sim, plugin, regulation <- config <- app
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -12,8 +12,7 @@ add_dependencies(brakelab_app brakelab_version)
 target_include_directories(brakelab_app PUBLIC $<BUILD_INTERFACE:${BRAKELAB_INCLUDE_DIR}>
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(brakelab_app PUBLIC brakelab_config
-  PRIVATE tomlplusplus::tomlplusplus  # the regtest suite files (app/regtest_command.cc)
-          Threads::Threads)           # the trace's formatting thread (app/output.h)
+  PRIVATE Threads::Threads)  # the trace's formatting thread (app/output.h)
 
 # `brakelab render` needs OpenGL (OSMesa pulls in Mesa's LLVM), FFmpeg and FreeType: about 150
 # shared libraries and 0.15 s of dynamic loading at every start. So the render command lives in

@@ -40,7 +40,7 @@ std::vector<std::string> WriteEstimateFigureSources(const std::filesystem::path&
                                                     const std::vector<NamedRun>& runs,
                                                     const std::string& title);
 
-// A run's trace column by name (the quarter car's TraceRow columns or the car's table), or
+// A run's trace column by name (RunResult::trace, either vehicle's), or
 // nothing if the trace has no such column.
 std::optional<std::vector<double>> TraceColumnValues(const RunResult& run, const std::string& name);
 

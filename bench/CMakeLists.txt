@@ -1,7 +1,8 @@
 # bench/: Google Benchmark programs. Performance is measured here, never asserted in tests.
 # bare_bullet.cc includes Bullet directly: the baseline must contain no brakelab code.
 add_executable(brakelab_bench plant_bench.cc vehicle_bench.cc bare_bullet.cc)
-target_link_libraries(brakelab_bench PRIVATE brakelab_config PkgConfig::BRAKELAB_BULLET benchmark::benchmark)
+target_link_libraries(brakelab_bench PRIVATE brakelab_config PkgConfig::BRAKELAB_BULLET
+  benchmark::benchmark)
 target_compile_definitions(brakelab_bench PRIVATE BRAKELAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(BRAKELAB_RENDER)

@@ -106,7 +106,7 @@ struct ConstantParams {
   std::optional<double> rear_torque_nm;
 };
 
-// The entries, each defined in its own file (scenes/controller_*.cc, scenes/tire_*.cc).
+// The entries, each defined in its own file (config/controller_*.cc, config/tire_*.cc).
 ControllerType ConstantControllerType();
 ControllerType RampControllerType();
 ControllerType LockControllerType();

@@ -358,7 +358,7 @@ void ValidateScene(const Scene& scene) {
   }
   const double mass_kg = car ? scene.car.mass_kg : scene.vehicle.mass_kg;
   const double v0_mps = scene.initial_speed_mps();
-  const double gravity_mps2 = car ? scene.car.gravity_mps2 : scene.vehicle.gravity_mps2;
+  const double gravity_mps2 = scene.gravity_mps2();
   RequireAtMost(mass_kg, car ? kMaxCarMassKg : kMaxMassKg, "vehicle.mass_kg", "a mass", "kg");
   RequireAtMost(v0_mps, kMaxSpeedMps, "vehicle.initial_speed_mps", "a speed", "m/s");
   RequireAtMost(gravity_mps2, kMaxGravityMps2, "sim.gravity_mps2", "a gravity", "m/s²");

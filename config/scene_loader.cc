@@ -160,7 +160,7 @@ std::optional<SceneError> BlameTheKeyThatWasSet(const std::string& key, const Sc
        "at most " + num(kMaxPhysicsSteps) + " physics steps per run (sim.physics_step_s = " +
            num(sc.physics_step_s) + " s, its default)"},
       {"vehicle.initial_speed_mps", "sim.stop_speed_mps",
-       "a stop speed below vehicle.initial_speed_mps (" + num(sc.vehicle.initial_speed_mps) +
+       "a stop speed below vehicle.initial_speed_mps (" + num(sc.initial_speed_mps()) +
            " m/s, its default)"},
   };
   for (const Rule& r : rules) {

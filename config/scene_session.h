@@ -5,8 +5,8 @@
 // Python (python/README.md, "Controllers in the loop"). Both go through this one construction and
 // the same loop, so a Python controller that computes what a built-in one computes gives the
 // CLI's run bit for bit.
-#ifndef BRAKELAB_APP_SCENE_SESSION_H_
-#define BRAKELAB_APP_SCENE_SESSION_H_
+#ifndef BRAKELAB_CONFIG_SCENE_SESSION_H_
+#define BRAKELAB_CONFIG_SCENE_SESSION_H_
 
 #include <memory>
 #include <optional>
@@ -84,4 +84,4 @@ RunResult RunScene(const Scene& scene, TraceSink* sink = nullptr);
 
 }  // namespace brakelab
 
-#endif  // BRAKELAB_APP_SCENE_SESSION_H_
+#endif  // BRAKELAB_CONFIG_SCENE_SESSION_H_

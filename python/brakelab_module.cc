@@ -18,7 +18,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -37,7 +36,6 @@
 namespace py = pybind11;
 
 namespace brakelab {
-namespace {}  // namespace
 
 std::mutex& BulletMutex() {
   static std::mutex m;

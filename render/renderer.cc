@@ -518,9 +518,8 @@ struct Renderer::Impl {
     const RenderLane& lane = lanes[k];
     // The rows as TraceRow, the ones the trace gained since the last call appended.
     std::vector<TraceRow>& tr = quarter_rows[k];
-    for (size_t i = tr.size(); i < lane.trace->rows(); ++i) {
-      tr.push_back(QuarterRow(*lane.trace, i));
-    }
+    const std::vector<TraceRow> more = QuarterRows(*lane.trace, tr.size());
+    tr.insert(tr.end(), more.begin(), more.end());
     std::vector<double>& a = angles[k];
     a.assign(tr.size(), 0.0);
     for (size_t i = 1; i < tr.size(); ++i) {

@@ -456,11 +456,11 @@ TraceRow QuarterRow(const TraceTable& trace, size_t row) {
   return RowOf(trace.Row(row), QuarterColumnsIn(trace));
 }
 
-std::vector<TraceRow> QuarterRows(const TraceTable& trace) {
+std::vector<TraceRow> QuarterRows(const TraceTable& trace, size_t first_row) {
   const auto where = QuarterColumnsIn(trace);
   std::vector<TraceRow> out;
-  out.reserve(trace.rows());
-  for (size_t i = 0; i < trace.rows(); ++i) out.push_back(RowOf(trace.Row(i), where));
+  out.reserve(trace.rows() > first_row ? trace.rows() - first_row : 0);
+  for (size_t i = first_row; i < trace.rows(); ++i) out.push_back(RowOf(trace.Row(i), where));
   return out;
 }
 

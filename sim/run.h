@@ -70,7 +70,7 @@ inline constexpr double kMaxRunSteps = 1e15;
 
 void ValidateRunDef(const RunDef& def, double physics_step_s);  // throws ConfigError
 
-// The explicit step's stability limit for the wheel-spin/tire loop (vehicle/README.md,
+// The explicit step's stability limit for the wheel-spin/tire loop (sim/README.md,
 // "Step stability"): linearised at zero slip, J ω' = R Fx gives the rate
 //   k = Fz μ'(0) R² / (J v_floor)   [1/s]
 // (the slip's denominator is held at v_floor below it, where k is largest). Both plants step
@@ -217,7 +217,7 @@ struct TraceTable {
 // lacks reads 0: the hydraulic pair on a torque brake), for code that works on the quarter car
 // row by row (the renderer's lanes, the physics tests).
 TraceRow QuarterRow(const TraceTable& trace, size_t row);
-std::vector<TraceRow> QuarterRows(const TraceTable& trace);
+std::vector<TraceRow> QuarterRows(const TraceTable& trace, size_t first_row = 0);  // to the end
 
 // Where a run's trace rows go as it produces them, for a trace too long to hold (docs/design.md
 // §7): sim/ does no I/O, so the caller supplies the sink (app/output.h writes trace.csv

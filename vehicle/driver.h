@@ -1,6 +1,6 @@
 // The driver of the full vehicle: the open-loop [steering] input, or a lane-keeping driver that
-// closes the loop on the car's heading and lateral offset (docs/design.md §10; vehicle/
-// README.md):
+// closes the loop on the car's heading and lateral offset (docs/design.md §10; vehicle/README.md,
+// "Driver and powertrain"):
 //   δ_cmd = −(k_y y + k_ψ ψ + k_r r),  |δ̇| ≤ δ̇max,  |δ| ≤ δmax
 // with y the CG's road y (> 0 left of the start line), ψ the heading, r the yaw rate. A PD on the
 // heading (ψ, r) plus a proportional term on the offset; the rate limit is a driver's hands.

@@ -504,6 +504,14 @@ TEST(SceneLoader, RefusesASceneThatStartsAtOrBelowItsStopSpeed) {
             "vehicle.initial_speed_mps (20 m/s, its default)");
 }
 
+// The car's default initial speed is its own (100 km/h), not the quarter car's.
+TEST(SceneLoader, QuotesTheCarsOwnDefaultSpeedWhenTheStopSpeedIsAboveIt) {
+  const SceneError e = Refused("[vehicle]\ntype = \"car\"\n[sim]\nstop_speed_mps = 30\n");
+  EXPECT_EQ(std::string(e.what()),
+            "bad.toml:4:18: sim.stop_speed_mps: expected a stop speed below "
+            "vehicle.initial_speed_mps (27.7778 m/s, its default)");
+}
+
 TEST(SceneLoader, RefusesAStopSpeedBelowItsFloorSoEveryRunEnds) {
   const SceneError e = Refused("[sim]\nstop_speed_mps = 0\n");
   EXPECT_EQ(std::string(e.what()),

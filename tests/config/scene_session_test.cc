@@ -13,7 +13,6 @@
 #include <string>
 #include <vector>
 
-#include "brakelab/app/parallel_runs.h"
 #include "brakelab/config/scene_loader.h"
 #include "brakelab/sim/metrics.h"
 

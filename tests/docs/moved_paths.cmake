@@ -1,16 +1,19 @@
-# docs.moved_paths: no source, script or doc of the tree includes or names a header by a path that
-# cmake/brakelab_moved.cmake lists as moved (those paths exist only in the installed package, as
-# forwarding headers for one release). Usage: cmake -DSOURCE_DIR=<root> -P moved_paths.cmake
+# docs.moved_paths: no source, script, scene, build file or doc of the tree names a header by a
+# path that cmake/brakelab_moved.cmake lists as moved (those paths exist only in the installed
+# package, as forwarding headers for one release). Usage: cmake -DSOURCE_DIR=<root> -P THIS
 include(${SOURCE_DIR}/cmake/brakelab_moved.cmake)
-set(files README.md)
-foreach(dir common controller tire vehicle sim plugin config scenes render app python bench
-            examples tests scripts docs)
-  file(GLOB_RECURSE in LIST_DIRECTORIES false RELATIVE ${SOURCE_DIR} ${SOURCE_DIR}/${dir}/*.h
-       ${SOURCE_DIR}/${dir}/*.cc ${SOURCE_DIR}/${dir}/*.c ${SOURCE_DIR}/${dir}/*.py
-       ${SOURCE_DIR}/${dir}/*.md)
+set(files README.md CMakeLists.txt)
+foreach(dir common controller tire vehicle sim plugin regulation config scenes render app python
+            bench examples tests scripts docs cmake)
+  file(GLOB_RECURSE in LIST_DIRECTORIES false RELATIVE ${SOURCE_DIR} ${SOURCE_DIR}/${dir}/*)
   list(APPEND files ${in})
 endforeach()
-list(REMOVE_ITEM files docs/embedding.md)  # the page that tells of the move
+# Text files only, and not the two that name the old paths on purpose: the table of moves and
+# the page that tells of them (tests/package/consumer_test.sh checks the installed forwarding).
+list(FILTER files EXCLUDE REGEX "\\.(png|jpg|mp4|npy|ttf|so|a|o)$")
+list(FILTER files EXCLUDE REGEX "(^|/)(__pycache__|testdata)/")
+list(REMOVE_ITEM files cmake/brakelab_moved.cmake docs/embedding.md
+     tests/package/consumer_test.sh)
 set(old_paths "")
 list(LENGTH BRAKELAB_MOVED_HEADERS n)
 math(EXPR last "${n} - 1")
