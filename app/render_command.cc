@@ -87,48 +87,158 @@ struct Joined {
   }
 };
 
-}  // namespace
+namespace fs = std::filesystem;
 
-int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& err) {
-  namespace fs = std::filesystem;
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point started = Clock::now();
-  GlBackend backend;
-  CameraMode camera;
+// --gl, --camera, the frame size and rate: false (the message on `err`) for a value outside
+// their rules.
+bool ParseRenderOptions(const RenderOptions& opts, GlBackend& backend, CameraMode& camera,
+                        std::ostream& err) {
   try {
     backend = ParseGlBackend(opts.gl);
     camera = ParseCameraMode(opts.camera);
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
-    return kExitBadInput;
+    return false;
   }
   if (opts.width < 16 || opts.height < 16 || opts.width % 2 || opts.height % 2 ||
       opts.width > 7680 || opts.height > 4320 || opts.fps < 1 || opts.fps > 240) {
     err << "error: --width/--height: expected even sizes in [16, 7680]x[16, 4320]; --fps in [1, "
            "240]\n";
-    return kExitBadInput;
+    return false;
   }
+  return true;
+}
+
+// The lanes' scenes: the scene with its --set overrides and --plant, once per --controllers name
+// (each lane's folder in `folders`), or once with its own controller. False for bad input.
+bool LoadRenderScenes(const RenderOptions& opts, std::vector<Scene>& scenes,
+                      std::vector<std::string>& folders, std::ostream& err) {
   std::optional<PlantKind> plant;
-  if (!ParsePlantFlag(opts.plant, plant, err)) return kExitBadInput;
+  if (!ParsePlantFlag(opts.plant, plant, err)) return false;
   Scene base;
   try {
     base = LoadScene(opts.scene_path, opts.overrides);
   } catch (const SceneError& e) {
     err << "error: " << e.what() << "\n";
-    return kExitBadInput;
+    return false;
   }
   // --plant after the scene's own sim.plant was checked (as in `run`).
   if (plant) base.plant = *plant;
-  std::vector<Scene> scenes = {base};
-  std::vector<std::string> folders;  // each lane's folder under --out (one lane: --out itself)
+  scenes = {base};
+  folders.clear();  // each lane's folder under --out (one lane: --out itself)
   if (!opts.controllers.empty()) {
     auto variants = ControllerVariants(base, opts.controllers, err);
-    if (!variants) return kExitBadInput;
+    if (!variants) return false;
     scenes = std::move(*variants);
     auto named = RunFolders(opts.controllers, err);
-    if (!named) return kExitBadInput;
+    if (!named) return false;
     folders = std::move(*named);
   }
+  return true;
+}
+
+// Each lane's label (its folder, or its controller's name as the summary will give it), trace
+// (the pipelined one while its run goes on) and vehicle.
+std::vector<RenderLane> BuildLanes(const std::vector<Scene>& scenes,
+                                   const std::vector<std::string>& folders,
+                                   std::vector<RunResult>& results, std::vector<TraceTable>& traces,
+                                   bool pipelined) {
+  std::vector<RenderLane> lanes;
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    RenderLane lane;
+    // (The controller's name, as the run's summary will give it.)
+    lane.label = !folders.empty() ? folders[i]
+                 : pipelined      ? BuildController(scenes[i])->Name()
+                                  : results[i].summary.controller;
+    lane.trace = pipelined ? &traces[i] : &results[i].trace;
+    lane.wheel_radius_m = scenes[i].wheel_radius_m();
+    if (scenes[i].is_car()) lane.car = scenes[i].car;
+    lanes.push_back(std::move(lane));
+  }
+  return lanes;
+}
+
+// The frame size, camera, HUD switches, title and the road's stripes and patches from the first
+// lane's scene; a pipelined render's torque chart spans the brakes' range.
+RenderDef BuildRenderDef(const RenderOptions& opts, CameraMode camera,
+                         const std::vector<Scene>& scenes, bool pipelined) {
+  const Scene& base = scenes.front();
+  RenderDef def;
+  def.width = opts.width;
+  def.height = opts.height;
+  def.camera = camera;
+  def.hud = opts.hud;
+  def.forces = opts.forces;
+  def.markers = opts.markers;
+  def.title = fs::path(base.source).filename().string();
+  for (const SurfaceSpec& s : base.road) {
+    def.road.push_back({s.start_m, base.tire_model == "tabulated" ? "tabulated"
+                                   : s.has_coefficients           ? "custom"
+                                                                  : s.preset});
+  }
+  for (const PatchSpec& p : base.patches) {
+    def.patches.push_back({p.bounds.x_min_m, p.bounds.x_max_m, p.bounds.y_min_m, p.bounds.y_max_m,
+                           base.tire_model == "tabulated" ? "tabulated" : SurfaceLabel(p.surface)});
+  }
+  if (pipelined) {
+    // The chart's range is the brakes' (known before the runs end), not the runs' peak.
+    for (const Scene& sc : scenes) {
+      def.torque_range_nm = std::max(def.torque_range_nm, sc.brake.max_torque_nm);
+    }
+  }
+  return def;
+}
+
+// Each lane's trace and summary, staged as one publication each (summary last, app/publish.h).
+std::vector<std::unique_ptr<Publication>> StageLaneOutputs(
+    const fs::path& dir, const std::vector<Scene>& scenes, const std::vector<std::string>& folders,
+    std::vector<RunResult>& results, std::vector<TraceTable>& traces, bool pipelined) {
+  std::vector<std::unique_ptr<Publication>> pubs;
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    if (pipelined) results[i].trace = traces[i];
+    const fs::path run_dir = folders.empty() ? dir : dir / folders[i];
+    fs::create_directories(run_dir);
+    // One unit, summary last (app/publish.h).
+    pubs.push_back(std::make_unique<Publication>(run_dir, "summary.json"));
+    pubs.back()->Write(TraceFileName(scenes[i].trace_format),
+                       TraceFile(results[i], scenes[i].trace_format));
+    for (const std::string& other : OtherTraceFileNames(scenes[i].trace_format))
+      pubs.back()->Remove(other);
+    pubs.back()->Write("summary.json", SummaryJson(results[i], scenes[i]));
+  }
+  return pubs;
+}
+
+// Each lane's stop, one line per lane.
+void PrintLaneStops(std::ostream& out, const std::vector<RunResult>& results,
+                    const std::vector<RenderLane>& lanes) {
+  for (size_t i = 0; i < results.size(); ++i) {
+    // A run that did not stop has no stopping distance, so no ratio to the ideal one either.
+    const RunSummary& rs = results[i].summary;
+    char line[160];
+    if (rs.stopped) {
+      std::snprintf(line, sizeof line, "  %s: stopped in %.3f m in %.3f s, distance ratio %.4f\n",
+                    lanes[i].label.c_str(), rs.stopping_distance_m, rs.stopping_time_s,
+                    rs.distance_ratio);
+    } else {
+      std::snprintf(line, sizeof line, "  %s: not stopped after %.3f m in %.3f s\n",
+                    lanes[i].label.c_str(), rs.stopping_distance_m, rs.stopping_time_s);
+    }
+    out << line;
+  }
+}
+
+}  // namespace
+
+int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& err) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point started = Clock::now();
+  GlBackend backend;
+  CameraMode camera;
+  if (!ParseRenderOptions(opts, backend, camera, err)) return kExitBadInput;
+  std::vector<Scene> scenes;
+  std::vector<std::string> folders;  // each lane's folder under --out (one lane: --out itself)
+  if (!LoadRenderScenes(opts, scenes, folders, err)) return kExitBadInput;
   const auto lock = ClaimOutDir(opts.out_dir, err);
   if (!lock) return kExitBadInput;
 
@@ -187,42 +297,8 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
   try {
     const fs::path dir(opts.out_dir);
     fs::create_directories(dir);
-    std::vector<RenderLane> lanes;
-    for (size_t i = 0; i < scenes.size(); ++i) {
-      RenderLane lane;
-      // (The controller's name, as the run's summary will give it.)
-      lane.label = !folders.empty() ? folders[i]
-                   : pipelined      ? BuildController(scenes[i])->Name()
-                                    : results[i].summary.controller;
-      lane.trace = pipelined ? &traces[i] : &results[i].trace;
-      lane.wheel_radius_m = scenes[i].wheel_radius_m();
-      if (scenes[i].is_car()) lane.car = scenes[i].car;
-      lanes.push_back(std::move(lane));
-    }
-    RenderDef def;
-    def.width = opts.width;
-    def.height = opts.height;
-    def.camera = camera;
-    def.hud = opts.hud;
-    def.forces = opts.forces;
-    def.markers = opts.markers;
-    def.title = fs::path(base.source).filename().string();
-    for (const SurfaceSpec& s : base.road) {
-      def.road.push_back({s.start_m, base.tire_model == "tabulated" ? "tabulated"
-                                     : s.has_coefficients           ? "custom"
-                                                                    : s.preset});
-    }
-    for (const PatchSpec& p : base.patches) {
-      def.patches.push_back(
-          {p.bounds.x_min_m, p.bounds.x_max_m, p.bounds.y_min_m, p.bounds.y_max_m,
-           base.tire_model == "tabulated" ? "tabulated" : SurfaceLabel(p.surface)});
-    }
-    if (pipelined) {
-      // The chart's range is the brakes' (known before the runs end), not the runs' peak.
-      for (const Scene& sc : scenes) {
-        def.torque_range_nm = std::max(def.torque_range_nm, sc.brake.max_torque_nm);
-      }
-    }
+    const std::vector<RenderLane> lanes = BuildLanes(scenes, folders, results, traces, pipelined);
+    const RenderDef def = BuildRenderDef(opts, camera, scenes, pipelined);
     auto context = CreateGlContext(backend, opts.width, opts.height);
     bool grew = false;
     bool all_ended = take(0.0, grew);  // the first rows: the renderer needs a row per lane
@@ -267,19 +343,8 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
     // Each lane's trace and summary, to temporary files published with the video, after it is
     // encoded: an interrupted render leaves the folder as it was, not new traces beside the
     // previous video.
-    std::vector<std::unique_ptr<Publication>> pubs;
-    for (size_t i = 0; i < scenes.size(); ++i) {
-      if (pipelined) results[i].trace = traces[i];
-      const fs::path run_dir = folders.empty() ? dir : dir / folders[i];
-      fs::create_directories(run_dir);
-      // One unit, summary last (app/publish.h).
-      pubs.push_back(std::make_unique<Publication>(run_dir, "summary.json"));
-      pubs.back()->Write(TraceFileName(scenes[i].trace_format),
-                         TraceFile(results[i], scenes[i].trace_format));
-      for (const std::string& other : OtherTraceFileNames(scenes[i].trace_format))
-        pubs.back()->Remove(other);
-      pubs.back()->Write("summary.json", SummaryJson(results[i], scenes[i]));
-    }
+    std::vector<std::unique_ptr<Publication>> pubs =
+        StageLaneOutputs(dir, scenes, folders, results, traces, pipelined);
     // Then into place, in an order that never pairs an old video with new traces or a new video
     // with old ones: the old video goes first, the lanes' files next, the new video last. A
     // folder without video.mp4 holds an interrupted render.
@@ -301,20 +366,7 @@ int RenderCommand(const RenderOptions& opts, std::ostream& out, std::ostream& er
     out << "rendered " << n << " frames (" << opts.width << "x" << opts.height << " @ " << opts.fps
         << " fps, " << context->Name() << ", " << video.EncoderName() << ") to "
         << (dir / "video.mp4").string() << rate << "\n";
-    for (size_t i = 0; i < results.size(); ++i) {
-      // A run that did not stop has no stopping distance, so no ratio to the ideal one either.
-      const RunSummary& rs = results[i].summary;
-      char line[160];
-      if (rs.stopped) {
-        std::snprintf(line, sizeof line, "  %s: stopped in %.3f m in %.3f s, distance ratio %.4f\n",
-                      lanes[i].label.c_str(), rs.stopping_distance_m, rs.stopping_time_s,
-                      rs.distance_ratio);
-      } else {
-        std::snprintf(line, sizeof line, "  %s: not stopped after %.3f m in %.3f s\n",
-                      lanes[i].label.c_str(), rs.stopping_distance_m, rs.stopping_time_s);
-      }
-      out << line;
-    }
+    PrintLaneStops(out, results, lanes);
   } catch (const GlContextError& e) {
     err << "error: " << e.what() << "\n";
     return kExitRunFailed;
