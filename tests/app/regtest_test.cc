@@ -12,39 +12,22 @@
 #include "brakelab/app/figures.h"
 #include "brakelab/app/regtest_command.h"
 #include "brakelab/config/scene_loader.h"
+#include "brakelab/tests/support/regtest_files.h"
 
 namespace brakelab {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("brakelab_regtest_test_" + name);
-  fs::remove_all(d);
-  return d;
-}
+using testing::FreshDir;
+using testing::TestOn;
+using testing::WriteSuite;
 
 std::string Read(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-// A suite file in a fresh folder whose scenes are the repository's.
-fs::path WriteSuite(const std::string& name, const std::string& body) {
-  const fs::path d = FreshDir(name);
-  fs::create_directories(d);
-  const fs::path p = d / "suite.toml";
-  std::ofstream(p) << body;
-  return p;
-}
-
 #define SCENES BRAKELAB_SOURCE_DIR "/scenes/"
-
-// The first three lines of a suite file's test `name` on the repository's scene `scene`; the
-// test's own keys follow from line 4.
-std::string TestOn(const std::string& scene, const std::string& name = "a") {
-  return "[[tests]]\nname = \"" + name + "\"\nscene = \"" SCENES + scene + "\"\n";
-}
 
 // One short test on the analytic car: ABS holds every wheel on ice, lock does not; the command
 // exits 0 for ABS alone and 1 with lock, and results.csv says which.

@@ -9,26 +9,15 @@
 #include <string>
 
 #include "brakelab/tests/support/refusal.h"
+#include "brakelab/tests/support/regtest_files.h"
 
 namespace brakelab {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("brakelab_regtest_test_" + name);
-  fs::remove_all(d);
-  return d;
-}
-
-// A suite file in a fresh folder whose scenes are the repository's.
-fs::path WriteSuite(const std::string& name, const std::string& body) {
-  const fs::path d = FreshDir(name);
-  fs::create_directories(d);
-  const fs::path p = d / "suite.toml";
-  std::ofstream(p) << body;
-  return p;
-}
+using testing::FreshDir;
+using testing::TestOn;
+using testing::WriteSuite;
 
 // The message the suite loader refuses `suite` with.
 std::string RefusalOf(const fs::path& suite) {
@@ -36,12 +25,6 @@ std::string RefusalOf(const fs::path& suite) {
 }
 
 #define SCENES BRAKELAB_SOURCE_DIR "/scenes/"
-
-// The first three lines of a suite file's test `name` on the repository's scene `scene`; the
-// test's own keys follow from line 4.
-std::string TestOn(const std::string& scene, const std::string& name = "a") {
-  return "[[tests]]\nname = \"" + name + "\"\nscene = \"" SCENES + scene + "\"\n";
-}
 
 TEST(RegtestSuite, TheShippedSuitesLoad) {
   const RegtestSuite car = LoadRegtestSuite(SCENES "regtests/car.toml");
