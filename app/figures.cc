@@ -148,12 +148,6 @@ void WritePlotFigure(const std::filesystem::path& dir, const PlotFigure& fig) {
   WriteFileAtomic(dir / (fig.name + ".gp"), gp.str());
 }
 
-std::optional<size_t> FindColumn(const TraceTable& table, const std::string& name) {
-  const auto it = std::find(table.columns.begin(), table.columns.end(), name);
-  if (it == table.columns.end()) return std::nullopt;
-  return static_cast<size_t>(it - table.columns.begin());
-}
-
 // The series "label" of column `y` against column `x` (default t_s) of a run, if it has both.
 std::optional<PlotSeries> RunSeries(const NamedRun& run, const std::string& y,
                                     const std::string& label, int color, int dash,
@@ -184,7 +178,7 @@ PlotPanel PerRunPanel(const std::vector<NamedRun>& runs, const std::string& titl
 
 std::optional<std::vector<double>> TraceColumnValues(const RunResult& run,
                                                      const std::string& name) {
-  const auto c = FindColumn(run.trace, name);
+  const auto c = run.trace.FindColumn(name);
   if (!c) return std::nullopt;
   std::vector<double> out(run.trace.rows());
   for (size_t i = 0; i < out.size(); ++i) out[i] = run.trace.at(i, *c);

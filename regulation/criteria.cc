@@ -14,11 +14,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 double MaxAbsLateralOffset(const TraceTable& table) {
-  const auto it = std::find(table.columns.begin(), table.columns.end(), "y_m");
-  if (it == table.columns.end()) return 0.0;
-  const size_t c = static_cast<size_t>(it - table.columns.begin());
+  const auto c = table.FindColumn("y_m");
+  if (!c) return 0.0;
   double m = 0.0;
-  for (size_t i = 0; i < table.rows(); ++i) m = std::max(m, std::abs(table.at(i, c)));
+  for (size_t i = 0; i < table.rows(); ++i) m = std::max(m, std::abs(table.at(i, *c)));
   return m;
 }
 

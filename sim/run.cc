@@ -411,10 +411,14 @@ RunResult RunBraking(Plant& plant, ControlLoop& loop, const Road& road, const Ru
   return session.TakeResult();
 }
 
+std::optional<size_t> TraceTable::FindColumn(const std::string& name) const {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it == columns.end()) return std::nullopt;
+  return static_cast<size_t>(it - columns.begin());
+}
+
 size_t TraceTable::Column(const std::string& name) const {
-  for (size_t i = 0; i < columns.size(); ++i) {
-    if (columns[i] == name) return i;
-  }
+  if (const auto c = FindColumn(name)) return *c;
   throw std::out_of_range("no trace column '" + name + "'");
 }
 
@@ -425,20 +429,13 @@ std::vector<double> TraceTable::ColumnValues(const std::string& name) const {
   return out;
 }
 
-bool TraceTable::HasColumn(const std::string& name) const {
-  return std::find(columns.begin(), columns.end(), name) != columns.end();
-}
-
 namespace {
 
-// Where each of the quarter car's columns is in `trace` (npos: absent).
+// Where each of the quarter car's columns that `trace` has is in it.
 std::vector<std::pair<double TraceRow::*, size_t>> QuarterColumnsIn(const TraceTable& trace) {
   std::vector<std::pair<double TraceRow::*, size_t>> out;
   for (const TraceColumn& c : QuarterTraceColumns(/*hydraulic=*/true)) {
-    const auto it = std::find(trace.columns.begin(), trace.columns.end(), c.name);
-    if (it != trace.columns.end()) {
-      out.emplace_back(c.member, static_cast<size_t>(it - trace.columns.begin()));
-    }
+    if (const auto column = trace.FindColumn(c.name)) out.emplace_back(c.member, *column);
   }
   return out;
 }

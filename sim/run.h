@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -207,8 +208,9 @@ struct TraceTable {
     return std::span<const double>(values).subspan(row * columns.size(), columns.size());
   }
   void AddRow(std::span<const double> row) { values.insert(values.end(), row.begin(), row.end()); }
+  std::optional<size_t> FindColumn(const std::string& name) const;  // nothing if absent
   size_t Column(const std::string& name) const;  // throws std::out_of_range if absent
-  bool HasColumn(const std::string& name) const;
+  bool HasColumn(const std::string& name) const { return FindColumn(name).has_value(); }
   std::vector<double> ColumnValues(const std::string& name) const;
   double Last(const std::string& name) const { return at(rows() - 1, Column(name)); }
 };
