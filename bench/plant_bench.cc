@@ -290,6 +290,8 @@ BENCHMARK_CAPTURE(CarScene, bullet, "bullet", "dynamic")->Unit(benchmark::kMilli
 BENCHMARK_CAPTURE(CarScene, analytic, "analytic", "dynamic")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(CarScene, analytic_quasi_static, "analytic", "quasi_static")
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(CarScene, analytic_exponential, "analytic", "dynamic", "exponential")
+    ->Unit(benchmark::kMillisecond);
 // The fine reference (RK4 at 1e-4 s every step): the baseline the adaptive step is quoted against.
 BENCHMARK_CAPTURE(CarScene, analytic_fixed, "analytic", "dynamic", "fixed")
     ->Unit(benchmark::kMillisecond);

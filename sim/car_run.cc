@@ -93,14 +93,20 @@ const WheelColumn kHydraulicWheelColumns[] = {
     {"valve", [](const CarWheelState&, const WheelInputs& in) { return in.valve; }},
 };
 
-void AppendRow(const CarState& s, const BodyInputs& body,
-               const std::array<WheelInputs, kCarWheels>& in, bool hydraulic,
-               std::vector<double>& out) {
-  for (const CarColumn& c : kBodyColumns) out.push_back(c.value(s, body));
+// State s and the inputs as one trace row, into `out` (resized to it).
+void WriteRow(const CarState& s, const BodyInputs& body,
+              const std::array<WheelInputs, kCarWheels>& in, bool hydraulic,
+              std::vector<double>& out) {
+  // Sized once and written in place: a row is about a hundred columns every period.
+  const size_t per_wheel =
+      std::size(kWheelColumns) + (hydraulic ? std::size(kHydraulicWheelColumns) : 0);
+  out.resize(std::size(kBodyColumns) + kCarWheels * per_wheel);
+  double* o = out.data();
+  for (const CarColumn& c : kBodyColumns) *o++ = c.value(s, body);
   for (int i = 0; i < kCarWheels; ++i) {
-    for (const WheelColumn& c : kWheelColumns) out.push_back(c.value(s.wheels[i], in[i]));
+    for (const WheelColumn& c : kWheelColumns) *o++ = c.value(s.wheels[i], in[i]);
     if (!hydraulic) continue;
-    for (const WheelColumn& c : kHydraulicWheelColumns) out.push_back(c.value(s.wheels[i], in[i]));
+    for (const WheelColumn& c : kHydraulicWheelColumns) *o++ = c.value(s.wheels[i], in[i]);
   }
 }
 
@@ -306,7 +312,7 @@ struct CarBrakingSession::Impl {
     body.steer_rad = car_run.driver.type == DriverType::kOpenLoop
                          ? SteeringAngleAt(car_run.steering, s.t_s)
                          : 0.0;
-    AppendRow(s, body, in, hydraulic, prev_row);
+    WriteRow(s, body, in, hydraulic, prev_row);
     trace->Add(prev_row);
   }
 
@@ -386,9 +392,8 @@ struct CarBrakingSession::Impl {
       in[i].slip_ref =
           EvaluateSlipReference(def.reference, s.t_s, ReferenceSlip(i, s.wheels[i])).value;
     }
-    row.clear();
     body.steer_rad = steer;
-    AppendRow(s, body, in, hydraulic, row);
+    WriteRow(s, body, in, hydraulic, row);
     prev_row = row;
     if (s.support_lost || PastTippingAngle(tipping, s)) {
       overturned = true;
@@ -540,9 +545,8 @@ struct CarBrakingSession::Impl {
     sum.max_yaw_rate_degps = std::max(sum.max_yaw_rate_degps, std::abs(s.yaw_rate_radps) * kDeg);
     sum.max_pitch_deg = std::max(sum.max_pitch_deg, std::abs(s.pitch_rad) * kDeg);
     sum.max_roll_deg = std::max(sum.max_roll_deg, std::abs(s.roll_rad) * kDeg);
-    row.clear();
     body.steer_rad = steer;
-    AppendRow(s, body, in, hydraulic, row);
+    WriteRow(s, body, in, hydraulic, row);
     // An overturned car ends the run where it happened (docs/design.md §9, "Lift-off and
     // overturning"): nothing after it is a braking result.
     if (s.support_lost || PastTippingAngle(tipping, s)) {

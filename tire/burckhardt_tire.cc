@@ -94,4 +94,11 @@ double BurckhardtTire::MuSlope(double slip) const {
   return def_.theta * (c.c1 * c.c2 * std::exp(-c.c2 * a) - c.c3);
 }
 
+double BurckhardtTire::MuSlopeGivenMu(double slip, double mu) const {
+  if (slip < 0.0 || slip > 1.0) return MuSlope(slip);
+  const auto& c = def_.c;
+  const double theta_c3 = def_.theta * c.c3;
+  return c.c2 * (def_.theta * c.c1 - theta_c3 * slip - mu) - theta_c3;
+}
+
 }  // namespace brakelab

@@ -37,6 +37,8 @@ class BurckhardtTire final : public TireModel {
 
   double Mu(double slip) const override;
   double MuSlope(double slip) const override;
+  // θ c1 c2 e^{−c2 λ} − θ c3 with θ c1 e^{−c2 λ} = θ c1 − θ c3 λ − μ: no exponential.
+  double MuSlopeGivenMu(double slip, double mu) const override;
   double MuMax() const override { return mu_max_; }
   double OptimalSlip() const override { return slip_opt_; }
   double theta() const override { return def_.theta; }

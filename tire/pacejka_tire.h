@@ -81,6 +81,7 @@ class PacejkaTire final : public TireModel {
   // The Magic Formula force (mz_nm = 0). Load-dependent; ISO κ = −slip_ratio, Fx(ISO) = −fx_n.
   TireForce Force(const TireSlip& slip) const override;
 
+  bool needs_slip_angle() const override { return true; }
   bool mirror_symmetric() const override { return def_.symmetric; }
   const PacejkaDef& def() const { return def_; }
 

@@ -8,6 +8,8 @@
 #ifndef BRAKELAB_TIRE_RELAXATION_H_
 #define BRAKELAB_TIRE_RELAXATION_H_
 
+#include <cmath>
+
 #include "brakelab/tire/tire_model.h"
 
 namespace brakelab {
@@ -49,6 +51,23 @@ inline double TireSlipRatio(double vx_mps, double rolling_speed_mps, double kapp
 }
 double TireSlipAngle(double vx_mps, double vy_mps, double tan_alpha_state,
                      double speed_floor_mps);  // α_t = atan2(vy + (d − |vx|) z, d)
+
+// cos α_t and sin α_t of TireSlipAngle's α_t in exact form, tan α_t = (vy + (d − |vx|) z) / d
+// with d > 0, for TireSlip::has_trig: a square root instead of an arctangent and its sine and
+// cosine. The same to rounding as the trigonometric functions of TireSlipAngle.
+struct SlipAngleTrig {
+  double cos = 1.0, sin = 0.0;
+};
+inline SlipAngleTrig TireSlipAngleTrig(double vx_mps, double vy_mps, double tan_alpha_state,
+                                       double speed_floor_mps) {
+  const double v = vx_mps < 0.0 ? -vx_mps : vx_mps;
+  const double d = v > speed_floor_mps ? v : speed_floor_mps;
+  const double lateral = vy_mps + (d - v) * tan_alpha_state;
+  if (lateral == 0.0) return {1.0, lateral};  // α = ±0, as TireSlipAngle
+  // Speeds of a car: their squares cannot overflow, so hypot's scaling is not needed.
+  const double n = std::sqrt(lateral * lateral + d * d);
+  return {d / n, lateral / n};
+}
 
 class SlipRelaxation {
  public:

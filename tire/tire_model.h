@@ -25,6 +25,12 @@ struct TireSlip {
   double slip_ratio = 0.0;  // κ, braking-positive: (v_x − ωR)/|v_x|, as λ of controller/slip.h
   double slip_angle_rad = 0.0;  // α = atan2(v_y, |v_x|): > 0 while the patch slides to the left
   double fz_n = 0.0;            // normal load, ≥ 0
+  // cos α and sin α, where the caller has them in exact form from the velocities (the analytic
+  // car does, tire/relaxation.h TireSlipAngleTrig): a model whose force reads only them
+  // (TireModel::needs_slip_angle false) then takes no trigonometric function, and
+  // slip_angle_rad need not be set. has_trig false: the model computes them from slip_angle_rad.
+  bool has_trig = false;
+  double cos_slip_angle = 1.0, sin_slip_angle = 0.0;
 };
 
 // The force the road puts on the tire at the patch, in the same heading frame.
@@ -43,6 +49,13 @@ class TireModel {
 
   // dμ/dλ at λ (θ included).
   virtual double MuSlope(double slip) const = 0;
+
+  // dμ/dλ at λ ≥ 0 where μ(λ) = mu is already known: a model whose slope follows from its μ
+  // without another transcendental function overrides it (the Burckhardt curve).
+  virtual double MuSlopeGivenMu(double slip, double mu) const {
+    (void)mu;
+    return MuSlope(slip);
+  }
 
   // Peak of μ over λ in [0, 1] and the slip λ* where it is reached (θ included).
   virtual double MuMax() const = 0;
@@ -66,6 +79,9 @@ class TireModel {
   // conicity then push both sides of an axle outward (or inward) alike, and cancel on the car
   // (tire/README.md, "Mirrored tires"). For a mirror-symmetric model this is Force.
   TireForce MirroredForce(const TireSlip& slip) const;
+  // Whether Force reads slip_angle_rad itself even when TireSlip::has_trig: false for the μ(s)
+  // curves (the resultant slip needs only cos α and sin α), true for the Pacejka table.
+  virtual bool needs_slip_angle() const { return false; }
   // Whether Force is its own mirror image (Fx even and Fy, Mz odd in α): true for the μ(s) curves,
   // false for the Pacejka table with its asymmetries.
   virtual bool mirror_symmetric() const { return true; }

@@ -79,7 +79,7 @@ void DoubleTrackPlant::Evaluate(const Y& y, Accel guess, Eval& e) const {
   e.support_lost = false;
   const double vx = y[3], vy = y[4], r = y[5];
   // Drag in still air at the CG: it does not load the tires, so it stays out of e.accel.
-  const double drag = -drag_factor_kgpm_ * std::hypot(vx, vy);
+  const double drag = drag_factor_kgpm_ > 0.0 ? -drag_factor_kgpm_ * std::hypot(vx, vy) : 0.0;
   e.drag_x_n = drag * vx;
   e.drag_y_n = drag * vy;
   HeadingTrig(y[2], e.cos_psi, e.sin_psi);
@@ -106,12 +106,23 @@ void DoubleTrackPlant::Evaluate(const Y& y, Accel guess, Eval& e) const {
     w.omega_radps = omega;
     const double floor = def_.slip_speed_floor_mps;
     w.slip.slip_ratio = TireSlipRatio(w.vx_mps, omega * radius, relax_[i].slip_ratio(), floor);
-    w.slip.slip_angle_rad = TireSlipAngle(w.vx_mps, w.vy_mps, relax_[i].tan_slip_angle(), floor);
+    // The angle's cosine and sine in exact form; the angle itself only for a model that reads
+    // it (State() computes it for the trace).
+    const SlipAngleTrig trig =
+        TireSlipAngleTrig(w.vx_mps, w.vy_mps, relax_[i].tan_slip_angle(), floor);
+    w.slip.has_trig = true;
+    w.slip.cos_slip_angle = trig.cos;
+    w.slip.sin_slip_angle = trig.sin;
+    w.slip.slip_angle_rad =
+        w.tire->needs_slip_angle()
+            ? TireSlipAngle(w.vx_mps, w.vy_mps, relax_[i].tan_slip_angle(), floor)
+            : 0.0;
   }
   const double m = def_.mass_kg;
   // The forces at the loads fz (each ≥ 0).
   auto forces_with = [&](const std::array<double, kCarWheels>& fz) {
-    e.fx_body_n = e.fy_body_n = e.mz_nm = 0.0;
+    // Summed in locals: the tires' virtual calls would make `e`'s sums reload and store each time.
+    double fx_sum = 0.0, fy_sum = 0.0, mz_sum = 0.0;
     for (int i = 0; i < kCarWheels; ++i) {
       auto& w = e.wheels[i];
       w.slip.fz_n = fz[i];
@@ -121,11 +132,14 @@ void DoubleTrackPlant::Evaluate(const Y& y, Accel guess, Eval& e) const {
       const double c_d = w.steer_cos, s_d = w.steer_sin;
       w.fbx_n = -c_d * w.force.fx_n - s_d * w.force.fy_n;
       w.fby_n = -s_d * w.force.fx_n + c_d * w.force.fy_n;
-      e.fx_body_n += w.fbx_n;
-      e.fy_body_n += w.fby_n;
-      e.mz_nm += mp_.hub_x_m[i] * w.fby_n - mp_.hub_y_m[i] * w.fbx_n + w.force.mz_nm;
+      fx_sum += w.fbx_n;
+      fy_sum += w.fby_n;
+      mz_sum += mp_.hub_x_m[i] * w.fby_n - mp_.hub_y_m[i] * w.fbx_n + w.force.mz_nm;
     }
-    e.accel = {e.fx_body_n / m, e.fy_body_n / m};
+    e.fx_body_n = fx_sum;
+    e.fy_body_n = fy_sum;
+    e.mz_nm = mz_sum;
+    e.accel = {fx_sum / m, fy_sum / m};
   };
   if (def_.load_transfer == LoadTransfer::kDynamic) {
     // The loads are the tires' springs under the body's state (see header): no loop to close.
@@ -271,6 +285,12 @@ void DoubleTrackPlant::Advance(const std::array<double, kCarWheels>& brake_torqu
     last_guess_ = accel_;
     last_valid_ = true;
   }
+  if (scheme_ == CarStepScheme::kExponential) {
+    // The spins' linear part is exact in it: only the body's modes bound the step.
+    const int n = std::max(1, static_cast<int>(std::ceil(h_ * body_rate_max_)));
+    for (int p = 0; p < n; ++p) StepExponential(h_ / n);
+    return;
+  }
   const int parts = PartsFor(last_);
   for (int p = 0; p < parts; ++p) Step(h_ / parts);
 }
@@ -357,6 +377,11 @@ void DoubleTrackPlant::Step(double h) {
   for (size_t i = 0; i < y_.size(); ++i) {
     y_[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
+  EndStep(h, warm);
+}
+
+void DoubleTrackPlant::EndStep(double h, Accel warm) {
+  const Eval& start = last_;  // still the step's start here
   for (int i = 0; i < kCarWheels; ++i) {
     y_[6 + i] = std::max(y_[6 + i], 0.0);  // the friction brake cannot reverse the wheel
     const auto& w = start.wheels[i];
@@ -364,10 +389,10 @@ void DoubleTrackPlant::Step(double h) {
                     def_.slip_speed_floor_mps, *w.tire);
   }
   t_ += h;
-  ++rk4_steps_;
+  ++steps_;
   // kPreviousStep: the acceleration of the new state under the loads just used (one evaluation
   // per step, one step of lag); kFixedPoint: the last stage's converged value, a warm start.
-  if (lagged) {
+  if (solve_ == LoadTransferSolve::kPreviousStep) {
     accel_ = Evaluate(y_, accel_).accel;
     return;
   }
@@ -376,6 +401,121 @@ void DoubleTrackPlant::Step(double h) {
   Evaluate(y_, accel_, last_);
   last_guess_ = accel_;
   last_valid_ = true;
+}
+
+std::array<double, kCarWheels> DoubleTrackPlant::WheelSpinRates(const Eval& e) const {
+  const double radius = def_.wheel_radius_m;
+  std::array<double, kCarWheels> rate{};
+  for (int i = 0; i < kCarWheels; ++i) {
+    const auto& w = e.wheels[i];
+    // J ω' = R Fx(κ) with ∂κ/∂ω = −R / max(|vx|, v_floor) (tire/relaxation.h, either side of
+    // the floor) and ∂Fx/∂κ of the resultant-slip force (tire_model.h) at its slip s, with
+    // sL = κ cos α and sS = sin α: Fz cos α (μ'(s) sL²/s² + μ(s)/s · sS²/s²); clamped at 0 past
+    // the peak, where the spin is unstable and the scheme is Heun's on it.
+    const double ca = w.slip.cos_slip_angle, sa = w.slip.sin_slip_angle;
+    const double sl = w.slip.slip_ratio * ca;
+    const double s = std::sqrt(sl * sl + sa * sa);  // both parts at most 1 in size
+    double dfx = 0.0;
+    if (s > 0.0) {
+      // μ(s) Fz is the force's size, already evaluated.
+      const double mu_fz = std::sqrt(w.force.fx_n * w.force.fx_n + w.force.fy_n * w.force.fy_n);
+      const double slope = w.slip.fz_n > 0.0 ? w.tire->MuSlopeGivenMu(s, mu_fz / w.slip.fz_n) : 0.0;
+      dfx = ca * (w.slip.fz_n * slope * sl * sl + mu_fz / s * sa * sa) / (s * s);
+    } else {
+      dfx = w.slip.fz_n * w.tire->MuSlope(0.0);
+    }
+    const double v = std::max(std::abs(w.vx_mps), def_.slip_speed_floor_mps);
+    rate[i] = -radius * radius * std::max(dfx, 0.0) / (def_.wheel_inertia_kgm2 * v);
+  }
+  return rate;
+}
+
+namespace {
+
+// φ1(z) = (e^z − 1)/z and φ2(z) = (e^z − 1 − z)/z² (φ1(0) = 1, φ2(0) = ½), by their series where
+// the closed forms would cancel: below |z| = 0.1 the first term left out is under 1e-12 of them.
+struct Phi {
+  double phi1 = 1.0, phi2 = 0.5;
+};
+Phi PhiFunctions(double z) {
+  if (std::abs(z) < 0.1) {
+    const double p2 =
+        0.5 + z * (1.0 / 6 + z * (1.0 / 24 + z * (1.0 / 120 + z * (1.0 / 720 + z * (1.0 / 5040)))));
+    return {1.0 + z * p2, p2};
+  }
+  const double e = std::expm1(z);
+  return {e / z, (e - z) / (z * z)};
+}
+
+}  // namespace
+
+void DoubleTrackPlant::StepExponential(double h) {
+  // The exponential time differencing scheme ETD2RK (Cox and Matthews, J. Comput. Phys. 176,
+  // 2002) on f(y) = A y + g(y), A the wheel spins' own rates (diagonal, WheelSpinRates; 0 for
+  // every other state):
+  //   u = y_n + h φ1(hA) f(y_n)       y_n+1 = u + h φ2(hA) (g(u) − g(y_n))
+  // with g(u) − g(y_n) = f(u) − f(y_n) − A (u − y_n). It is second order for any A; where A is
+  // 0 (the body, the ledger) it is Heun's method, and on the spin's linear part it is exact, so
+  // the stiff spin at walking pace neither limits the step nor overshoots free rolling (the
+  // factor e^{ha} is positive at every rate). Two evaluations per step, the second of which is
+  // the next step's first (docs/design.md §9, "Step control in the analytic car").
+  SetHeadingReference(y_[2]);
+  const bool lagged = solve_ == LoadTransferSolve::kPreviousStep;
+  if (!CacheHolds()) {
+    Evaluate(y_, accel_, last_);
+    last_guess_ = accel_;
+  }
+  last_valid_ = false;
+  const Eval& start = last_;
+  const std::array<double, kCarWheels> rate = WheelSpinRates(start);
+  std::array<Phi, kCarWheels> phi{};
+  for (int i = 0; i < kCarWheels; ++i) phi[i] = PhiFunctions(h * rate[i]);
+  // A's coupling column per wheel: how the body's planar rates and the impulse ledger move with
+  // the spin through the tire's Fx, ∂Fx/∂ω = J a / R (the lateral force's share left out). With
+  // A = [[D, 0], [C, 0]] the scheme's φ-matrices are block triangular:
+  //   φ1(hA) h = [[h φ1(hD), 0], [h² C φ2(hD), h]]     φ2(hA) = [[φ2(hD), 0], [h C φ3(hD), ½]]
+  // with φ3(z) = (φ2(z) − ½)/z, so the body takes up the spin's transient within the step.
+  constexpr std::array<int, 5> kCoupled = {3, 4, 5, 10, 11};
+  std::array<std::array<double, 5>, kCarWheels> c{};
+  std::array<double, kCarWheels> phi3{};
+  for (int i = 0; i < kCarWheels; ++i) {
+    const auto& w = start.wheels[i];
+    const double k = def_.wheel_inertia_kgm2 * rate[i] / def_.wheel_radius_m;  // ∂Fx/∂ω
+    const double c_d = w.steer_cos, s_d = w.steer_sin;
+    const double m = def_.mass_kg;
+    c[i] = {-c_d * k / m, -s_d * k / m,
+            (-mp_.hub_x_m[i] * s_d + mp_.hub_y_m[i] * c_d) * k / mp_.total_yaw_inertia_kgm2,
+            (-c_d * start.cos_psi + s_d * start.sin_psi) * k,
+            (-c_d * start.sin_psi - s_d * start.cos_psi) * k};
+    const double z = h * rate[i];
+    phi3[i] = std::abs(z) < 0.1
+                  ? 1.0 / 6 + z * (1.0 / 24 + z * (1.0 / 120 + z * (1.0 / 720 + z * (1.0 / 5040))))
+                  : (phi[i].phi2 - 0.5) / z;
+  }
+  const Y f0 = Derivative(start, y_, t_);
+  Y u;
+  for (size_t j = 0; j < u.size(); ++j) u[j] = y_[j] + h * f0[j];
+  for (int i = 0; i < kCarWheels; ++i) {
+    u[6 + i] = y_[6 + i] + h * phi[i].phi1 * f0[6 + i];
+    for (size_t b = 0; b < kCoupled.size(); ++b) {
+      u[kCoupled[b]] += h * h * c[i][b] * phi[i].phi2 * f0[6 + i];
+    }
+  }
+  Evaluate(u, lagged ? accel_ : start.accel, stage_);
+  const Accel warm = stage_.accel;
+  const Y f1 = Derivative(stage_, u, t_ + h);
+  // Δ = g(u) − g(y_n) = f(u) − f(y_n) − A (u − y_n), folded into the update in place.
+  std::array<double, kCarWheels> du{};
+  for (int i = 0; i < kCarWheels; ++i) du[i] = u[6 + i] - y_[6 + i];
+  for (size_t j = 0; j < y_.size(); ++j) y_[j] = u[j] + 0.5 * h * (f1[j] - f0[j]);
+  for (int i = 0; i < kCarWheels; ++i) {
+    const int k = 6 + i;
+    const double delta_w = f1[k] - f0[k] - rate[i] * du[i];
+    y_[k] = u[k] + h * phi[i].phi2 * delta_w;
+    const double body = h * (h * phi3[i] * delta_w - 0.5 * du[i]);
+    for (size_t b = 0; b < kCoupled.size(); ++b) y_[kCoupled[b]] += c[i][b] * body;
+  }
+  EndStep(h, warm);
 }
 
 CarState DoubleTrackPlant::State() const {
@@ -390,7 +530,8 @@ CarState DoubleTrackPlant::State() const {
   s.yaw_rad = y_[2];
   s.vx_mps = y_[3];
   s.vy_mps = y_[4];
-  s.speed_mps = std::hypot(y_[3], y_[4]);
+  // Speeds and forces of a car cannot overflow a square: no hypot's scaling (here and below).
+  s.speed_mps = std::sqrt(y_[3] * y_[3] + y_[4] * y_[4]);
   s.yaw_rate_radps = y_[5];
   // The body's attitude (zero under the quasi-static transfer) and the whole car's CG height.
   s.pitch_rad = y_[kBody + 1];
@@ -407,11 +548,12 @@ CarState DoubleTrackPlant::State() const {
     o.hub_speed_mps = w.vx_mps;
     o.lateral_speed_mps = w.vy_mps;
     o.slip = w.slip.slip_ratio;
-    o.slip_angle_rad = w.slip.slip_angle_rad;
+    o.slip_angle_rad =
+        TireSlipAngle(w.vx_mps, w.vy_mps, relax_[i].tan_slip_angle(), def_.slip_speed_floor_mps);
     o.fx_n = w.force.fx_n;
     o.fy_n = w.force.fy_n;
     o.fz_n = w.slip.fz_n;
-    o.mu = o.fz_n > 0.0 ? std::hypot(o.fx_n, o.fy_n) / o.fz_n : 0.0;
+    o.mu = o.fz_n > 0.0 ? std::sqrt(o.fx_n * o.fx_n + o.fy_n * o.fy_n) / o.fz_n : 0.0;
     o.brake_torque_nm = tb_[i];
     o.drive_torque_nm = drive_[i];
     o.contact_x_m = w.contact_x_m;

@@ -84,9 +84,12 @@ inline constexpr double kLoadTransferTolMps2 = 1e-10;
 // analytic car"). kAdaptive: RK4 over the whole period, in as many equal parts as the fastest mode
 // needs at the current state, h |λ|max ≤ kAdaptiveStepBound (the wheel spin's
 // Fz μ'(0) R² / (J max(v, v_floor)) grows as the car slows; the body's modes are fixed).
-// kFixed: RK4 at the constructor's step every time (the fine reference).
-enum class CarStepScheme { kAdaptive, kFixed };
-inline constexpr std::array<std::string_view, 2> kCarStepSchemeNames = {"adaptive", "fixed"};
+// kFixed: RK4 at the constructor's step every time (the fine reference). kExponential: the
+// exponential scheme ETD2RK over the whole period, exact on each wheel spin's linear part, Heun's
+// on the rest: two evaluations a period instead of RK4's four, second order (see the .cc).
+enum class CarStepScheme { kAdaptive, kFixed, kExponential };
+inline constexpr std::array<std::string_view, 3> kCarStepSchemeNames = {"adaptive", "fixed",
+                                                                        "exponential"};
 constexpr std::string_view CarStepSchemeName(CarStepScheme s) {
   return kCarStepSchemeNames[static_cast<int>(s)];
 }
@@ -118,8 +121,8 @@ class DoubleTrackPlant final : public CarPlant {
   CarLedger Ledger() const override;
   double step_s() const override { return h_; }
   std::string Name() const override { return "analytic"; }
-  // RK4 steps taken so far (> the Advance count where kAdaptive divided a period).
-  long rk4_steps() const { return rk4_steps_; }
+  // Steps taken so far (> the Advance count where the scheme divided a period).
+  long steps() const { return steps_; }
 
  private:
   // y = [x, y, ψ, vx, vy, r, ω1..4, ∫Fx_road dt, ∫Fy_road dt, Σ∫Tb_f ω dt, then from kBody the
@@ -160,6 +163,13 @@ class DoubleTrackPlant final : public CarPlant {
   void Evaluate(const Y& y, Accel guess, Eval& out) const;  // into `out`, with no copy
   Y Derivative(const Eval& e, const Y& y, double t_s) const;
   void Step(double step_s);  // one RK4 step of the whole state
+  // kExponential: one ETD2RK step of the whole state (see the .cc).
+  void StepExponential(double step_s);
+  // Either step's end, with last_ still its start's evaluation: ω clamped, the relaxation
+  // states tracked, the end state evaluated (warm: the load-transfer guess it leaves).
+  void EndStep(double step_s, Accel warm);
+  // Each wheel spin's own rate ∂ω'/∂ω [1/s, ≤ 0] at the evaluation (see the .cc).
+  std::array<double, kCarWheels> WheelSpinRates(const Eval& e) const;
   // cos ψ and sin ψ from those of the reference heading psi0_ (see the .cc).
   void HeadingTrig(double psi, double& c, double& s) const;
   void SetHeadingReference(double psi);
@@ -191,7 +201,7 @@ class DoubleTrackPlant final : public CarPlant {
   double sprung_mass_kg_ = 0.0, sprung_cg_height_m_ = 0.0;
   // kAdaptive's rates: the steepest μ'(0) on the road, and the wheel hop's |λ| (fixed).
   double mu_slope_max_ = 0.0, body_rate_max_ = 0.0;
-  long rk4_steps_ = 0;
+  long steps_ = 0;
   // The evaluation at the end of the last step, with the inputs it was made with: State() reads
   // it, and the next step starts from it when its inputs are the same (Evaluate is a pure
   // function of them), so a step costs four evaluations, not five.

@@ -649,7 +649,7 @@ TEST(DoubleTrackPlantStepControl, TakesOneStepPerPeriodWhileTheWheelSpinIsSlow) 
   DoubleTrackPlant p(c, UniformRoad(), 1e-3, LoadTransferSolve::kFixedPoint,
                      CarStepScheme::kAdaptive);
   RunFor(p, {0, 0, 0, 0}, 0.0, 0.1);
-  EXPECT_EQ(p.rk4_steps(), 100);
+  EXPECT_EQ(p.steps(), 100);
 }
 
 TEST(DoubleTrackPlantStepControl, DividesEachPeriodAsTheWheelSpinStiffensAtLowSpeed) {
@@ -660,7 +660,7 @@ TEST(DoubleTrackPlantStepControl, DividesEachPeriodAsTheWheelSpinStiffensAtLowSp
   DoubleTrackPlant p(c, UniformRoad(), 1e-3, LoadTransferSolve::kFixedPoint,
                      CarStepScheme::kAdaptive);
   p.Advance({0, 0, 0, 0}, 0.0);
-  EXPECT_EQ(p.rk4_steps(), parts);
+  EXPECT_EQ(p.steps(), parts);
 }
 
 TEST(DoubleTrackPlantStepControl, DeceleratesALockedFrontAxleAsTheFineReferenceDoes) {
