@@ -264,7 +264,7 @@ BENCHMARK(BM_CarDryAbs)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 // scenes/car_dry_100kmh.toml from file to summary on each plant, the trace dropped (DiscardTrace):
 // the analytic car with its body dynamics (the default) and with the quasi-static transfer.
 void CarScene(benchmark::State& state, const char* plant, const char* load_transfer,
-              const char* analytic_step = "adaptive") {
+              const char* analytic_step = "exponential") {
   double simulated_s = 0.0;
   for (auto _ : state) {
     const Scene scene = LoadScene(BRAKELAB_SOURCE_DIR "/scenes/car_dry_100kmh.toml",
@@ -290,9 +290,10 @@ BENCHMARK_CAPTURE(CarScene, bullet, "bullet", "dynamic")->Unit(benchmark::kMilli
 BENCHMARK_CAPTURE(CarScene, analytic, "analytic", "dynamic")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(CarScene, analytic_quasi_static, "analytic", "quasi_static")
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(CarScene, analytic_exponential, "analytic", "dynamic", "exponential")
+// RK4 in as many parts as the wheel spin's stiffness needs: the accurate scheme beside the default.
+BENCHMARK_CAPTURE(CarScene, analytic_rk4, "analytic", "dynamic", "adaptive")
     ->Unit(benchmark::kMillisecond);
-// The fine reference (RK4 at 1e-4 s every step): the baseline the adaptive step is quoted against.
+// The fine reference (RK4 at 1e-4 s every step): the baseline the other schemes are quoted against.
 BENCHMARK_CAPTURE(CarScene, analytic_fixed, "analytic", "dynamic", "fixed")
     ->Unit(benchmark::kMillisecond);
 

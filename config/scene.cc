@@ -194,8 +194,8 @@ std::unique_ptr<ControlLoop> BuildControlLoop(const Scene& scene, int wheel) {
 std::unique_ptr<CarPlant> BuildCarPlant(const Scene& scene) {
   if (scene.plant == PlantKind::kAnalytic) {
     if (scene.analytic_car_step != CarStepScheme::kFixed) {
-      // RK4 over each physics step, divided as the state's stiffness needs (docs/design.md §9,
-      // "Step control in the analytic car").
+      // The exponential scheme or RK4 over each physics step, divided as the state needs
+      // (docs/design.md §9, "Step control in the analytic car").
       return std::make_unique<DoubleTrackPlant>(scene.car, BuildRoad(scene), scene.physics_step_s,
                                                 LoadTransferSolve::kFixedPoint,
                                                 scene.analytic_car_step);

@@ -113,7 +113,7 @@ struct Scene {
   // sim.wheel_substeps: the wheel loop at physics_step_s / this; the car's default is 10
   int wheel_substeps = 1;
   // sim.analytic_car_step: how the analytic car divides physics_step_s (double_track_plant.h)
-  CarStepScheme analytic_car_step = CarStepScheme::kAdaptive;
+  CarStepScheme analytic_car_step = CarStepScheme::kExponential;
   RunDef run;
   TraceFormat trace_format = TraceFormat::kCsv;
   bool is_car() const { return vehicle_type == VehicleType::kCar; }

@@ -212,18 +212,25 @@ double CarIdealStoppingDistance(const CarDef& car, const Road& road, double v0_m
   constexpr double kDx = 0.01;
   double x = 0.0;
   const double c = std::cos(start.yaw_rad), sn = std::sin(start.yaw_rad);
-  while (v2 > v2_stop) {
-    double decel = 0.0;  // at the middle of the step
+  // The deceleration at the middle of the step from x.
+  auto decel_at = [&](double x_m) {
+    double decel = 0.0;
     for (int i = 0; i < kCarWheels; ++i) {
       // Hub i along the straight line from the start pose.
-      const double along = x + 0.5 * kDx + p.hub_x_m[i], across = p.hub_y_m[i];
+      const double along = x_m + 0.5 * kDx + p.hub_x_m[i], across = p.hub_y_m[i];
       const TireModel& t =
           road.TireAt(start.x_m + c * along - sn * across, start.y_m + sn * along + c * across);
       decel += p.static_fz_n[i] / weight * car.gravity_mps2 * t.MuMax();
     }
     // Past g a/h the rear axle lifts and the car pitches over (docs/design.md §9, "Lift-off and
     // overturning"): no stop on the wheels is faster.
-    decel = std::min(decel, car.gravity_mps2 * p.a_m / car.cg_height_m);
+    return std::min(decel, car.gravity_mps2 * p.a_m / car.cg_height_m);
+  };
+  // A one-surface road gives every step the same deceleration: computed once.
+  const bool uniform = !road.has_patches() && road.segments().size() == 1;
+  const double uniform_decel = uniform ? decel_at(0.0) : 0.0;
+  while (v2 > v2_stop) {
+    const double decel = uniform ? uniform_decel : decel_at(x);
     if (!(decel > 0.0)) return std::numeric_limits<double>::infinity();
     const double fall = 2.0 * decel * kDx;
     if (v2 - fall <= v2_stop) return x + (v2 - v2_stop) / (2.0 * decel);

@@ -84,9 +84,10 @@ inline constexpr double kLoadTransferTolMps2 = 1e-10;
 // analytic car"). kAdaptive: RK4 over the whole period, in as many equal parts as the fastest mode
 // needs at the current state, h |λ|max ≤ kAdaptiveStepBound (the wheel spin's
 // Fz μ'(0) R² / (J max(v, v_floor)) grows as the car slows; the body's modes are fixed).
-// kFixed: RK4 at the constructor's step every time (the fine reference). kExponential: the
-// exponential scheme ETD2RK over the whole period, exact on each wheel spin's linear part, Heun's
-// on the rest: two evaluations a period instead of RK4's four, second order (see the .cc).
+// kFixed: RK4 at the constructor's step every time (the fine reference). kExponential (the
+// scenes' default): the exponential scheme ETD2RK over the whole period, exact on each wheel
+// spin's linear part, Heun's on the rest: two evaluations a period instead of RK4's four, second
+// order (see the .cc).
 enum class CarStepScheme { kAdaptive, kFixed, kExponential };
 inline constexpr std::array<std::string_view, 3> kCarStepSchemeNames = {"adaptive", "fixed",
                                                                         "exponential"};
