@@ -16,8 +16,8 @@ class Ndo final : public DisturbanceObserver {
   void Advance(const ObserverInput& in, double dt) override {
     // z' = −κ z − κ (F θ̂ + G u + κ x2): exact over dt with the bracket held.
     const double forcing = in.f * in.theta_hat + in.g * in.u + kappa_ * in.x2;
-    if (dt != decay_dt_) {  // the period is fixed: e^{−κ dt} once, not every step
-      decay_dt_ = dt;
+    if (dt != decay_dt_s_) {  // the period is fixed: e^{−κ dt} once, not every step
+      decay_dt_s_ = dt;
       decay_ = std::exp(-kappa_ * dt);
     }
     const double a = decay_;
@@ -28,7 +28,7 @@ class Ndo final : public DisturbanceObserver {
  private:
   double kappa_;
   double z_ = 0.0;
-  double decay_dt_ = -1.0, decay_ = 0.0;  // e^{−κ dt} at the last dt
+  double decay_dt_s_ = -1.0, decay_ = 0.0;  // e^{−κ dt} at the last dt
 };
 
 class Rbf final : public DisturbanceObserver {

@@ -227,10 +227,10 @@ double CarIdealStoppingDistance(const CarDef& car, const Road& road, double v0_m
     return std::min(decel, car.gravity_mps2 * p.a_m / car.cg_height_m);
   };
   // A one-surface road gives every step the same deceleration: computed once.
-  const bool uniform = !road.has_patches() && road.segments().size() == 1;
-  const double uniform_decel = uniform ? decel_at(0.0) : 0.0;
+  const bool uniform = road.is_uniform();
+  const double uniform_decel_mps2 = uniform ? decel_at(0.0) : 0.0;
   while (v2 > v2_stop) {
-    const double decel = uniform ? uniform_decel : decel_at(x);
+    const double decel = uniform ? uniform_decel_mps2 : decel_at(x);
     if (!(decel > 0.0)) return std::numeric_limits<double>::infinity();
     const double fall = 2.0 * decel * kDx;
     if (v2 - fall <= v2_stop) return x + (v2 - v2_stop) / (2.0 * decel);

@@ -54,7 +54,7 @@ class Road {
   // at x. This is what a tire of the full vehicle reads at its own contact point.
   const TireModel& TireAt(double x_m, double y_m) const {
     // Every wheel asks at every stage: a one-surface road answers without a search.
-    if (patches_.empty() && segments_.size() == 1) return *segments_.front().tire;
+    if (is_uniform()) return *segments_.front().tire;
     return PatchOrSegmentAt(x_m, y_m);
   }
 
@@ -63,6 +63,8 @@ class Road {
   // wheel-spin loop can be anywhere on it (sim/README.md, "Step stability").
   double SteepestInitialSlope() const;
   bool has_patches() const { return !patches_.empty(); }
+  // One surface everywhere: no patch and a single segment.
+  bool is_uniform() const { return patches_.empty() && segments_.size() == 1; }
 
   const std::vector<RoadSegment>& segments() const { return segments_; }
 

@@ -27,7 +27,10 @@ TireForce TireModel::Force(const TireSlip& in) const {
 
 TireForce TireModel::MirroredForce(const TireSlip& slip) const {
   if (mirror_symmetric()) return Force(slip);
-  TireForce f = Force(TireSlip{slip.slip_ratio, -slip.slip_angle_rad, slip.fz_n});
+  TireSlip mirrored = slip;  // the mirror image slides the other way: −α, and −sin α with it
+  mirrored.slip_angle_rad = -slip.slip_angle_rad;
+  mirrored.sin_slip_angle = -slip.sin_slip_angle;
+  TireForce f = Force(mirrored);
   f.fy_n = -f.fy_n;
   f.mz_nm = -f.mz_nm;
   return f;

@@ -58,7 +58,7 @@ DoubleTrackPlant::DoubleTrackPlant(const CarDef& def, Road road, double step_s,
   }
   y_[3] = def.initial_speed_mps;
   for (int i = 0; i < kCarWheels; ++i) y_[6 + i] = def.initial_speed_mps / def.wheel_radius_m;
-  // kAdaptive's rates (docs/design.md §9, "Step control in the analytic car"): the steepest
+  // The step controls' rates (docs/design.md §9, "Step control in the analytic car"): the steepest
   // initial slope of any surface the car may meet, and a bound on the unsprung corner's
   // eigenvalues, |λ| ≤ sqrt((k_s + k_t)/m_w) + (c_s + c_t)/m_w.
   mu_slope_max_ = road_.SteepestInitialSlope();
@@ -287,7 +287,8 @@ void DoubleTrackPlant::Advance(const std::array<double, kCarWheels>& brake_torqu
   }
   if (scheme_ == CarStepScheme::kExponential) {
     // The spins' linear part is exact in it: only the body's modes bound the step.
-    const int n = std::max(1, static_cast<int>(std::ceil(h_ * body_rate_max_)));
+    const int n =
+        std::max(1, static_cast<int>(std::ceil(h_ * body_rate_max_ / kExponentialStepBound)));
     for (int p = 0; p < n; ++p) StepExponential(h_ / n);
     return;
   }
@@ -411,16 +412,19 @@ std::array<double, kCarWheels> DoubleTrackPlant::WheelSpinRates(const Eval& e) c
     // J ω' = R Fx(κ) with ∂κ/∂ω = −R / max(|vx|, v_floor) (tire/relaxation.h, either side of
     // the floor) and ∂Fx/∂κ of the resultant-slip force (tire_model.h) at its slip s, with
     // sL = κ cos α and sS = sin α: Fz cos α (μ'(s) sL²/s² + μ(s)/s · sS²/s²); clamped at 0 past
-    // the peak, where the spin is unstable and the scheme is Heun's on it.
+    // the peak, where the spin is unstable and the scheme is Heun's on it. Exact for the μ(s)
+    // curves; for a model with its own combined slip (Pacejka) it is an estimate, which the
+    // scheme allows (second order for any A).
     const double ca = w.slip.cos_slip_angle, sa = w.slip.sin_slip_angle;
     const double sl = w.slip.slip_ratio * ca;
     const double s = std::sqrt(sl * sl + sa * sa);  // both parts at most 1 in size
     double dfx = 0.0;
     if (s > 0.0) {
       // μ(s) Fz is the force's size, already evaluated.
-      const double mu_fz = std::sqrt(w.force.fx_n * w.force.fx_n + w.force.fy_n * w.force.fy_n);
-      const double slope = w.slip.fz_n > 0.0 ? w.tire->MuSlopeGivenMu(s, mu_fz / w.slip.fz_n) : 0.0;
-      dfx = ca * (w.slip.fz_n * slope * sl * sl + mu_fz / s * sa * sa) / (s * s);
+      const double force_n = std::sqrt(w.force.fx_n * w.force.fx_n + w.force.fy_n * w.force.fy_n);
+      const double slope =
+          w.slip.fz_n > 0.0 ? w.tire->MuSlopeGivenMu(s, force_n / w.slip.fz_n) : 0.0;
+      dfx = ca * (w.slip.fz_n * slope * sl * sl + force_n / s * sa * sa) / (s * s);
     } else {
       dfx = w.slip.fz_n * w.tire->MuSlope(0.0);
     }
@@ -432,19 +436,25 @@ std::array<double, kCarWheels> DoubleTrackPlant::WheelSpinRates(const Eval& e) c
 
 namespace {
 
-// φ1(z) = (e^z − 1)/z and φ2(z) = (e^z − 1 − z)/z² (φ1(0) = 1, φ2(0) = ½), by their series where
-// the closed forms would cancel: below |z| = 0.1 the first term left out is under 1e-12 of them.
+// φ1(z) = (e^z − 1)/z, φ2(z) = (e^z − 1 − z)/z² and φ3(z) = (φ2(z) − ½)/z (φ1(0) = 1, φ2(0) = ½,
+// φ3(0) = 1/6). Below |z| = 0.1, where the closed forms would cancel, φ3 by its series
+// Σ z^j/(j + 3)! to j = 8 (the first term left out is below 1e-16 of it), then φ2 = ½ + z φ3
+// and φ1 = 1 + z φ2.
 struct Phi {
-  double phi1 = 1.0, phi2 = 0.5;
+  double phi1 = 1.0, phi2 = 0.5, phi3 = 1.0 / 6.0;
 };
 Phi PhiFunctions(double z) {
   if (std::abs(z) < 0.1) {
-    const double p2 =
-        0.5 + z * (1.0 / 6 + z * (1.0 / 24 + z * (1.0 / 120 + z * (1.0 / 720 + z * (1.0 / 5040)))));
-    return {1.0 + z * p2, p2};
+    double p3 = 1.0 / 39916800.0;  // 1/11!
+    for (double f : {3628800.0, 362880.0, 40320.0, 5040.0, 720.0, 120.0, 24.0, 6.0}) {
+      p3 = 1.0 / f + z * p3;
+    }
+    const double p2 = 0.5 + z * p3;
+    return {1.0 + z * p2, p2, p3};
   }
   const double e = std::expm1(z);
-  return {e / z, (e - z) / (z * z)};
+  const double p2 = (e - z) / (z * z);
+  return {e / z, p2, (p2 - 0.5) / z};
 }
 
 }  // namespace
@@ -474,10 +484,9 @@ void DoubleTrackPlant::StepExponential(double h) {
   // the spin through the tire's Fx, ∂Fx/∂ω = J a / R (the lateral force's share left out). With
   // A = [[D, 0], [C, 0]] the scheme's φ-matrices are block triangular:
   //   φ1(hA) h = [[h φ1(hD), 0], [h² C φ2(hD), h]]     φ2(hA) = [[φ2(hD), 0], [h C φ3(hD), ½]]
-  // with φ3(z) = (φ2(z) − ½)/z, so the body takes up the spin's transient within the step.
+  // (PhiFunctions), so the body takes up the spin's transient within the step.
   constexpr std::array<int, 5> kCoupled = {3, 4, 5, 10, 11};
   std::array<std::array<double, 5>, kCarWheels> c{};
-  std::array<double, kCarWheels> phi3{};
   for (int i = 0; i < kCarWheels; ++i) {
     const auto& w = start.wheels[i];
     const double k = def_.wheel_inertia_kgm2 * rate[i] / def_.wheel_radius_m;  // ∂Fx/∂ω
@@ -487,10 +496,6 @@ void DoubleTrackPlant::StepExponential(double h) {
             (-mp_.hub_x_m[i] * s_d + mp_.hub_y_m[i] * c_d) * k / mp_.total_yaw_inertia_kgm2,
             (-c_d * start.cos_psi + s_d * start.sin_psi) * k,
             (-c_d * start.sin_psi - s_d * start.cos_psi) * k};
-    const double z = h * rate[i];
-    phi3[i] = std::abs(z) < 0.1
-                  ? 1.0 / 6 + z * (1.0 / 24 + z * (1.0 / 120 + z * (1.0 / 720 + z * (1.0 / 5040))))
-                  : (phi[i].phi2 - 0.5) / z;
   }
   const Y f0 = Derivative(start, y_, t_);
   Y u;
@@ -512,7 +517,7 @@ void DoubleTrackPlant::StepExponential(double h) {
     const int k = 6 + i;
     const double delta_w = f1[k] - f0[k] - rate[i] * du[i];
     y_[k] = u[k] + h * phi[i].phi2 * delta_w;
-    const double body = h * (h * phi3[i] * delta_w - 0.5 * du[i]);
+    const double body = h * (h * phi[i].phi3 * delta_w - 0.5 * du[i]);
     for (size_t b = 0; b < kCoupled.size(); ++b) y_[kCoupled[b]] += c[i][b] * body;
   }
   EndStep(h, warm);

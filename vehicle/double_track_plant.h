@@ -84,10 +84,10 @@ inline constexpr double kLoadTransferTolMps2 = 1e-10;
 // analytic car"). kAdaptive: RK4 over the whole period, in as many equal parts as the fastest mode
 // needs at the current state, h |λ|max ≤ kAdaptiveStepBound (the wheel spin's
 // Fz μ'(0) R² / (J max(v, v_floor)) grows as the car slows; the body's modes are fixed).
-// kFixed: RK4 at the constructor's step every time (the fine reference). kExponential (the
-// scenes' default): the exponential scheme ETD2RK over the whole period, exact on each wheel
-// spin's linear part, Heun's on the rest: two evaluations a period instead of RK4's four, second
-// order (see the .cc).
+// kFixed: RK4 at the constructor's step every time (the fine reference). kExponential: the
+// exponential scheme ETD2RK over the whole period, exact on each wheel spin's linear part, Heun's
+// on the rest: two evaluations a period instead of RK4's four, second order (see the .cc), in as
+// many parts as h |λ|body ≤ kExponentialStepBound needs.
 enum class CarStepScheme { kAdaptive, kFixed, kExponential };
 inline constexpr std::array<std::string_view, 3> kCarStepSchemeNames = {"adaptive", "fixed",
                                                                         "exponential"};
@@ -98,6 +98,12 @@ constexpr std::string_view CarStepSchemeName(CarStepScheme s) {
 // its one-step error on the fastest mode is below 1 % and the modes the run resolves (the
 // body's, the ABS cycle's) are far slower (docs/design.md §9, "Step control in the analytic car").
 inline constexpr double kAdaptiveStepBound = 2.0;
+// kExponential is Heun's method on the body's modes: stable for h|λ| ≤ 2 on the real axis, but
+// an undamped mode would grow by about (h|λ|)⁴/8 a step (0.8 % at this bound, 1e-4 at the default
+// car's h|λ|max = 0.18). The body's modes are damped (the default car's hop at ζ ≈ 0.45), which
+// keeps them inside the stability region (docs/design.md §9, "Step control in the analytic
+// car"); one part a period on every shipped car.
+inline constexpr double kExponentialStepBound = 0.5;
 // More parts than this in one period is a stiffness the model cannot have at a sane CarDef.
 inline constexpr int kMaxAdaptiveParts = 100000;
 
@@ -200,7 +206,7 @@ class DoubleTrackPlant final : public CarPlant {
   };
   std::array<Body, kCarWheels> body_{};
   double sprung_mass_kg_ = 0.0, sprung_cg_height_m_ = 0.0;
-  // kAdaptive's rates: the steepest μ'(0) on the road, and the wheel hop's |λ| (fixed).
+  // The step controls' rates: the steepest μ'(0) on the road, and the wheel hop's |λ| (fixed).
   double mu_slope_max_ = 0.0, body_rate_max_ = 0.0;
   long steps_ = 0;
   // The evaluation at the end of the last step, with the inputs it was made with: State() reads

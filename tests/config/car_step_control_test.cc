@@ -1,9 +1,10 @@
-// The analytic car's adaptive step (sim.analytic_car_step = "adaptive", docs/design.md §9, "Step
-// control in the analytic car") against its fine reference ("fixed": RK4 at physics_step_s /
-// wheel_substeps = 1e-4 s) on cars drawn at random with a fixed seed: surfaces, θ, speeds,
-// split-μ, a constant steer, the ABS or locked wheels, both load-transfer models. The two runs
-// are the same scene, so they must agree to the adaptive scheme's stated accuracy at every trace
-// row, and in the summary. BRAKELAB_CAR_STEP_CASES=N draws N cases instead of the CI size.
+// The analytic car's step schemes (sim.analytic_car_step = "exponential", the default, and
+// "adaptive" RK4; docs/design.md §9, "Step control in the analytic car") against their fine
+// reference ("fixed": RK4 at physics_step_s / wheel_substeps = 1e-4 s) on cars drawn at random
+// with a fixed seed: surfaces, θ, speeds, split-μ, a constant steer, the ABS or locked wheels,
+// both load-transfer models. The runs are the same scene, so they must agree to each scheme's
+// stated accuracy at every trace row, and in the summary. BRAKELAB_CAR_STEP_CASES=N draws N
+// cases instead of the CI size; BRAKELAB_CAR_STEP_VERBOSE=1 prints each draw's gaps.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -168,6 +169,9 @@ void ExpectAgreementWithTheFineReference(const char* scheme, const Tolerances& t
       if (conditioned) gap_dist = std::max(gap_dist, d);
     }
   }
+  // The reference disagrees with itself on 2 of the 200 draws of this seed: a rule that let many
+  // draws through unchecked would test nothing.
+  EXPECT_LE(ill_conditioned, 1 + Cases() / 50);
   std::cout << scheme << ": largest gaps over " << Cases() << " draws (" << ill_conditioned
             << " compared only where the reference agrees with itself): position "
             << worst.position_m << " m, speed " << worst.speed_mps << " m/s, yaw " << worst.yaw_deg
