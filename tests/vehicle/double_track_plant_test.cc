@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -674,6 +675,67 @@ TEST(DoubleTrackPlantStepControl, DeceleratesALockedFrontAxleAsTheFineReferenceD
   const double d_fine = WindowDeceleration(fine, tb, 20.0, 10.0);
   const double d_fast = WindowDeceleration(fast, tb, 20.0, 10.0);
   EXPECT_LT(RelErr(d_fast, d_fine), 1e-9);
+}
+
+// The exponential scheme (docs/design.md §9, "Step control in the analytic car"): ETD2RK, exact
+// on each wheel spin's linear part, Heun's on the rest.
+DoubleTrackPlant ExponentialPlant(const CarDef& c, double step_s) {
+  return DoubleTrackPlant(c, UniformRoad(), step_s, LoadTransferSolve::kFixedPoint,
+                          CarStepScheme::kExponential);
+}
+
+TEST(DoubleTrackPlantExponential, TakesOneStepPerPeriodAtWalkingPaceWhereRk4NeedsSeveral) {
+  // 2 m/s: the spin's rate makes the adaptive RK4 divide each period; the exponential step's
+  // linear part is exact at any rate, and only the body's modes bound it.
+  const CarDef c = Car(2.0);
+  ASSERT_GE(ClosedFormParts(c, 1e-3, 2.0), 2);
+  DoubleTrackPlant p = ExponentialPlant(c, 1e-3);
+  RunFor(p, {300, 300, 150, 150}, 0.0, 0.1);
+  EXPECT_EQ(p.steps(), 100);
+}
+
+TEST(DoubleTrackPlantExponential, ConvergesAtSecondOrderInTheStep) {
+  // The distance in 1 s of smooth braking as in the RK4 test above, at h = 2, 1, 0.5 ms.
+  // Measured order: 1.91.
+  auto x_at_1s = [](double h) {
+    DoubleTrackPlant p = ExponentialPlant(Car(100.0 / 3.6), h);
+    RunFor(p, {800, 800, 400, 400}, 1.0 * kDeg, 1.0);
+    return p.State().x_m;
+  };
+  const double d1 = x_at_1s(2e-3), d2 = x_at_1s(1e-3), d3 = x_at_1s(5e-4);
+  const double order = std::log2(std::abs(d1 - d2) / std::abs(d2 - d3));
+  std::cout << "exponential scheme: order " << order << "\n";
+  EXPECT_GT(order, 1.7);
+}
+
+TEST(DoubleTrackPlantExponential, DeceleratesALockedFrontAxleAsTheFineReferenceDoes) {
+  // The RK4 test's window above. Measured: 8.2e-5 of the deceleration (4.8e-4 without the
+  // spin's coupling into the body; RK4 at 1 ms: 1.4e-12). Second order on a body whose loads
+  // follow the free rear wheels' slip.
+  const Torques tb{kLock, kLock, 0.0, 0.0};
+  DoubleTrackPlant fine(Car(25.0), UniformRoad(), kStep);
+  DoubleTrackPlant fast = ExponentialPlant(Car(25.0), 1e-3);
+  const double d_fine = WindowDeceleration(fine, tb, 20.0, 10.0);
+  const double d_fast = WindowDeceleration(fast, tb, 20.0, 10.0);
+  std::cout << "exponential scheme: locked-axle deceleration gap " << RelErr(d_fast, d_fine)
+            << "\n";
+  EXPECT_LT(RelErr(d_fast, d_fine), 3e-4);
+}
+
+TEST(DoubleTrackPlantExponential, PitchesAsTheFineReferenceDoesAtOneMillisecond) {
+  // The braking step of the RK4 test above. Measured: steady pitch −2.4e-4 of itself, frequency
+  // 1e-13, damping ratio +3.8e-4, overshoot +1.7e-4 (Heun's method on the body's modes).
+  const AnalyticPitchStep fine = RunAnalyticBrakingStep();
+  const AnalyticPitchStep fast = RunAnalyticBrakingStep(1e-3, CarStepScheme::kExponential);
+  std::cout << "exponential scheme: pitch steady " << fast.plant.steady / fine.plant.steady - 1
+            << ", frequency " << fast.plant.damped_frequency_hz / fine.plant.damped_frequency_hz - 1
+            << ", damping " << fast.plant.damping_ratio - fine.plant.damping_ratio << ", overshoot "
+            << fast.plant.overshoot - fine.plant.overshoot << "\n";
+  EXPECT_NEAR(fast.plant.steady, fine.plant.steady, 1e-3 * fine.plant.steady);
+  EXPECT_NEAR(fast.plant.damped_frequency_hz, fine.plant.damped_frequency_hz,
+              1e-3 * fine.plant.damped_frequency_hz);
+  EXPECT_NEAR(fast.plant.damping_ratio, fine.plant.damping_ratio, 1e-3);
+  EXPECT_NEAR(fast.plant.overshoot, fine.plant.overshoot, 1e-3);
 }
 
 TEST(DoubleTrackPlant, RejectsANonPositiveStepNamingTheSceneKey) {
