@@ -52,10 +52,7 @@ class TireModel {
 
   // dμ/dλ at λ ≥ 0 where μ(λ) = mu is already known: a model whose slope follows from its μ
   // without another transcendental function overrides it (the Burckhardt curve).
-  virtual double MuSlopeGivenMu(double slip, double mu) const {
-    (void)mu;
-    return MuSlope(slip);
-  }
+  virtual double MuSlopeGivenMu(double slip, double /*mu*/) const { return MuSlope(slip); }
 
   // Peak of μ over λ in [0, 1] and the slip λ* where it is reached (θ included).
   virtual double MuMax() const = 0;

@@ -348,7 +348,6 @@ void DoubleTrackPlant::SetHeadingReference(double psi) {
 }
 
 void DoubleTrackPlant::Step(double h) {
-  SetHeadingReference(y_[2]);
   auto axpy = [](const Y& a, double s, const Y& b) {
     Y out;
     for (size_t i = 0; i < out.size(); ++i) out[i] = a[i] + s * b[i];
@@ -363,13 +362,7 @@ void DoubleTrackPlant::Step(double h) {
     warm = stage_.accel;
     return Derivative(stage_, y, t_s);
   };
-  // The start is the last step's end when δ, the relaxation states and the guess are unchanged.
-  if (!CacheHolds()) {
-    Evaluate(y_, accel_, last_);
-    last_guess_ = accel_;
-  }
-  last_valid_ = false;  // last_ is the start's evaluation until the end's replaces it below
-  const Eval& start = last_;
+  const Eval& start = BeginStep();
   warm = start.accel;
   const Y k1 = Derivative(start, y_, t_);
   const Y k2 = stage(axpy(y_, 0.5 * h, k1), t_ + 0.5 * h);
@@ -379,6 +372,17 @@ void DoubleTrackPlant::Step(double h) {
     y_[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
   }
   EndStep(h, warm);
+}
+
+const DoubleTrackPlant::Eval& DoubleTrackPlant::BeginStep() {
+  SetHeadingReference(y_[2]);
+  // The start is the last step's end when δ, the relaxation states and the guess are unchanged.
+  if (!CacheHolds()) {
+    Evaluate(y_, accel_, last_);
+    last_guess_ = accel_;
+  }
+  last_valid_ = false;  // last_ is the start's evaluation until EndStep replaces it
+  return last_;
 }
 
 void DoubleTrackPlant::EndStep(double h, Accel warm) {
@@ -469,14 +473,8 @@ void DoubleTrackPlant::StepExponential(double h) {
   // the stiff spin at walking pace neither limits the step nor overshoots free rolling (the
   // factor e^{ha} is positive at every rate). Two evaluations per step, the second of which is
   // the next step's first (docs/design.md §9, "Step control in the analytic car").
-  SetHeadingReference(y_[2]);
   const bool lagged = solve_ == LoadTransferSolve::kPreviousStep;
-  if (!CacheHolds()) {
-    Evaluate(y_, accel_, last_);
-    last_guess_ = accel_;
-  }
-  last_valid_ = false;
-  const Eval& start = last_;
+  const Eval& start = BeginStep();
   const std::array<double, kCarWheels> rate = WheelSpinRates(start);
   std::array<Phi, kCarWheels> phi{};
   for (int i = 0; i < kCarWheels; ++i) phi[i] = PhiFunctions(h * rate[i]);

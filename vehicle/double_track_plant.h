@@ -172,6 +172,9 @@ class DoubleTrackPlant final : public CarPlant {
   void Step(double step_s);  // one RK4 step of the whole state
   // kExponential: one ETD2RK step of the whole state (see the .cc).
   void StepExponential(double step_s);
+  // Either step's start: the heading reference set, last_ the start state's evaluation (the
+  // previous end's when it still holds), returned.
+  const Eval& BeginStep();
   // Either step's end, with last_ still its start's evaluation: ω clamped, the relaxation
   // states tracked, the end state evaluated (warm: the load-transfer guess it leaves).
   void EndStep(double step_s, Accel warm);

@@ -135,15 +135,13 @@ void CheckCarRun(const Scene& s, Outcome& outcome) {
   const size_t rows = tr.rows();
   ASSERT_GT(rows, 2u);
   const size_t t_col = tr.Column("t_s"), v_col = tr.Column("v_mps");
-  const size_t r_col = tr.Column("yaw_rate_degps");
   const size_t pitch_col = tr.Column("pitch_deg"), roll_col = tr.Column("roll_deg");
-  std::array<size_t, kCarWheels> fx, fy, fz, om;
+  std::array<size_t, kCarWheels> fx, fy, fz;
   for (int i = 0; i < kCarWheels; ++i) {
     const std::string w(kCarWheelNames[i]);
     fx[i] = tr.Column(w + "_fx_n");
     fy[i] = tr.Column(w + "_fy_n");
     fz[i] = tr.Column(w + "_fz_n");
-    om[i] = tr.Column(w + "_omega_radps");
   }
   // Every physical column finite (a controller's own signals are NaN where it has none).
   for (size_t c = 0; c < tr.columns.size(); ++c) {
@@ -153,14 +151,8 @@ void CheckCarRun(const Scene& s, Outcome& outcome) {
     }
     for (size_t k = 0; k < rows; ++k) ASSERT_TRUE(std::isfinite(tr.at(k, c))) << name;
   }
+  const testing::PlanarKineticEnergy energy(tr, s.car);
   const double deg = std::numbers::pi / 180.0;
-  auto energy = [&](size_t k) {
-    double e = 0.5 * s.car.mass_kg * std::pow(tr.at(k, v_col), 2) +
-               0.5 * p.total_yaw_inertia_kgm2 * std::pow(tr.at(k, r_col) * deg, 2);
-    for (int i = 0; i < kCarWheels; ++i)
-      e += 0.5 * s.car.wheel_inertia_kgm2 * std::pow(tr.at(k, om[i]), 2);
-    return e;
-  };
   // With body dynamics the pitch, roll and heave and the springs hold energy the planar sum
   // leaves out, and Bullet's speed includes the CG's vertical motion: bounds to 1 % of the start.
   const double e0 = energy(0), v_tol = quasi_static ? 1e-6 * v0 : 0.01 * v0;

@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
-#include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
@@ -218,17 +217,8 @@ TEST(AnalyticCarStep, ExponentialStepPutsNoEnergyIntoACreepingCar) {
                                  "vehicle.wheel_radius_m=0.3325"});
   const RunResult r = testing::RunCarScene(scene);
   const TraceTable& tr = r.trace;
-  const size_t v = tr.Column("v_mps"), yaw_rate = tr.Column("yaw_rate_degps");
-  const double m = scene.car.mass_kg, iz = DeriveMassProperties(scene.car).total_yaw_inertia_kgm2;
-  const double j = scene.car.wheel_inertia_kgm2, deg = std::numbers::pi / 180.0;
-  auto energy = [&](size_t k) {
-    double e =
-        0.5 * m * tr.at(k, v) * tr.at(k, v) + 0.5 * iz * std::pow(tr.at(k, yaw_rate) * deg, 2);
-    for (const char* w : {"fl", "fr", "rl", "rr"}) {
-      e += 0.5 * j * std::pow(tr.at(k, tr.Column(std::string(w) + "_omega_radps")), 2);
-    }
-    return e;
-  };
+  const size_t v = tr.Column("v_mps");
+  const testing::PlanarKineticEnergy energy(tr, scene.car);
   const double e0 = energy(0);
   double e_min = e0, rise = 0.0;
   const size_t rows = r.summary.stopped ? tr.rows() - 1 : tr.rows();
