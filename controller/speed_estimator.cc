@@ -39,6 +39,13 @@ constexpr double kMinReleaseBound_mps = 0.1;
 // teeth and 1 kHz, twice over) and kMinReleaseBound_mps: where a wheel that was never seen
 // spinning up may still be taken for the ground speed.
 constexpr double kAnchorTolerance = 0.02;
+// The smallest initial slope dμ/dλ of any road the ECU is built for: the Burckhardt presets give
+// c1 c2 − c3 = 8.2 (dry cobblestone) to 30 (dry asphalt) at θ = 1, half that at θ = 0.5; this is
+// half the lowest again, for a wheel carrying half its nominal load. An unbraked wheel slower than
+// the ground by a slip λ on the curve's linear part spins up as J λ' = −(R² μ'(0) Fz / v) λ, so
+// after ln(1/kAnchorTolerance) time constants τ = J v / (R² μ'(0) Fz) its reading is within
+// kAnchorTolerance of the ground speed whether or not the reading showed the rise.
+constexpr double kMinMuSlope = 2.0;
 
 }  // namespace
 
@@ -71,8 +78,8 @@ void SpeedEstimator::CalibrateBias(double bias_mps2) {
   bias_learnt_ = true;
 }
 
-bool SpeedEstimator::FreeRolling(int i, const EstimatorWheel& w, double a_pred_mps2,
-                                 double floor_mps, double period_s) {
+bool SpeedEstimator::FreeRolling(int i, const EstimatorWheel& w, const FreeTest& test,
+                                 double period_s) {
   // The reading's history, newest last (a ring of kHistory periods).
   std::vector<double>& h = history_[i];
   h[static_cast<size_t>(count_ % kHistory)] = w.reading_speed_mps;
@@ -94,17 +101,29 @@ bool SpeedEstimator::FreeRolling(int i, const EstimatorWheel& w, double a_pred_m
   if (n >= kHistory || n > count_) return false;
   const double then = h[static_cast<size_t>((count_ - n) % kHistory)];
   const bool rising =
-      w.reading_speed_mps - then > n * period_s * (a_pred_mps2 + kFreeAccelTolerance_mps2);
+      w.reading_speed_mps - then > n * period_s * (test.a_pred_mps2 + kFreeAccelTolerance_mps2);
   // A rise seen since the brake let go counts even while the window still reaches into the
   // braking phase (a wheel on a grippy road has spun up before the lag has passed).
   if (rising) spun_up_[i] = 1;
-  if (unbraked_for_s_[i] < window_s + kReadingLagEdges * edge_s) return false;
+  const double settled_s = window_s + kReadingLagEdges * edge_s;
+  if (rising || unbraked_for_s_[i] < settled_s) return false;
   // A wheel that has not been seen spinning up since its brake let go rolls free only if it was
   // near the ground speed already: at or above the lowest speed v̂'s drift bound allows. One
-  // still below it has not begun to recover as far as its reading shows (on ice a released
+  // still below it may not have begun to recover as far as its reading shows (on ice a released
   // wheel spins up at a few m/s², which a window of a few edges cannot tell from the reading's
   // steps), and anchoring on it would drop v̂ by the slip it still has.
-  return !rising && (spun_up_[i] || w.reading_speed_mps >= floor_mps);
+  if (spun_up_[i] || w.reading_speed_mps >= test.floor_mps) return true;
+  // Unless it has been unbraked for longer than any road lets a wheel stay below the ground
+  // speed (kMinMuSlope): then v̂ is what is wrong, as when the car yaws far enough that its
+  // longitudinal speed falls faster than the tyre forces explain (the r vy term the model lacks)
+  // or when v̂ ran high at walking pace, where the edges come tens of ms apart. It must not read
+  // below another wheel, though: a braked wheel turns slower than the ground, so a free wheel
+  // below the fastest one is not at the ground speed (a wheel in the air does not spin up).
+  const double tau_s =
+      def_.wheel_inertia_kgm2 * std::max(test.v_mps, w.reading_speed_mps) /
+      (def_.wheel_radius_m * def_.wheel_radius_m * kMinMuSlope * std::max(w.normal_load_n, 1.0));
+  return unbraked_for_s_[i] >= settled_s + tau_s * std::log(1.0 / kAnchorTolerance) &&
+         w.reading_speed_mps >= test.fastest_mps * (1.0 - kAnchorTolerance) - kMinReleaseBound_mps;
 }
 
 void SpeedEstimator::Anchor(double t_s, double v_mps, double v_pred_mps, bool learn) {
@@ -195,7 +214,12 @@ double SpeedEstimator::Update(double t_s, std::span<const EstimatorWheel> wheels
     // wheel. v̂ itself keeps it: clipping each period's force would bias v̂ high where the true
     // deceleration is as small as the readings' noise (ice), and the J Δω terms would no longer
     // telescope.
-    const bool free = FreeRolling(i, wheels[i], std::min(a, 0.0), floor, period_s);
+    const bool free = FreeRolling(i, wheels[i],
+                                  {.a_pred_mps2 = std::min(a, 0.0),
+                                   .floor_mps = floor,
+                                   .v_mps = v_pred,
+                                   .fastest_mps = fastest},
+                                  period_s);
     if (free) free_speed = std::max(free_speed, wheels[i].reading_speed_mps);
     if (free && i == released_) released_free = true;
   }
@@ -340,8 +364,11 @@ void EcuSensors::Sample(double t_s, double true_accel_mps2, double true_yaw_rate
   if (def_.accelerometer) a = accel_.Read(true_accel_mps2);
   const double v = estimator_.Update(t_s, in_, a, period_s);
   for (int i = 0; i < n; ++i) {
+    // The hub's speed along the wheel's heading, as a magnitude: a tone wheel reads |ω|, so a
+    // wheel whose hub moves backwards (a car yawing about a point between its wheels, v̂ below
+    // r y) is compared with how fast its hub moves, and a locked wheel there reads as sliding.
     const double c = steered(i) ? steer_cos : 1.0, s = steered(i) ? steer_sin : 0.0;
-    wheel_v_[i] = std::max((v - r * def_.wheel_y_m[i]) * c + r * def_.wheel_x_m[i] * s, 0.0);
+    wheel_v_[i] = std::abs((v - r * def_.wheel_y_m[i]) * c + r * def_.wheel_x_m[i] * s);
   }
 }
 

@@ -65,9 +65,15 @@ class SpeedEstimator {
   long releases() const { return releases_; }
 
  private:
+  // What the free-rolling test compares a wheel's reading with.
+  struct FreeTest {
+    double a_pred_mps2;  // the car's predicted dv/dt (≤ 0)
+    double floor_mps;    // the lowest ground speed v̂'s drift bound allows
+    double v_mps;        // v̂⁻
+    double fastest_mps;  // the fastest wheel's reading
+  };
   // Records wheel i's reading and tells whether it rolls free (speed_estimator.cc).
-  bool FreeRolling(int i, const EstimatorWheel& w, double a_pred_mps2, double floor_mps,
-                   double period_s);
+  bool FreeRolling(int i, const EstimatorWheel& w, const FreeTest& test, double period_s);
   void Anchor(double t_s, double v_mps, double v_pred_mps, bool learn);
   int NextWheelToRelease();
 

@@ -128,5 +128,67 @@ TEST(EcuEnvelope, HoldsTheCarsWheelsOutOfLockOnBullet) {
   ExpectTheEnvelope("car_dry_100kmh.toml", true, "bullet", 2, 20264);
 }
 
+// The longest span, after the first 50 ms, over which the car rolled faster than `stop_mps`
+// with all four brakes released [s].
+double LongestCoastWithEveryBrakeReleased(const RunResult& r, double stop_mps) {
+  const std::vector<double> t = r.trace.ColumnValues("t_s"), v = r.trace.ColumnValues("v_mps");
+  std::vector<std::vector<double>> torque;
+  for (std::string_view w : kCarWheelNames) {
+    torque.push_back(r.trace.ColumnValues(std::string(w) + "_brake_torque_nm"));
+  }
+  double longest = 0.0, start = -1.0;
+  for (size_t k = 0; k < t.size(); ++k) {
+    bool released = t[k] > 0.05 && v[k] > stop_mps;
+    for (const std::vector<double>& tb : torque) released = released && tb[k] == 0.0;
+    if (released && start < 0.0) start = t[k];
+    if (start >= 0.0) longest = std::max(longest, t[k] - start);
+    if (!released) start = -1.0;
+  }
+  return longest;
+}
+
+void ExpectNoCoastOnSplitMu(const std::string& plant, int cases, std::uint64_t seed) {
+  // Two different presets left and right, θ in [0.5, 1], 10 to 40 m/s, the CG 0.45 to 0.7 m
+  // high, no steering: the car yaws, often far, and its longitudinal speed then falls faster
+  // than the tyre forces explain. An ECU whose v̂ stays high releases every brake; it must take
+  // the free wheels' speed again within the time any road needs to spin an unbraked wheel up
+  // (speed_estimator.cc, kMinMuSlope: 0.47 s for this car's rear wheel at 40 m/s) plus the
+  // brake's ramp.
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto& names = BurckhardtPresetNames();
+  for (int i = 0; i < cases; ++i) {
+    const size_t a = static_cast<size_t>(u(rng) * names.size()) % names.size();
+    const size_t b = (a + 1 + static_cast<size_t>(u(rng) * (names.size() - 1))) % names.size();
+    const double theta = 0.5 + 0.5 * u(rng), v0 = 10.0 + 30.0 * u(rng), h = 0.45 + 0.25 * u(rng);
+    const std::vector<std::string> sets = {"sim.plant=\"" + plant + "\"",
+                                           "sim.max_time_s=20",
+                                           "road.surface=\"" + names[a] + "\"",
+                                           "road.right_surface=\"" + names[a] + "\"",
+                                           "road.left_surface=\"" + names[b] + "\"",
+                                           Set("tire.theta", theta),
+                                           Set("vehicle.initial_speed_mps", v0),
+                                           Set("vehicle.cg_height_m", h)};
+    std::ostringstream os;
+    os.precision(3);
+    os << names[b] << " left, " << names[a] << " right, θ " << theta << " from " << v0
+       << " m/s, CG " << h << " m";
+    SCOPED_TRACE(os.str());
+    const Scene s =
+        LoadScene(std::string(BRAKELAB_SOURCE_DIR) + "/scenes/car_dry_100kmh.toml", sets);
+    ASSERT_FALSE(s.run.sensors.oracle);
+    EXPECT_LE(LongestCoastWithEveryBrakeReleased(testing::RunCarScene(s), s.run.stop_speed_mps),
+              0.6);
+  }
+}
+
+TEST(EcuEnvelope, NeverLeavesTheCarCoastingWithEveryBrakeReleasedOnSplitMuOnTheAnalyticPlant) {
+  ExpectNoCoastOnSplitMu("analytic", Cases(8), 20265);
+}
+
+TEST(EcuEnvelope, NeverLeavesTheCarCoastingWithEveryBrakeReleasedOnSplitMuOnBullet) {
+  ExpectNoCoastOnSplitMu("bullet", 2, 20266);
+}
+
 }  // namespace
 }  // namespace brakelab

@@ -215,6 +215,47 @@ TEST(SpeedEstimator, LearnsAnAccelerometerBiasAtItsFirstReAnchoring) {
   }
 }
 
+// Four unbraked wheels with no tyre force (a car coasting) reading `slow_mps` while v̂ starts at
+// 10 m/s; wheels 1–3 instead read `others_mps` under a light brake when it is positive. Returns
+// the lowest v̂ over `t_end_s`.
+double LowestEstimateWithAFreeWheelBelowIt(double slow_mps, double others_mps, double t_end_s) {
+  SensorDef def;
+  def.normal_load_n.assign(4, def.mass_kg * 9.8 / 4);
+  def.wheel_x_m.assign(4, 0.0);
+  def.wheel_y_m.assign(4, 0.0);
+  SpeedEstimator e(def, 4);
+  std::vector<EstimatorWheel> w(4);
+  for (EstimatorWheel& x : w) {
+    x.reading_speed_mps = x.ground_speed_mps = 10.0;
+    x.normal_load_n = def.normal_load_n[0];
+  }
+  e.Update(0.0, w, std::nullopt, kTs);
+  for (int i = 0; i < 4; ++i) {
+    const bool braked = i > 0 && others_mps > 0.0;
+    w[i].reading_speed_mps = w[i].ground_speed_mps = braked ? others_mps : slow_mps;
+    w[i].brake_torque_nm = braked ? 100.0 : 0.0;
+  }
+  double lowest = 10.0;
+  for (int k = 1; k * kTs <= t_end_s; ++k) {
+    lowest = std::min(lowest, e.Update(k * kTs, w, std::nullopt, kTs));
+  }
+  return lowest;
+}
+
+TEST(SpeedEstimator, TakesAWheelUnbrakedLongerThanAnyRoadLetsItStaySlowForTheGroundSpeed) {
+  // v̂ 43 % above wheels that roll free and never rose since their brakes let go (v̂ ran high,
+  // or the car yawed and its longitudinal speed fell faster than the tyre forces explain). The
+  // drift bound alone would take 15 s to admit them; τ = J v / (R² μ'min Fz) ≈ 36 ms says no road
+  // keeps an unbraked wheel that slow for ln 50 τ ≈ 0.14 s.
+  EXPECT_NEAR(LowestEstimateWithAFreeWheelBelowIt(7.0, 0.0, 0.5), 7.0, 1e-9);
+}
+
+TEST(SpeedEstimator, DoesNotTakeAFreeWheelBelowABrakedOneForTheGroundSpeed) {
+  // A braked wheel turns slower than the ground, so an unbraked one below it is not at the ground
+  // speed (a wheel in the air, which nothing spins up): v̂ stays with the braked wheels.
+  EXPECT_GT(LowestEstimateWithAFreeWheelBelowIt(7.0, 9.8, 1.0), 9.8);
+}
+
 TEST(SpeedEstimator, NeverGoesNegative) {
   SensorDef def;
   SpeedEstimator e(def, 1);
