@@ -588,6 +588,7 @@ void ReadReference(SceneRead& s) {
     r.Number("min_speed_mps", id.min_speed_mps);
     r.Number("slip_min", id.slip_min);
     r.Number("slip_max", id.slip_max);
+    r.Number("start_slip", id.start_slip);
     r.Number("slip_rate_ps", id.slip_rate_ps);
     r.Number("dither", id.dither);
     r.Number("dither_hz", id.dither_hz);

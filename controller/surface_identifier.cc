@@ -39,6 +39,10 @@ void ValidateSurfaceIdentifierDef(const SurfaceIdentifierDef& def) {
   if (!(def.slip_max > def.slip_min)) {
     throw ConfigError("reference.slip_max", "a value above reference.slip_min");
   }
+  if (!(def.start_slip >= def.slip_min && def.start_slip <= def.slip_max)) {
+    throw ConfigError("reference.start_slip",
+                      "a value in [reference.slip_min, reference.slip_max]");
+  }
   RequirePositive(def.slip_rate_ps, "reference.slip_rate_ps");
   RequireInRange(def.dither, 0.0, 0.5, "reference.dither");
   RequirePositive(def.dither_hz, "reference.dither_hz");
@@ -67,12 +71,11 @@ double SurfaceIdentifier::Knee(double a, double b, double c) const {
   return std::clamp(std::log(a * c / knee) / c, def_.slip_min, def_.slip_max);
 }
 
-SurfaceIdentifier::SurfaceIdentifier(const SurfaceIdentifierDef& def, int wheel,
-                                     double initial_slip)
+SurfaceIdentifier::SurfaceIdentifier(const SurfaceIdentifierDef& def, int wheel)
     : def_(def),
       static_fz_n_(def.normal_load_n.at(
           std::min<size_t>(static_cast<size_t>(wheel), def.normal_load_n.size() - 1))),
-      initial_slip_(initial_slip) {
+      initial_slip_(def.start_slip) {
   ValidateSurfaceIdentifierDef(def);
   gate_mps_ = def.min_speed_mps;
   if (def.wheel_teeth > 0) {
@@ -96,7 +99,9 @@ void SurfaceIdentifier::Reset() {
   best_ = -1;
   misses_ = 0;
   rise_wait_s_ = rise_floor_ = hold_left_s_ = 0.0;
-  peak_ = centre_ = slip_ = settled_ = initial_slip_;
+  peak_ = centre_ = slip_ = initial_slip_;
+  settled_sum_ = settled_weight_ = 0.0;
+  reached_ = 0.0;
   phase_ = 0.0;
   mu_hat_ = slip_hat_ = 0.0;
 }
@@ -151,7 +156,8 @@ double SurfaceIdentifier::Update(double brake_torque_nm, double omega_radps, dou
     // said that much, and a momentary wander of the fit, at the moment the updates stop, would
     // otherwise be held to the stop.
     const double step = def_.slip_rate_ps * period_s * centre_;
-    centre_ += std::clamp(settled_ - centre_, -step, step);
+    const double settled = settled_weight_ > 0.0 ? settled_sum_ / settled_weight_ : centre_;
+    centre_ += std::clamp(settled - centre_, -step, step);
     slip_ = centre_;
     return slip_;
   }
@@ -178,7 +184,8 @@ double SurfaceIdentifier::Update(double brake_torque_nm, double omega_radps, dou
       local_ = Local{};
       misses_ = 0;
       rise_floor_ = 0.0;
-      settled_ = centre_;  // the old surface's λd is no mean to hold on the new one
+      settled_sum_ = settled_weight_ =
+          0.0;  // the old surface's λd is no mean to hold on the new one
     }
   }
   // μ̂ less the last fit's inertia term: what the local line reads.
@@ -272,10 +279,22 @@ double SurfaceIdentifier::Update(double brake_torque_nm, double omega_radps, dou
     }
   }
   peak_ = std::max(peak_, rise_floor_);
+  // Until the wheel's slip has first reached the start, the data cover only the curve's rise
+  // below it, which cannot place a peak: a fit of Burckhardt's shape through a nearly straight
+  // segment puts its knee anywhere, and on the ECU's own sensors the onset's transient put it
+  // at 0.06 on dry cobblestone (λ* 0.4), where the wheel then stayed for 80 ms at 60 % of μ.
+  reached_ = std::max(reached_, lambda_f_);
+  if (reached_ < initial_slip_) peak_ = std::max(peak_, initial_slip_);
   const double step = def_.slip_rate_ps * period_s * centre_;
   centre_ += std::clamp(peak_ - centre_, -step, step);
-  settled_ +=
-      (centre_ - settled_) * (1.0 - std::exp(-period_s / (kSettleMemories * def_.memory_s)));
+  // The mean starts once the memory has filled: the start value and the onset's sweep are no
+  // estimate of the peak, and a mean that began at them held λd 0.25 on dry asphalt (λ* 0.17)
+  // below the gate of a stop from 10 m/s.
+  if (samples_ * period_s >= def_.memory_s) {
+    const double keep = std::exp(-period_s / (kSettleMemories * def_.memory_s));
+    settled_sum_ = keep * settled_sum_ + (1.0 - keep) * centre_;
+    settled_weight_ = keep * settled_weight_ + (1.0 - keep);
+  }
   phase_ = std::fmod(phase_ + 2.0 * std::numbers::pi * def_.dither_hz * period_s,
                      2.0 * std::numbers::pi);
   slip_ = centre_ * (1.0 + def_.dither * std::sin(phase_));

@@ -35,10 +35,13 @@
 namespace brakelab {
 
 struct SurfaceIdentifierDef {
-  double memory_s = 0.04;       // reference.memory_s: T_mem
-  double filter_s = 0.005;      // reference.filter_s: τ
-  double min_speed_mps = 2.0;   // reference.min_speed_mps: no update below this v̂
-  double slip_min = 0.03;       // reference.slip_min: λ̂* clamped to [slip_min, slip_max]
+  double memory_s = 0.04;      // reference.memory_s: T_mem
+  double filter_s = 0.005;     // reference.filter_s: τ
+  double min_speed_mps = 2.0;  // reference.min_speed_mps: no update below this v̂
+  double slip_min = 0.03;      // reference.slip_min: λ̂* clamped to [slip_min, slip_max]
+  // reference.start_slip: λd at brake onset, held until the slip first reaches it (the minimax of
+  // μ(λ)/μ* over the presets' curves, docs/design.md §10, "Surface identification")
+  double start_slip = 0.25;
   double slip_max = 0.5;        // reference.slip_max
   double slip_rate_ps = 100.0;  // reference.slip_rate_ps: |λd'| ≤ slip_rate_ps · λd
   double dither = 0.04;         // reference.dither: probing amplitude, × λd
@@ -67,8 +70,8 @@ class SurfaceIdentifier {
   static constexpr int kShapes = 32;  // the c grid, log-spaced over [kShapeMin, kShapeMax]
   static constexpr double kShapeMin = 3.0, kShapeMax = 400.0;
 
-  // `wheel` picks F̂z from def.normal_load_n; `initial_slip` is λd before the first update.
-  SurfaceIdentifier(const SurfaceIdentifierDef& def, int wheel, double initial_slip);
+  // `wheel` picks F̂z from def.normal_load_n; λd starts at def.start_slip.
+  SurfaceIdentifier(const SurfaceIdentifierDef& def, int wheel);
   void Reset();
   // One control period: `brake_torque_nm` is the brake's mean torque over it, ω and v the
   // readings at its end. Returns λd, the reference the slip loop tracks. `held`: the ECU has
@@ -121,7 +124,9 @@ class SurfaceIdentifier {
   Local local_;
   bool primed_ = false;
   double gate_mps_ = 0.0;
-  double settled_ = 0.0;      // λd's centre, exponentially averaged (τ = kSettleMemories T_mem)
+  // λd's centre, exponentially averaged (τ = kSettleMemories T_mem) from when the memory first
+  // filled: Σ and the weights' Σ, so that the mean carries no start value
+  double settled_sum_ = 0.0, settled_weight_ = 0.0;
   double hold_left_s_ = 0.0;  // how long the fit still waits after a held period
   double tb_f_ = 0.0, omega_dot_f_ = 0.0, lambda_f_ = 0.0;  // F[Tb], F[ω'], F[λ]
   double omega_prev_ = 0.0, lambda_prev_ = 0.0;             // ω and λ at the last period's end
@@ -132,6 +137,7 @@ class SurfaceIdentifier {
   int misses_ = 0;
   double rise_wait_s_ = 0.0;
   double rise_floor_ = 0.0;
+  double reached_ = 0.0;  // the largest F[λ] the data reached
   double peak_ = 0.0, centre_ = 0.0, slip_ = 0.0, phase_ = 0.0;
 };
 

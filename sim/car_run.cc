@@ -361,7 +361,7 @@ struct CarBrakingSession::Impl {
     }
     if (def.reference.type == SlipReferenceType::kIdentified) {
       for (int i = 0; i < kCarWheels; ++i) {
-        identifiers.emplace_back(def.reference.identifier, i, def.reference.slip);
+        identifiers.emplace_back(def.reference.identifier, i);
       }
       wheel_loads.emplace(def.reference.identifier.load_transfer,
                           def.reference.identifier.normal_load_n);

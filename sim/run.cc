@@ -209,7 +209,7 @@ struct BrakingSession::Impl {
       ecu->Reset(s.t_s, std::span<const double>(&s.omega_radps, 1));
     }
     if (def.reference.type == SlipReferenceType::kIdentified) {
-      identifier.emplace(def.reference.identifier, 0, def.reference.slip);
+      identifier.emplace(def.reference.identifier, 0);
     }
     v_used = s.v_mps;
     omega_used = s.omega_radps;

@@ -44,13 +44,14 @@ double Mu(const BurckhardtCoefficients& c, double slip) {
   return c.c1 * (1.0 - std::exp(-c.c2 * slip)) - c.c3 * slip;
 }
 
-// Case `i` cycles through a preset, a Burckhardt blend and a tabulated mix.
-Draw DrawCase(std::mt19937_64& rng, int i) {
+// Case `i` cycles through a preset, a Burckhardt blend and a tabulated mix; v0 is uniform in
+// [v_min, v_max] m/s.
+Draw DrawCase(std::mt19937_64& rng, int i, double v_min = 10.0, double v_max = 40.0) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const auto& names = BurckhardtPresetNames();
   auto pick = [&] { return names[static_cast<size_t>(u(rng) * names.size()) % names.size()]; };
   Draw d;
-  const double theta = 0.5 + 0.5 * u(rng), v0 = 10.0 + 30.0 * u(rng);
+  const double theta = 0.5 + 0.5 * u(rng), v0 = v_min + (v_max - v_min) * u(rng);
   d.overrides = {Set("tire.theta", theta), Set("vehicle.initial_speed_mps", v0),
                  "sim.max_time_s=200", "reference.type=\"identified\""};
   std::ostringstream os;
@@ -101,16 +102,27 @@ Scene LoadDraw(const Draw& d, const std::string& plant, const std::string& base 
   std::vector<std::string> o = d.overrides;
   o.push_back("sim.plant=\"" + plant + "\"");
   o.insert(o.end(), extra.begin(), extra.end());
-  if (!d.custom_coefficients) return LoadScene(base, o);
-  std::string text = ReadSceneFile(base);
-  const std::string line = "surface = \"dry_asphalt\"";
-  text.erase(text.find(line), line.size());
-  return LoadSceneFromString(text, base, o);
+  auto load = [&](const std::vector<std::string>& sets) {
+    if (!d.custom_coefficients) return LoadScene(base, sets);
+    std::string text = ReadSceneFile(base);
+    const std::string line = "surface = \"dry_asphalt\"";
+    text.erase(text.find(line), line.size());
+    return LoadSceneFromString(text, base, sets);
+  };
+  try {
+    return load(o);
+  } catch (const SceneError& e) {
+    // A blend of a grippy curve's c1 with ice's c2 can be stiffer than the base scene's explicit
+    // wheel step allows, which the loader refuses at the road's key: that case runs at 10 µs.
+    if (e.key().rfind("road.", 0) != 0 && e.key().rfind("tire.", 0) != 0) throw;
+    o.push_back("sim.physics_step_s=1e-5");
+    return load(o);
+  }
 }
 
-int AnalyticCases() {
+int AnalyticCases(int ci_default = 30) {
   if (const char* n = std::getenv("BRAKELAB_IDENTIFIED_CASES")) return std::atoi(n);
-  return 30;
+  return ci_default;
 }
 
 enum class Vehicle { kQuarterCar, kCar };
@@ -120,12 +132,12 @@ enum class Vehicle { kQuarterCar, kCar };
 // wheel, pitch, load transfer), its identifiers dividing by the loads the ECU estimates through
 // the pitch (controller/wheel_load_estimator.h). `oracle` picks the sensors.
 void ExpectStopsWithin(Vehicle vehicle, const std::string& plant, int cases, uint64_t seed,
-                       bool oracle, double bound) {
+                       bool oracle, double bound, double v_min = 10.0, double v_max = 40.0) {
   std::mt19937_64 rng(seed);
   const std::vector<std::string> sensors = {std::string("sensors.oracle=") +
                                             (oracle ? "true" : "false")};
   for (int i = 0; i < cases; ++i) {
-    const Draw d = DrawCase(rng, i);
+    const Draw d = DrawCase(rng, i, v_min, v_max);
     SCOPED_TRACE(d.description);
     const RunResult r = vehicle == Vehicle::kCar
                             ? testing::RunCarScene(LoadDraw(d, plant, kCarBase, sensors))
@@ -145,10 +157,10 @@ TEST(IdentifiedReference, StopsWithinThreePercentOfTheIdealOnTheBulletPlantToo) 
 }
 
 TEST(IdentifiedReference, StopsTheCarWithinThreePercentOfTheIdealOnSurfacesItWasNeverGiven) {
-  ExpectStopsWithin(Vehicle::kCar, "analytic", 12, 20261220, true, 1.03);
+  ExpectStopsWithin(Vehicle::kCar, "analytic", AnalyticCases(12), 20261220, true, 1.03);
 }
 
-// The Bullet car's worst of 90 draws with oracle sensors is 1.027 (scenes/README.md, "The ECU"):
+// The Bullet car's worst of 90 draws with oracle sensors is 1.026 (scenes/README.md, "The ECU"):
 // a brake torque set between two steps re-plans the coming substep, so it acts in the next solve
 // as in the analytic plant. Before that it acted one step late, and the ECU's μ̂, read from a
 // torque one step ahead of ω, fell as the dither raised the slip (worst 1.36).
@@ -157,22 +169,32 @@ TEST(IdentifiedReference, StopsTheCarWithinThreePercentOfTheIdealOnTheBulletPlan
 }
 
 // On the ECU's own sensors (tone wheels through their observers, v̂ from the wheels alone) the
-// measured envelope is 1.052 (quarter car) and 1.069 (car) over 210 draws of each
-// (scenes/README.md, "The ECU"); the bound is that envelope, not the ≤ 1.05 asked of it.
-TEST(IdentifiedReference, HoldsTheQuarterCarUnlockedAndWithinSevenPercentOnItsOwnSensors) {
-  ExpectStopsWithin(Vehicle::kQuarterCar, "analytic", 12, 5150, false, 1.07);
+// measured envelope is 1.038 (quarter car) and 1.032 (car) over 210 draws of each, and 1.043 and
+// 1.046 over the θ × speed grid's corners (scenes/README.md, "The ECU"): the ≤ 1.05 asked.
+TEST(IdentifiedReference, HoldsTheQuarterCarUnlockedAndWithinFivePercentOnItsOwnSensors) {
+  ExpectStopsWithin(Vehicle::kQuarterCar, "analytic", AnalyticCases(12), 5150, false, 1.05);
 }
 
-TEST(IdentifiedReference, HoldsTheQuarterCarOnBulletUnlockedAndWithinSevenPercentOnItsOwnSensors) {
-  ExpectStopsWithin(Vehicle::kQuarterCar, "bullet", 4, 6061, false, 1.07);
+TEST(IdentifiedReference, HoldsTheQuarterCarOnBulletUnlockedAndWithinFivePercentOnItsOwnSensors) {
+  ExpectStopsWithin(Vehicle::kQuarterCar, "bullet", 4, 6061, false, 1.05);
 }
 
-TEST(IdentifiedReference, HoldsTheCarUnlockedAndWithinSevenPercentOnItsOwnSensors) {
-  ExpectStopsWithin(Vehicle::kCar, "analytic", 8, 8086, false, 1.07);
+TEST(IdentifiedReference, HoldsTheCarUnlockedAndWithinFivePercentOnItsOwnSensors) {
+  ExpectStopsWithin(Vehicle::kCar, "analytic", AnalyticCases(8), 8086, false, 1.05);
 }
 
-TEST(IdentifiedReference, HoldsTheCarOnBulletUnlockedAndWithinSevenPercentOnItsOwnSensors) {
-  ExpectStopsWithin(Vehicle::kCar, "bullet", 3, 4242, false, 1.07);
+TEST(IdentifiedReference, HoldsTheCarOnBulletUnlockedAndWithinFivePercentOnItsOwnSensors) {
+  ExpectStopsWithin(Vehicle::kCar, "bullet", 3, 4242, false, 1.05);
+}
+
+// Stops from 10–12 m/s, which random draws over 10–40 m/s seldom give: the brake onset is a
+// large share of the stop, and the tone wheel's edges are 4 ms apart. Starting λd at 0.1, the
+// onset's fit held dry cobblestone's wheels at a third of the peak slip, and the car reached
+// 1.066 on these draws' kind (docs/design.md §10, "Surface identification").
+TEST(IdentifiedReference, HoldsShortStopsWithinFivePercentOnItsOwnSensors) {
+  ExpectStopsWithin(Vehicle::kQuarterCar, "analytic", AnalyticCases(9), 1012, false, 1.05, 10.0,
+                    12.0);
+  ExpectStopsWithin(Vehicle::kCar, "analytic", AnalyticCases(9), 1012, false, 1.05, 10.0, 12.0);
 }
 
 TEST(IdentifiedReference, FindsTheNewOptimalSlipWithin150MsOfAMuJump) {

@@ -328,8 +328,9 @@ double PeakSlip(const std::function<double(double)>& mu) {
   return best;
 }
 
-SurfaceIdentifierDef ExactWheel() {
+SurfaceIdentifierDef ExactWheel(double start_slip = SurfaceIdentifierDef{}.start_slip) {
   SurfaceIdentifierDef def;
+  def.start_slip = start_slip;
   def.wheel_inertia_kgm2 = SyntheticWheel::kJ;
   def.wheel_radius_m = kR;
   def.normal_load_n = {SyntheticWheel::kFz};
@@ -348,7 +349,7 @@ TEST(SurfaceIdentifier, BrakesWithinOnePercentOfThePeakFrictionOfCurvesItWasNeve
       [&](double l) { return 0.7 * (0.4 * cobble(l) + 0.6 * snow(l)); }};
   for (size_t i = 0; i < curves.size(); ++i) {
     const auto& mu = curves[i];
-    SurfaceIdentifier id(ExactWheel(), 0, 0.1);
+    SurfaceIdentifier id(ExactWheel(), 0);
     SyntheticWheel wheel(mu);
     double lambda_d = 0.0;
     for (int k = 0; k * kTs < 0.3; ++k) lambda_d = wheel.Step(id);
@@ -365,7 +366,7 @@ TEST(SurfaceIdentifier, UsesNearlyThePeakFrictionOfTheNewSurface150MsAfterAMuJum
   // new curve: 0.15 s after the jump the friction used is within 3 % of the new maximum.
   const auto dry = Burckhardt(1.2801, 23.99, 0.52), snow = Burckhardt(0.1946, 94.129, 0.0646);
   for (const auto& [from, to] : {std::pair{dry, snow}, std::pair{snow, dry}}) {
-    SurfaceIdentifier id(ExactWheel(), 0, 0.1);
+    SurfaceIdentifier id(ExactWheel(), 0);
     SyntheticWheel wheel(from);
     for (int k = 0; k * kTs < 0.5; ++k) wheel.Step(id);
     wheel.set_mu(to);
@@ -375,13 +376,13 @@ TEST(SurfaceIdentifier, UsesNearlyThePeakFrictionOfTheNewSurface150MsAfterAMuJum
 }
 
 TEST(SurfaceIdentifier, KeepsTheInitialSlipUntilTheWheelBrakes) {
-  SurfaceIdentifier id(ExactWheel(), 0, 0.12);
+  SurfaceIdentifier id(ExactWheel(0.12), 0);
   for (int k = 0; k < 100; ++k) EXPECT_EQ(id.Update(0.0, 60.0, 20.0, kTs), 0.12);
 }
 
 TEST(SurfaceIdentifier, HoldsItsReferenceBelowTheGateSpeedBeforeAnyData) {
   // Below reference.min_speed_mps the slip estimate is meaningless: λd stays where it was.
-  SurfaceIdentifier id(ExactWheel(), 0, 0.12);
+  SurfaceIdentifier id(ExactWheel(0.12), 0);
   for (int k = 0; k < 100; ++k) EXPECT_EQ(id.Update(500.0, 4.0, 1.5, kTs), 0.12);
 }
 
@@ -389,7 +390,7 @@ TEST(SurfaceIdentifier, HoldsItsReferenceWhileTheEcuHoldsTheBrakeAndForThreeFilt
   // A release is a transient the ECU caused: data that would move λd (a free-rolling wheel, then
   // the re-apply's dive) leave it where it was until 3 τ after the hold ends.
   const auto dry = Burckhardt(1.2801, 23.99, 0.52);
-  SurfaceIdentifier id(ExactWheel(), 0, 0.1);
+  SurfaceIdentifier id(ExactWheel(), 0);
   SyntheticWheel wheel([&](double l) { return 0.9 * dry(l); });
   for (int k = 0; k * kTs < 0.2; ++k) wheel.Step(id);
   const double held = id.optimal_slip();
@@ -403,17 +404,17 @@ TEST(SurfaceIdentifier, HoldsItsReferenceWhileTheEcuHoldsTheBrakeAndForThreeFilt
 TEST(SurfaceIdentifier, StopsWhereTheToneWheelGivesFewerThanFiveEdgesPerMemory) {
   // v_gate = 2π · 5 R / (N T_mem (1 − 0.3)) on the ECU's own sensors; oracle: min_speed_mps.
   SurfaceIdentifierDef def = ExactWheel();
-  EXPECT_EQ(SurfaceIdentifier(def, 0, 0.1).gate_speed_mps(), def.min_speed_mps);
+  EXPECT_EQ(SurfaceIdentifier(def, 0).gate_speed_mps(), def.min_speed_mps);
   def.wheel_teeth = 48;
   const double expected = 2.0 * std::numbers::pi * 5.0 * kR / (48 * def.memory_s * 0.7);
-  EXPECT_NEAR(SurfaceIdentifier(def, 0, 0.1).gate_speed_mps(), expected, 1e-12);
+  EXPECT_NEAR(SurfaceIdentifier(def, 0).gate_speed_mps(), expected, 1e-12);
   EXPECT_GT(expected, def.min_speed_mps);
 }
 
 TEST(SurfaceIdentifier, HoldsTheMeanOfItsRecentReferenceBelowTheGate) {
   // Once v̂ falls below the gate λd goes to its centre's recent mean and stays there.
   const auto dry = Burckhardt(1.2801, 23.99, 0.52);
-  SurfaceIdentifier id(ExactWheel(), 0, 0.1);
+  SurfaceIdentifier id(ExactWheel(), 0);
   SyntheticWheel wheel([&](double l) { return 0.9 * dry(l); });
   double centre_sum = 0.0;
   int n = 0;
@@ -425,6 +426,21 @@ TEST(SurfaceIdentifier, HoldsTheMeanOfItsRecentReferenceBelowTheGate) {
   for (int k = 0; k < 200; ++k) below = id.Update(500.0, 4.0, 1.5, kTs);
   EXPECT_NEAR(below, centre_sum / n, 0.01);
   EXPECT_EQ(id.Update(500.0, 4.0, 1.5, kTs), below);
+}
+
+TEST(SurfaceIdentifier, HoldsBelowTheGateAMeanThatCarriesNoStartValue) {
+  // A stop whose gate comes 0.15 s after onset, from a start of 0.5 on dry asphalt (λ* 0.17):
+  // λd held below the gate is its centre's mean since the memory filled, not pulled up toward
+  // the start that an exponential mean begun at it would still hold a quarter of.
+  const auto dry = Burckhardt(1.2801, 23.99, 0.52);
+  SurfaceIdentifier id(ExactWheel(0.5), 0);
+  SyntheticWheel wheel([&](double l) { return 0.9 * dry(l); });
+  for (int k = 0; k * kTs < 0.15; ++k) wheel.Step(id);
+  const double last = id.centre_slip();
+  double below = 0.0;
+  for (int k = 0; k < 200; ++k) below = id.Update(500.0, 4.0, 1.5, kTs);
+  EXPECT_LT(below, last + 0.03);
+  EXPECT_LT(below, 0.25);
 }
 
 TEST(SurfaceIdentifier, RefusesASlipRangeThatIsEmpty) {
