@@ -53,8 +53,7 @@ SpeedEstimator::SpeedEstimator(const SensorDef& def, int wheels)
     : def_(def),
       wheels_(wheels),
       history_(wheels, std::vector<double>(kHistory, 0.0)),
-      unbraked_for_s_(wheels, 0.0),
-      spun_up_(wheels, 0) {}
+      unbraked_for_s_(wheels, 0.0) {}
 
 void SpeedEstimator::Reset() {
   primed_ = false;
@@ -69,7 +68,6 @@ void SpeedEstimator::Reset() {
   release_turn_ = 0;
   releases_ = 0;
   std::fill(unbraked_for_s_.begin(), unbraked_for_s_.end(), 0.0);
-  std::fill(spun_up_.begin(), spun_up_.end(), 0);
   count_ = 0;
 }
 
@@ -86,7 +84,6 @@ bool SpeedEstimator::FreeRolling(int i, const EstimatorWheel& w, const FreeTest&
   const bool braked =
       w.brake_torque_nm > kFreeTorqueFraction * w.normal_load_n * def_.wheel_radius_m;
   unbraked_for_s_[i] = braked ? 0.0 : unbraked_for_s_[i] + period_s;
-  if (braked) spun_up_[i] = 0;
   if (braked || w.reading_speed_mps <= 0.0) return false;
   // Free: over the last few edge intervals the reading fell no slower than the car decelerates
   // (less a tolerance). A wheel spinning up after its brake let go rises at hundreds of m/s²;
@@ -102,17 +99,14 @@ bool SpeedEstimator::FreeRolling(int i, const EstimatorWheel& w, const FreeTest&
   const double then = h[static_cast<size_t>((count_ - n) % kHistory)];
   const bool rising =
       w.reading_speed_mps - then > n * period_s * (test.a_pred_mps2 + kFreeAccelTolerance_mps2);
-  // A rise seen since the brake let go counts even while the window still reaches into the
-  // braking phase (a wheel on a grippy road has spun up before the lag has passed).
-  if (rising) spun_up_[i] = 1;
   const double settled_s = window_s + kReadingLagEdges * edge_s;
   if (rising || unbraked_for_s_[i] < settled_s) return false;
-  // A wheel that has not been seen spinning up since its brake let go rolls free only if it was
-  // near the ground speed already: at or above the lowest speed v̂'s drift bound allows. One
-  // still below it may not have begun to recover as far as its reading shows (on ice a released
-  // wheel spins up at a few m/s², which a window of a few edges cannot tell from the reading's
-  // steps), and anchoring on it would drop v̂ by the slip it still has.
-  if (spun_up_[i] || w.reading_speed_mps >= test.floor_mps) return true;
+  // A wheel rolls free if it is near the ground speed already: at or above the lowest speed v̂'s
+  // drift bound allows. One below it may not have recovered as far as its reading shows: on ice
+  // a released wheel spins up at a few m/s², which a window of a few edges cannot tell from the
+  // reading's steps, and its controller may brake it again halfway (a wheel seen rising and then
+  // flat was once taken for the ground speed, and dropped v̂ from 19.5 to 10.6 m/s on ice).
+  if (w.reading_speed_mps >= test.floor_mps) return true;
   // Unless it has been unbraked for longer than any road lets a wheel stay below the ground
   // speed (kMinMuSlope): then v̂ is what is wrong, as when the car yaws far enough that its
   // longitudinal speed falls faster than the tyre forces explain (the r vy term the model lacks)

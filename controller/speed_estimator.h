@@ -94,8 +94,7 @@ class SpeedEstimator {
   long releases_ = 0;
   std::vector<std::vector<double>> history_;  // each wheel's recent readings (a ring)
   std::vector<double> unbraked_for_s_;
-  std::vector<char> spun_up_;  // wheel i's reading rose faster than the car since its brake let go
-  long count_ = 0;             // periods since Reset
+  long count_ = 0;  // periods since Reset
 };
 
 // The ECU's sensors for `wheels` wheels: one WheelSpeedSensor and one angle observer each (the

@@ -256,6 +256,35 @@ TEST(SpeedEstimator, DoesNotTakeAFreeWheelBelowABrakedOneForTheGroundSpeed) {
   EXPECT_GT(LowestEstimateWithAFreeWheelBelowIt(7.0, 9.8, 1.0), 9.8);
 }
 
+TEST(SpeedEstimator, DoesNotTakeAWheelThatStopsRisingHalfwayForTheGroundSpeed) {
+  // On ice a released wheel spins back up at a few m/s² at the rim: one at half the car's speed
+  // rises for 0.1 s and then reads flat (its controller's brake back on, the reading's steps). Its
+  // rise alone does not make it the ground speed: it is far below what v̂'s drift bound allows,
+  // and not unbraked long enough for the time test, so v̂ stays with the braked wheels at 18 m/s.
+  SensorDef def;
+  def.normal_load_n.assign(4, def.mass_kg * 9.8 / 4);
+  def.wheel_x_m.assign(4, 0.0);
+  def.wheel_y_m.assign(4, 0.0);
+  SpeedEstimator e(def, 4);
+  std::vector<EstimatorWheel> w(4);
+  for (EstimatorWheel& x : w) {
+    x.reading_speed_mps = x.ground_speed_mps = 20.0;
+    x.normal_load_n = def.normal_load_n[0];
+  }
+  e.Update(0.0, w, std::nullopt, kTs);
+  for (int i = 1; i < 4; ++i) {
+    w[i].reading_speed_mps = w[i].ground_speed_mps = 18.0;
+    w[i].brake_torque_nm = 100.0;
+  }
+  double lowest = 20.0;
+  for (int k = 1; k <= 140; ++k) {
+    const double reading = 10.0 + 4.0 * std::min(k, 100) * kTs;
+    w[0].reading_speed_mps = w[0].ground_speed_mps = reading;
+    lowest = std::min(lowest, e.Update(k * kTs, w, std::nullopt, kTs));
+  }
+  EXPECT_GT(lowest, 19.0);
+}
+
 TEST(SpeedEstimator, NeverGoesNegative) {
   SensorDef def;
   SpeedEstimator e(def, 1);
