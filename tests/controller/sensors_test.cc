@@ -215,21 +215,34 @@ TEST(SpeedEstimator, LearnsAnAccelerometerBiasAtItsFirstReAnchoring) {
   }
 }
 
+// Four wheels at the CG of a car of the nominal mass, v̂ primed at `v_mps` by all four reading
+// it; no tyre force and no brake until a test sets them.
+struct PrimedFourWheels {
+  static SensorDef Def() {
+    SensorDef def;
+    def.normal_load_n.assign(4, def.mass_kg * 9.8 / 4);
+    def.wheel_x_m.assign(4, 0.0);
+    def.wheel_y_m.assign(4, 0.0);
+    return def;
+  }
+  explicit PrimedFourWheels(double v_mps) : e(Def(), 4), w(4) {
+    for (EstimatorWheel& x : w) {
+      x.reading_speed_mps = x.ground_speed_mps = v_mps;
+      x.normal_load_n = Def().normal_load_n[0];
+    }
+    e.Update(0.0, w, std::nullopt, kTs);
+  }
+  SpeedEstimator e;
+  std::vector<EstimatorWheel> w;
+};
+
 // Four unbraked wheels with no tyre force (a car coasting) reading `slow_mps` while v̂ starts at
 // 10 m/s; wheels 1–3 instead read `others_mps` under a light brake when it is positive. Returns
 // the lowest v̂ over `t_end_s`.
 double LowestEstimateWithAFreeWheelBelowIt(double slow_mps, double others_mps, double t_end_s) {
-  SensorDef def;
-  def.normal_load_n.assign(4, def.mass_kg * 9.8 / 4);
-  def.wheel_x_m.assign(4, 0.0);
-  def.wheel_y_m.assign(4, 0.0);
-  SpeedEstimator e(def, 4);
-  std::vector<EstimatorWheel> w(4);
-  for (EstimatorWheel& x : w) {
-    x.reading_speed_mps = x.ground_speed_mps = 10.0;
-    x.normal_load_n = def.normal_load_n[0];
-  }
-  e.Update(0.0, w, std::nullopt, kTs);
+  PrimedFourWheels car(10.0);
+  SpeedEstimator& e = car.e;
+  std::vector<EstimatorWheel>& w = car.w;
   for (int i = 0; i < 4; ++i) {
     const bool braked = i > 0 && others_mps > 0.0;
     w[i].reading_speed_mps = w[i].ground_speed_mps = braked ? others_mps : slow_mps;
@@ -261,17 +274,9 @@ TEST(SpeedEstimator, DoesNotTakeAWheelThatStopsRisingHalfwayForTheGroundSpeed) {
   // rises for 0.1 s and then reads flat (its controller's brake back on, the reading's steps). Its
   // rise alone does not make it the ground speed: it is far below what v̂'s drift bound allows,
   // and not unbraked long enough for the time test, so v̂ stays with the braked wheels at 18 m/s.
-  SensorDef def;
-  def.normal_load_n.assign(4, def.mass_kg * 9.8 / 4);
-  def.wheel_x_m.assign(4, 0.0);
-  def.wheel_y_m.assign(4, 0.0);
-  SpeedEstimator e(def, 4);
-  std::vector<EstimatorWheel> w(4);
-  for (EstimatorWheel& x : w) {
-    x.reading_speed_mps = x.ground_speed_mps = 20.0;
-    x.normal_load_n = def.normal_load_n[0];
-  }
-  e.Update(0.0, w, std::nullopt, kTs);
+  PrimedFourWheels car(20.0);
+  SpeedEstimator& e = car.e;
+  std::vector<EstimatorWheel>& w = car.w;
   for (int i = 1; i < 4; ++i) {
     w[i].reading_speed_mps = w[i].ground_speed_mps = 18.0;
     w[i].brake_torque_nm = 100.0;
