@@ -36,8 +36,8 @@ constexpr double kMinScaleLearning_mps = 2.0;
 // quantisation (about 1 % of v at 48 teeth and 1 kHz) is the larger error.
 constexpr double kMinReleaseBound_mps = 0.1;
 // The lowest speed v̂'s drift bound allows, less the reading's quantisation (about 1 % of v at 48
-// teeth and 1 kHz, twice over) and kMinReleaseBound_mps: where a wheel that was never seen
-// spinning up may still be taken for the ground speed.
+// teeth and 1 kHz, twice over) and kMinReleaseBound_mps: where an unbraked wheel that no longer
+// rises may be taken for the ground speed.
 constexpr double kAnchorTolerance = 0.02;
 // The smallest initial slope dμ/dλ of any road the ECU is built for: the Burckhardt presets give
 // c1 c2 − c3 = 8.2 (dry cobblestone) to 30 (dry asphalt) at θ = 1, half that at θ = 0.5; this is

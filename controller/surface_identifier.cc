@@ -184,8 +184,8 @@ double SurfaceIdentifier::Update(double brake_torque_nm, double omega_radps, dou
       local_ = Local{};
       misses_ = 0;
       rise_floor_ = 0.0;
-      settled_sum_ = settled_weight_ =
-          0.0;  // the old surface's λd is no mean to hold on the new one
+      // The old surface's λd is no mean to hold on the new one.
+      settled_sum_ = settled_weight_ = 0.0;
     }
   }
   // μ̂ less the last fit's inertia term: what the local line reads.
