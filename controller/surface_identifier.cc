@@ -74,8 +74,7 @@ double SurfaceIdentifier::Knee(double a, double b, double c) const {
 SurfaceIdentifier::SurfaceIdentifier(const SurfaceIdentifierDef& def, int wheel)
     : def_(def),
       static_fz_n_(def.normal_load_n.at(
-          std::min<size_t>(static_cast<size_t>(wheel), def.normal_load_n.size() - 1))),
-      initial_slip_(def.start_slip) {
+          std::min<size_t>(static_cast<size_t>(wheel), def.normal_load_n.size() - 1))) {
   ValidateSurfaceIdentifierDef(def);
   gate_mps_ = def.min_speed_mps;
   if (def.wheel_teeth > 0) {
@@ -99,7 +98,7 @@ void SurfaceIdentifier::Reset() {
   best_ = -1;
   misses_ = 0;
   rise_wait_s_ = rise_floor_ = hold_left_s_ = 0.0;
-  peak_ = centre_ = slip_ = initial_slip_;
+  peak_ = centre_ = slip_ = def_.start_slip;
   settled_sum_ = settled_weight_ = 0.0;
   reached_ = 0.0;
   phase_ = 0.0;
@@ -284,7 +283,7 @@ double SurfaceIdentifier::Update(double brake_torque_nm, double omega_radps, dou
   // segment puts its knee anywhere, and on the ECU's own sensors the onset's transient put it
   // at 0.06 on dry cobblestone (λ* 0.4), where the wheel then stayed for 80 ms at 60 % of μ.
   reached_ = std::max(reached_, lambda_f_);
-  if (reached_ < initial_slip_) peak_ = std::max(peak_, initial_slip_);
+  if (reached_ < def_.start_slip) peak_ = std::max(peak_, def_.start_slip);
   const double step = def_.slip_rate_ps * period_s * centre_;
   centre_ += std::clamp(peak_ - centre_, -step, step);
   // The mean starts once the memory has filled: the start value and the onset's sweep are no

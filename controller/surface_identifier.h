@@ -118,7 +118,6 @@ class SurfaceIdentifier {
   SurfaceIdentifierDef def_;
   double static_fz_n_;  // F̂z at rest, def.normal_load_n's
   double fz_n_ = 0.0;   // F̂z now
-  double initial_slip_;
   std::array<double, kShapes> shape_{};
   std::array<Fit, kShapes> fit_{};
   Local local_;

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <sstream>
@@ -177,8 +178,13 @@ void ExpectNoCoastOnSplitMu(const std::string& plant, int cases, std::uint64_t s
     const Scene s =
         LoadScene(std::string(BRAKELAB_SOURCE_DIR) + "/scenes/car_dry_100kmh.toml", sets);
     ASSERT_FALSE(s.run.sensors.oracle);
-    EXPECT_LE(LongestCoastWithEveryBrakeReleased(testing::RunCarScene(s), s.run.stop_speed_mps),
-              0.6);
+    const double coast_s =
+        LongestCoastWithEveryBrakeReleased(testing::RunCarScene(s), s.run.stop_speed_mps);
+    // BRAKELAB_ECU_ENVELOPE_VERBOSE=1 prints each draw's longest coast (docs/design.md §10).
+    if (std::getenv("BRAKELAB_ECU_ENVELOPE_VERBOSE")) {
+      std::printf("coast %.3f s: %s\n", coast_s, os.str().c_str());
+    }
+    EXPECT_LE(coast_s, 0.6);
   }
 }
 

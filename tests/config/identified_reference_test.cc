@@ -189,8 +189,8 @@ TEST(IdentifiedReference, HoldsTheCarOnBulletUnlockedAndWithinFivePercentOnItsOw
 
 // Stops from 10–12 m/s, which random draws over 10–40 m/s seldom give: the brake onset is a
 // large share of the stop, and the tone wheel's edges are 4 ms apart. Starting λd at 0.1, the
-// onset's fit held dry cobblestone's wheels at a third of the peak slip, and the car reached
-// 1.066 on these draws' kind (docs/design.md §10, "Surface identification").
+// onset's fit held dry cobblestone's wheels at a third of the peak slip (docs/design.md §10,
+// "Surface identification").
 TEST(IdentifiedReference, HoldsShortStopsWithinFivePercentOnItsOwnSensors) {
   ExpectStopsWithin(Vehicle::kQuarterCar, "analytic", AnalyticCases(9), 1012, false, 1.05, 10.0,
                     12.0);
