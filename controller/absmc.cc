@@ -54,8 +54,10 @@ class Absmc final : public BrakeController {
     const double u = (-(def_.k1 + def_.k2) * e1_dot - fg.f * theta_hat_ - d_hat + m.slip_ref_accel -
                       def_.rho1 * s - (def_.rho2 + delta_hat_) * gs) /
                      fg.g;
-    const double tb_next = std::clamp(tb_ + u * ts, 0.0, def_.max_torque_nm);
-    const double u_applied = (tb_next - tb_) / ts;
+    // Tb' = u, held within reach of the torque the brake delivers (brake_controller.h).
+    const double base = IntegrationBaseNm(tb_, m.brake_torque_nm);
+    const double tb_next = std::clamp(base + u * ts, 0.0, def_.max_torque_nm);
+    const double u_applied = (tb_next - base) / ts;
     tb_ = tb_next;
 
     // Adaptation (paper eq. 34; δ̂ law as derived in controller/README.md), with projection.

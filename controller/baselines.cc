@@ -23,7 +23,8 @@ class BangBang final : public BrakeController {
     const double sigma = slip < m.slip_ref ? 1.0 : -1.0;
     const double target = sigma * def_.rate_nmps;
     r_ = target + (r_ - target) * std::exp(-ts / def_.lag_s);
-    tb_ = std::clamp(tb_ + r_ * ts, 0.0, def_.max_torque_nm);
+    // Within reach of the torque the brake delivers (brake_controller.h).
+    tb_ = std::clamp(IntegrationBaseNm(tb_, m.brake_torque_nm) + r_ * ts, 0.0, def_.max_torque_nm);
     diag_.valid = true;
     diag_.slip = slip;
     diag_.u = r_;

@@ -4,6 +4,7 @@
 #ifndef BRAKELAB_CONTROLLER_BRAKE_CONTROLLER_H_
 #define BRAKELAB_CONTROLLER_BRAKE_CONTROLLER_H_
 
+#include <algorithm>
 #include <limits>
 #include <optional>
 #include <string>
@@ -71,6 +72,20 @@ struct RejectedOutputs {
 // `valve` column spells them: build (inlet open, outlet closed), hold (both closed), dump (outlet
 // open, inlet closed).
 enum class ValveMode : int { kDump = -1, kHold = 0, kBuild = 1 };
+
+// Anti-windup for the controllers that integrate a torque rate (ABSMC's Tb' = u, bang-bang's
+// ramp): the command they continue from is their last one, but never more than kMaxCommandLeadNm
+// from the torque the brake delivers. On an ideal torque brake the two are the same number. A
+// brake that lags its command (a hydraulic caliper, 3 ms late and rate-limited) would otherwise
+// let the command run hundreds of N·m ahead of it, and the wheel lock before the command came
+// back; continuing from the delivered torque itself would stall a small rate inside the pressure
+// controller's band (±1 bar, 25 N·m at the defaults), which answers a demand that close with a
+// hold.
+inline constexpr double kMaxCommandLeadNm = 50.0;
+inline double IntegrationBaseNm(double last_command_nm, double delivered_nm) {
+  return std::clamp(last_command_nm, delivered_nm - kMaxCommandLeadNm,
+                    delivered_nm + kMaxCommandLeadNm);
+}
 
 class BrakeController {
  public:

@@ -78,6 +78,10 @@ double ControlLoop::Advance(BrakeMeasurement m) {
   // drives the valves; a torque demand (every other controller's, and the ECU's own during a
   // release and its re-apply) goes through the actuator's shaping and the pressure controller.
   if (valves_ && !paused()) return hydraulic_->AdvanceValves(*valves_);
+  // A release lets the wheel go: the outlet opens and stays open. The pressure controller would
+  // hold the caliper within its band of zero, about 25 N·m at the defaults, which is more than
+  // the speed estimator allows a wheel it takes for the ground speed (speed_estimator.h).
+  if (released_) return hydraulic_->AdvanceValves(ValveMode::kDump);
   const double demand = released_ ? 0.0 : valves_ ? release_torque_nm_ : command_nm_;
   return hydraulic_->AdvanceTorque(actuator_.Advance(demand, def_.physics_step_s));
 }
@@ -90,8 +94,13 @@ bool ControlLoop::Prepare(const BrakeMeasurement& m) {
                   reapplied_s_ < kMaxReapply_s;
     if (reapplying_ && def_.wheel_inertia_kgm2 > 0.0) {
       const double error_radps = m.omega_radps - ratio_before_ * m.v_mps;
+      // At most twice T₀: the road held the wheel at T₀, so T₀ more decelerates it back about as
+      // fast as the tyre spun it up. Uncapped, a wheel that recovered far (on ice, 3.6 rad/s)
+      // got ten times the road's torque, which a hydraulic caliper, 3 ms late and slow to dump,
+      // delivered after the wheel had passed its ratio: it dived to slip 0.4 and locked.
       command_nm_ =
-          std::max(held_command_nm_ + def_.wheel_inertia_kgm2 * error_radps / kReapplyTime_s, 0.0);
+          std::clamp(held_command_nm_ + def_.wheel_inertia_kgm2 * error_radps / kReapplyTime_s, 0.0,
+                     kMaxReapplyFactor * held_command_nm_);
     }
   }
   if (!paused()) last_ratio_ = ratio;

@@ -48,7 +48,8 @@ class ControlLoop {
   // has settled, instead of answering a slip step it did not cause. The re-applied torque is the
   // last command T₀, the slip equilibrium before the release, plus a servo on the wheel's speed
   // toward the ratio it had (docs/design.md §10, "Releases"):
-  //   T = max(T₀ + J (ω − r₀ v) / kReapplyTime_s, 0),   r₀ = ω/v before the release,
+  //   T = clamp(T₀ + J (ω − r₀ v) / kReapplyTime_s, 0, kMaxReapplyFactor T₀),
+  // r₀ = ω/v before the release,
   // so J ω' = R Fx − T ≈ −J (ω − r₀ v)/kReapplyTime_s near T₀: the wheel returns to its slip in a
   // few kReapplyTime_s whatever the curve's slope there. With T₀ alone it returns only as fast as
   // the tyre's force grows, which on a flat peak (cobblestone, λ* ≈ 0.4) takes 50 ms. A
@@ -63,6 +64,7 @@ class ControlLoop {
   bool paused() const { return released_ || reapplying_; }
   static constexpr double kMaxReapply_s = 0.05;
   static constexpr double kReapplyTime_s = 0.008;
+  static constexpr double kMaxReapplyFactor = 2.0;  // the re-apply's torque ≤ this × T₀
 
   double command_nm() const { return command_nm_; }
   double torque_nm() const { return hydraulic_ ? hydraulic_->torque_nm() : actuator_.torque_nm(); }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "brakelab/common/config_error.h"
 
@@ -67,6 +68,17 @@ void ValidateHydraulicDef(const HydraulicDef& def) {
   RequirePositive(def.front_caliper_factor_m3, k + "front_caliper_factor_m3");
   RequirePositive(def.rear_caliper_factor_m3, k + "rear_caliper_factor_m3");
   RequireNonNegative(def.pressure_band_pa, k + "pressure_band_pa");
+  // The pressure controller holds a demand within its band of the pressure, and a controller that
+  // integrates a torque rate leads the caliper by at most kMaxCommandLeadNm (brake_controller.h):
+  // a band as wide in torque would hold its small rates for good.
+  const double caliper_m3 = std::max(def.front_caliper_factor_m3, def.rear_caliper_factor_m3);
+  if (!(def.pressure_band_pa * def.pad_mu * caliper_m3 < kMaxCommandLeadNm)) {
+    throw ConfigError(k + "pressure_band_pa",
+                      "a number whose torque at the larger caliper (pad_mu × caliper factor × "
+                      "band) is below " +
+                          std::to_string(std::lround(kMaxCommandLeadNm)) +
+                          " N·m, the lead a torque command may keep on its brake");
+  }
 }
 
 HydraulicModulator::HydraulicModulator(const HydraulicDef& def, double step_s, bool rear_axle)

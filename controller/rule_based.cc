@@ -73,7 +73,7 @@ RuleBasedAbs::RuleBasedAbs(const RuleBasedDef& def) : def_(def) { ValidateRuleBa
 
 void RuleBasedAbs::Reset() {
   first_ = true;
-  omega_prev_ = v_prev_ = 0.0;
+  omega_prev_ = v_prev_ = t_prev_s_ = 0.0;
   a_w_ = a_v_ = slip_ = 0.0;
   phase_ = 1;  // both variants start by building (Bosch phase 1, five-phase phase 1)
   in_phase_s_ = 0.0;
@@ -206,6 +206,18 @@ ValveMode RuleBasedAbs::ModeOf(int phase, double period_s) {
 }
 
 double RuleBasedAbs::Compute(const BrakeMeasurement& m, double period_s) {
+  // A gap since the last call is an ECU release and its re-apply (control_loop.h): the loop
+  // brought the wheel back to its ratio and the brake to its torque before the release, without
+  // this controller. A difference of ω across the gap is the wheel's spin-up, not its
+  // acceleration now (it read as +A, a high-μ build, and locked the wheel on ice), so the filters
+  // start again. The Bosch cycle resumes in its hold after a dump (phase 4), which watches the
+  // wheel: a re-acceleration leads to the pulses, a slip still past λ1 after the hold to a dump;
+  // the five-phase cycle resumes in its slow apply.
+  if (!first_ && m.t_s - t_prev_s_ > 1.5 * period_s) {
+    first_ = true;
+    Enter(def_.variant == RuleBasedVariant::kBosch ? int{kHoldRecover} : int{kApplySlow});
+  }
+  t_prev_s_ = m.t_s;
   slip_ = BrakingSlip(m.v_mps, m.omega_radps, def_.wheel_radius_m, def_.slip_speed_floor_mps);
   // The wheel's circumferential and the vehicle's acceleration: backward differences of the
   // ECU's ω and v̂ over the period, low-passed (exact discretisation of 1/(τ s + 1)).

@@ -72,6 +72,7 @@ class RuleBasedAbs final : public BrakeController {
   RuleBasedDef def_;
   bool first_ = true;
   double omega_prev_ = 0.0, v_prev_ = 0.0;
+  double t_prev_s_ = 0.0;  // the last call's m.t_s
   double a_w_ = 0.0, a_v_ = 0.0, slip_ = 0.0;
   int phase_ = 1;
   double in_phase_s_ = 0.0;

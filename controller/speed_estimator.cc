@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 #include "brakelab/common/config_error.h"
@@ -46,6 +48,10 @@ constexpr double kAnchorTolerance = 0.02;
 // after ln(1/kAnchorTolerance) time constants τ = J v / (R² μ'(0) Fz) its reading is within
 // kAnchorTolerance of the ground speed whether or not the reading showed the rise.
 constexpr double kMinMuSlope = 2.0;
+// The longest a released wheel's brake may take to let go before the release ends anyway: a
+// hydraulic caliper at full pressure (120 bar) takes about 175 ms to fall below the free-rolling
+// torque (controller/README.md, "Hydraulic brakes": the outlet's rate cap, then its τ).
+constexpr double kMaxLetGo_s = 0.2;
 
 }  // namespace
 
@@ -218,9 +224,18 @@ double SpeedEstimator::Update(double t_s, std::span<const EstimatorWheel> wheels
     if (free && i == released_) released_free = true;
   }
   ++count_;
-  // A release ends once its wheel rolls free (v̂ anchors on it) or after release_max_s (then
-  // the wheel can only pull v̂ up: it may still be recovering, on ice or in the air).
-  if (released_ >= 0 && (released_free || t_s - release_t_s_ >= def_.release_max_s)) {
+  // A release ends once its wheel rolls free (v̂ anchors on it) or once it has rolled unbraked
+  // for release_max_s (then the wheel can only pull v̂ up: it may still be recovering, on ice or
+  // in the air). The time its brake takes to let go comes on top, up to kMaxLetGo_s: a hydraulic
+  // caliper's outlet empties it exponentially (τ 30 ms at the defaults), and a release that
+  // ended while it still held 50 N·m never anchored, so the releases came back every
+  // release_gap_s, each dumping the caliper into a low-pressure accumulator that then filled.
+  const double released_s = t_s - release_t_s_;
+  const bool expired =
+      released_ >= 0 && ((released_s >= def_.release_max_s &&
+                          unbraked_for_s_[released_] >= def_.release_max_s - 0.5 * period_s) ||
+                         released_s >= def_.release_max_s + kMaxLetGo_s);
+  if (released_ >= 0 && (released_free || expired)) {
     if (released_free) {
       Anchor(t_s, wheels[released_].reading_speed_mps, v_pred, true);
     } else {

@@ -17,7 +17,8 @@
 //   otherwise v̂ = v̂⁻.
 // The drift bound B grows by Ts times the fused bound and resets at every anchor. Once B
 // exceeds ε v̂ (ε: the slip error the ECU accepts) the ECU releases one wheel's brake (rear wheels
-// first, alternating) until it rolls free, takes v̂ from it, and corrects k̂ and b̂ by the error
+// first, alternating) until it rolls free (for at most release_max_s unbraked, after the time its
+// brake takes to let go), takes v̂ from it, and corrects k̂ and b̂ by the error
 // it found since the last anchor. So neither a wrong nominal mass nor an accelerometer bias can
 // run v̂ away: their error is bounded by B ≤ ε v̂ between anchors.
 #ifndef BRAKELAB_CONTROLLER_SPEED_ESTIMATOR_H_

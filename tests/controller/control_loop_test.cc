@@ -63,8 +63,10 @@ struct ReapplyCase {
                      def.wheel_inertia_kgm2 = 0.7;
                      return def;
                    }()};
-  BrakeMeasurement braked = At(0.9 * 20.0 / 0.33), spun = At(20.0 / 0.33);
-  // T₀ + J (ω − r₀ v)/τr for the free-rolling wheel.
+  // Braked at slip 0.1, then spun up halfway back (spun) or all the way (far).
+  BrakeMeasurement braked = At(0.9 * 20.0 / 0.33), spun = At(0.95 * 20.0 / 0.33),
+                   far = At(20.0 / 0.33);
+  // T₀ + J (ω − r₀ v)/τr for the wheel spun up halfway: 665 N·m, below the cap of 2 T₀.
   double servo_nm =
       400.0 + 0.7 * (spun.omega_radps - braked.omega_radps) / ControlLoop::kReapplyTime_s;
   static BrakeMeasurement At(double omega_radps) {
@@ -91,6 +93,21 @@ TEST(ControlLoop, ReappliesItsTorqueWithAServoBackToTheSpeedRatioBeforeTheReleas
   EXPECT_FALSE(c.loop.Prepare(c.braked));  // back at its ratio: the controller resumes
 }
 
+TEST(ControlLoop, ReappliesAWheelThatSpunUpFarWithAtMostTwiceItsTorqueBeforeTheRelease) {
+  // The servo would give 400 + 0.7 · 6.06 / 0.008 = 930 N·m: more than a hydraulic caliper can
+  // deliver before the wheel has passed its ratio.
+  ReapplyCase c;
+  c.loop.Reset();
+  c.loop.Prepare(c.braked);
+  c.loop.Advance(c.braked);
+  c.loop.Release(true);
+  c.loop.Prepare(c.far);
+  c.loop.Advance(c.far);
+  c.loop.Release(false);
+  EXPECT_TRUE(c.loop.Prepare(c.far));
+  EXPECT_DOUBLE_EQ(c.loop.Advance(c.far), ControlLoop::kMaxReapplyFactor * 400.0);
+}
+
 TEST(ControlLoop, KeepsTheTorqueBeforeTheFirstReleaseWhenAnotherComesDuringTheReapply) {
   ReapplyCase c;
   c.loop.Reset();
@@ -104,6 +121,24 @@ TEST(ControlLoop, KeepsTheTorqueBeforeTheFirstReleaseWhenAnotherComesDuringTheRe
     EXPECT_TRUE(c.loop.Prepare(c.spun));  // still re-applying
     EXPECT_NEAR(c.loop.Advance(c.spun), c.servo_nm, 1e-9) << release;
   }
+}
+
+TEST(ControlLoop, EmptiesAHydraulicCaliperForARelease) {
+  // A release opens the outlet and keeps it open: the caliper empties to nothing. Through the
+  // pressure controller it would stop within its band of zero (1 bar, 25 N·m), more than the
+  // speed estimator lets a wheel it takes for the ground speed carry.
+  ControlLoopDef def;
+  def.actuator.type = BrakeType::kHydraulic;
+  ControlLoop loop(std::make_unique<FixedController>(), def);
+  loop.Reset();
+  BrakeMeasurement m;
+  m.v_mps = 20.0;
+  m.omega_radps = 0.9 * 20.0 / 0.33;
+  for (int i = 0; i < 3000; ++i) loop.Advance(m);  // 0.3 s: the caliper at 400 N·m
+  ASSERT_NEAR(loop.torque_nm(), 400.0, 30.0);
+  loop.Release(true);
+  for (int i = 0; i < 3000; ++i) loop.Advance(m);  // 0.3 s: ten outlet time constants
+  EXPECT_LT(loop.torque_nm(), 0.1);
 }
 
 TEST(ControlLoop, RefusesAControlPeriodThatIsNotAWholeNumberOfPhysicsSteps) {

@@ -215,5 +215,19 @@ TEST(HydraulicModulator, RefusesDefinitionsOutsideTheirRulesNamingTheKey) {
   EXPECT_EQ(refused([](HydraulicDef&) {}), "accepted");
 }
 
+TEST(HydraulicModulator, RefusesABandWhoseTorqueReachesTheLeadATorqueCommandMayKeep) {
+  // 2 bar at the front caliper: 0.4 × 6.38e-4 m³ × 2e5 Pa = 51 N·m ≥ kMaxCommandLeadNm.
+  HydraulicDef d;
+  d.pressure_band_pa = 2e5;
+  try {
+    ValidateHydraulicDef(d);
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "brake.hydraulic.pressure_band_pa");
+  }
+  d.pressure_band_pa = 1.9e5;  // 48 N·m
+  EXPECT_NO_THROW(ValidateHydraulicDef(d));
+}
+
 }  // namespace
 }  // namespace brakelab

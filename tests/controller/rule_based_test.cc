@@ -33,12 +33,24 @@ class Wheel {
     return *abs_.Valves();
   }
   void SetSlip(double slip, double v_mps = 20.0) { omega_ = (1.0 - slip) * v_mps / kR; }
+  // The ECU holds the brake for `gap_s` (a speed-estimator release and its re-apply): the loop
+  // does not call the controller, and the wheel spins up to `slip`.
+  void Release(double gap_s, double slip) {
+    t_ += gap_s;
+    SetSlip(slip);
+  }
   const RuleBasedAbs& abs() const { return abs_; }
 
  private:
   RuleBasedAbs abs_;
   double omega_ = 20.0 / kR, t_ = 0.0;
 };
+
+RuleBasedDef FivePhase() {
+  RuleBasedDef d;
+  d.variant = RuleBasedVariant::kFivePhase;
+  return d;
+}
 
 // Phase 1 → 2 (−a) → 3 (λ1) → 4 (above −a after the shortest dump).
 void ReachTheHoldAfterADump(Wheel& w) {
@@ -128,10 +140,34 @@ TEST(RuleBasedAbs, StopsRegulatingBelowItsMinimumSpeed) {
   EXPECT_EQ(w.abs().phase(), 0);
 }
 
+TEST(RuleBasedAbs, ReadsNoAccelerationAcrossAnEcuReleaseAndHoldsWhenItResumes) {
+  Wheel w({});
+  w.Step(0.0);
+  w.Step(-40.0);
+  w.SetSlip(0.2);
+  w.Step(-40.0);
+  ASSERT_EQ(w.abs().phase(), 3);
+  // 100 ms released: from slip 0.2 to 0.02 is 3.6 m/s, which over one period would read as
+  // a_w = 3600 m/s², far past +A (a high-μ build).
+  w.Release(0.1, 0.02);
+  EXPECT_EQ(w.Step(0.0), ValveMode::kHold);
+  EXPECT_EQ(w.abs().phase(), 4);
+  EXPECT_EQ(w.abs().wheel_accel_mps2(), 0.0);
+}
+
+TEST(RuleBasedAbs, FivePhaseResumesFromAnEcuReleaseWithTheSlowApply) {
+  Wheel w(FivePhase());
+  w.Step(0.0);
+  w.Step(-8.0);
+  ASSERT_EQ(w.abs().phase(), 2);
+  w.Release(0.1, 0.02);
+  EXPECT_EQ(w.Step(0.0), ValveMode::kBuild);  // the first pulse of the slow apply
+  EXPECT_EQ(w.abs().phase(), 5);
+  EXPECT_EQ(w.abs().wheel_accel_mps2(), 0.0);
+}
+
 TEST(RuleBasedAbs, FivePhaseCyclesApplyReleaseHoldFastThenSlowApply) {
-  RuleBasedDef d;
-  d.variant = RuleBasedVariant::kFivePhase;
-  Wheel w(d);
+  Wheel w(FivePhase());
   w.Step(0.0);
   EXPECT_EQ(w.Step(-3.0), ValveMode::kBuild);  // x2 = −3 > −ε1 = −6
   EXPECT_EQ(w.Step(-8.0), ValveMode::kDump);   // past −ε1: release (phase 2)

@@ -290,6 +290,37 @@ TEST(SpeedEstimator, DoesNotTakeAWheelThatStopsRisingHalfwayForTheGroundSpeed) {
   EXPECT_GT(lowest, 19.0);
 }
 
+TEST(SpeedEstimator, GivesAReleasedBrakeTheTimeItTakesToLetGoAndThenAnchors) {
+  // A hydraulic caliper's outlet empties it exponentially, τ = 30 ms: from 1000 N·m it falls
+  // below the free-rolling torque (1 % of Fz R, 11 N·m) after 135 ms, longer than release_max_s
+  // = 80 ms. The quarter car's wheel stays at its slip while braked and rolls at the ground speed
+  // once the brake is off. A release timed from its start ended with the brake still at 70 N·m,
+  // anchored nothing, and came back every release_gap_s; one that waits for the brake anchors v̂
+  // once, on the ground speed.
+  SensorDef def;
+  const double fz = def.normal_load_n[0], free_nm = 0.01 * fz * def.wheel_radius_m;
+  SpeedEstimator e(def, 1);
+  std::vector<EstimatorWheel> w(1);
+  w[0].normal_load_n = fz;
+  double v = 25.0, released_s = 0.0, after_release = 1e9;
+  const double decel = 9.0, t0_nm = 1000.0;
+  for (int k = 0; k * kTs <= 2.5; ++k) {
+    const bool released = e.released_wheel() == 0;
+    released_s = released ? released_s + kTs : 0.0;
+    const double t_nm = released ? t0_nm * std::exp(-released_s / 0.03) : t0_nm;
+    const bool braked = t_nm > free_nm;
+    // The tyres carry 5 % more than the ECU's nominal mass explains: the bound grows.
+    w[0].force_n = braked ? 1.05 * def.mass_kg * decel : 0.0;
+    w[0].brake_torque_nm = t_nm;
+    w[0].ground_speed_mps = w[0].reading_speed_mps = braked ? 0.85 * v : v;
+    const double v_hat = e.Update(k * kTs, w, std::nullopt, kTs);
+    if (released) after_release = std::abs(v_hat - v);
+    v -= kTs * (braked ? decel : 0.0);
+  }
+  EXPECT_EQ(e.releases(), 1);
+  EXPECT_LT(after_release, 0.05);  // the last |v̂ − v| of the release: anchored on the free wheel
+}
+
 TEST(SpeedEstimator, NeverGoesNegative) {
   SensorDef def;
   SpeedEstimator e(def, 1);
