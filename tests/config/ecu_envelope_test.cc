@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "brakelab/config/registry.h"
+#include "brakelab/config/scene.h"
 #include "brakelab/config/scene_loader.h"
 #include "brakelab/tests/support/scene_run.h"
 #include "brakelab/tire/burckhardt_tire.h"
@@ -127,6 +129,66 @@ TEST(EcuEnvelope, HoldsTheCarsWheelsOutOfLockOnTheAnalyticPlant) {
 
 TEST(EcuEnvelope, HoldsTheCarsWheelsOutOfLockOnBullet) {
   ExpectTheEnvelope("car_dry_100kmh.toml", true, "bullet", 2, 20264);
+}
+
+// Every ABS in the registry that commands a torque (ABSMC with each observer, PID, bang-bang;
+// not the rule-based ABS, which drives the valves and whose open cases controller/README.md
+// lists), with nothing but the scene's `sensors.oracle = false`, on brakes of `brake_type`: no
+// wheel locks above 15 km/h and every stop ends. `only_type` (if not empty) keeps the controllers
+// of that controller.type. The draws are ExpectTheEnvelope's (a preset at θ in [0.5, 1] from 10
+// to 40 m/s, the true λ* as reference). SCOPED_TRACE gives each case as `--set` arguments.
+void ExpectEveryTorqueCommandingAbsUnlocked(const std::string& plant, const std::string& brake_type,
+                                            const std::string& only_type, int cases,
+                                            std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  int checked = 0;
+  for (const std::string& name : CompareNames()) {
+    for (const bool car : {false, true}) {
+      const std::string scene = car ? "car_dry_100kmh.toml" : "ndo_dry_asphalt_20.toml";
+      const Scene base = WithController(
+          LoadScene(std::string(BRAKELAB_SOURCE_DIR) + "/scenes/" + scene, {}), name);
+      const std::unique_ptr<ControlLoop> loop = BuildControlLoop(base);
+      if (!loop->controller().IsAbs() || loop->controller().Valves()) break;
+      if (!only_type.empty() && base.controller.type != only_type) break;
+      for (int i = 0; i < cases; ++i) {
+        Draw d = DrawCase(rng, car, false);
+        d.sets.push_back("sim.plant=\"" + plant + "\"");
+        d.sets.push_back("brake.type=\"" + brake_type + "\"");
+        d.sets.push_back("controller.type=\"" + base.controller.type + "\"");
+        if (base.controller.type == "absmc")
+          d.sets.push_back("controller.observer=\"" + name + "\"");
+        std::string sets;  // the whole case, to rerun it with `brakelab run --set`
+        for (const std::string& set : d.sets) sets += " --set '" + set + "'";
+        SCOPED_TRACE(name + (car ? " on the car: " : " on the quarter car: ") + d.description +
+                     ":" + sets);
+        const Outcome o = Run(scene, d.sets, car);
+        EXPECT_TRUE(o.summary.stopped);
+        EXPECT_FALSE(o.summary.wheel_locked);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 2 * cases);  // both vehicles, at least one controller
+}
+
+TEST(EcuEnvelope, HoldsEveryTorqueCommandingAbsOutOfLockOnTheAnalyticPlant) {
+  ExpectEveryTorqueCommandingAbsUnlocked("analytic", "torque", "", Cases(3), 20267);
+}
+
+TEST(EcuEnvelope, HoldsEveryTorqueCommandingAbsOutOfLockOnBullet) {
+  ExpectEveryTorqueCommandingAbsUnlocked("bullet", "torque", "", 1, 20268);
+}
+
+// The hydraulic brake lags its command (3 ms dead times, rate caps, an exponential dump): the
+// ABSMC's command once wound up hundreds of N·m ahead of the caliper and locked 8 of 30 draws
+// with oracle sensors (brake_controller.h, kMaxCommandLeadNm). PID and bang-bang still lock there
+// on some draws (controller/README.md, "Baselines").
+TEST(EcuEnvelope, HoldsTheAbsmcOutOfLockOnHydraulicBrakesOnTheAnalyticPlant) {
+  ExpectEveryTorqueCommandingAbsUnlocked("analytic", "hydraulic", "absmc", Cases(3), 20269);
+}
+
+TEST(EcuEnvelope, HoldsTheAbsmcOutOfLockOnHydraulicBrakesOnBullet) {
+  ExpectEveryTorqueCommandingAbsUnlocked("bullet", "hydraulic", "absmc", 1, 20270);
 }
 
 // The longest span, after the first 50 ms, over which the car rolled faster than `stop_mps`
