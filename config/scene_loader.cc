@@ -537,6 +537,7 @@ void ReadBrake(SceneRead& s) {
       hr.Number("inlet_dead_time_s", h.inlet_dead_time_s);
       hr.Number("outlet_dead_time_s", h.outlet_dead_time_s);
       hr.Number("caliper_compliance_m3_per_pa", h.caliper_compliance_m3_per_pa);
+      hr.Number("rear_caliper_compliance_m3_per_pa", h.rear_caliper_compliance_m3_per_pa);
       hr.Number("accumulator_volume_m3", h.accumulator_volume_m3);
       hr.Number("pump_rate_m3_per_s", h.pump_rate_m3_per_s);
       hr.Number("pad_mu", h.pad_mu);

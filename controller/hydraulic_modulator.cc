@@ -61,6 +61,7 @@ void ValidateHydraulicDef(const HydraulicDef& def) {
   RequireInRange(def.inlet_dead_time_s, 0.0, kMaxDeadTime_s, k + "inlet_dead_time_s");
   RequireInRange(def.outlet_dead_time_s, 0.0, kMaxDeadTime_s, k + "outlet_dead_time_s");
   RequirePositive(def.caliper_compliance_m3_per_pa, k + "caliper_compliance_m3_per_pa");
+  RequirePositive(def.rear_caliper_compliance_m3_per_pa, k + "rear_caliper_compliance_m3_per_pa");
   RequirePositive(def.accumulator_volume_m3, k + "accumulator_volume_m3");
   RequireNonNegative(def.pump_rate_m3_per_s, k + "pump_rate_m3_per_s");
   RequirePositive(def.pad_mu, k + "pad_mu");
@@ -86,6 +87,8 @@ HydraulicModulator::HydraulicModulator(const HydraulicDef& def, double step_s, b
       step_s_((RequirePositive(step_s, "sim.physics_step_s"), step_s)),
       gain_nm_per_pa_(def.pad_mu *
                       (rear_axle ? def.rear_caliper_factor_m3 : def.front_caliper_factor_m3)),
+      compliance_m3_per_pa_(rear_axle ? def.rear_caliper_compliance_m3_per_pa
+                                      : def.caliper_compliance_m3_per_pa),
       inlet_queue_(DelaySteps(def.inlet_dead_time_s, step_s)),
       outlet_queue_(DelaySteps(def.outlet_dead_time_s, step_s)) {
   Reset();
@@ -121,7 +124,7 @@ void HydraulicModulator::Step(State& s, double t_s, bool inlet_open, bool outlet
   s.accumulator_m3 = std::max(0.0, s.accumulator_m3 - def_.pump_rate_m3_per_s * h);
   if (!inlet_open && !outlet_open) return;  // hold: the caliper is shut off, p is exactly held
   const double p_mc = MasterPressureAt(t_s + h);
-  const double c = def_.caliper_compliance_m3_per_pa;
+  const double c = compliance_m3_per_pa_;
   if (inlet_open && !outlet_open) {
     s.pressure_pa =
         Approach(s.pressure_pa, p_mc, def_.build_rate_pa_per_s, def_.build_time_constant_s, h);

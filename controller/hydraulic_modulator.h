@@ -28,12 +28,15 @@ struct HydraulicDef {
   double inlet_dead_time_s = 0.003;     // brake.hydraulic.inlet_dead_time_s
   double outlet_dead_time_s = 0.003;    // brake.hydraulic.outlet_dead_time_s
   double caliper_compliance_m3_per_pa = 1.5e-13;  // brake.hydraulic.caliper_compliance_m3_per_pa
-  double accumulator_volume_m3 = 4e-6;            // brake.hydraulic.accumulator_volume_m3
-  double pump_rate_m3_per_s = 3e-6;               // brake.hydraulic.pump_rate_m3_per_s
-  double pad_mu = 0.4;                            // brake.hydraulic.pad_mu
-  double front_caliper_factor_m3 = 6.38e-4;       // brake.hydraulic.front_caliper_factor_m3: 2 A r
-  double rear_caliper_factor_m3 = 2.61e-4;        // brake.hydraulic.rear_caliper_factor_m3: 2 A r
-  double pressure_band_pa = 1e5;  // brake.hydraulic.pressure_band_pa: controller's hold
+  // brake.hydraulic.rear_caliper_compliance_m3_per_pa: the rear caliper's, whose one 38 mm piston
+  // has (38/57)² = 0.444 of the front's area and takes that share of its fluid per bar
+  double rear_caliper_compliance_m3_per_pa = 6.66e-14;
+  double accumulator_volume_m3 = 4e-6;       // brake.hydraulic.accumulator_volume_m3
+  double pump_rate_m3_per_s = 3e-6;          // brake.hydraulic.pump_rate_m3_per_s
+  double pad_mu = 0.4;                       // brake.hydraulic.pad_mu
+  double front_caliper_factor_m3 = 6.38e-4;  // brake.hydraulic.front_caliper_factor_m3: 2 A r
+  double rear_caliper_factor_m3 = 2.61e-4;   // brake.hydraulic.rear_caliper_factor_m3: 2 A r
+  double pressure_band_pa = 1e5;             // brake.hydraulic.pressure_band_pa: controller's hold
 };
 
 void ValidateHydraulicDef(const HydraulicDef& def);  // throws ConfigError naming brake.hydraulic.*
@@ -76,6 +79,7 @@ class HydraulicModulator {
   HydraulicDef def_;
   double step_s_;
   double gain_nm_per_pa_;
+  double compliance_m3_per_pa_;  // this axle's caliper's
   double pressure_pa_ = 0.0;
   double accumulator_m3_ = 0.0;
   double t_s_ = 0.0;

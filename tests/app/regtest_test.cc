@@ -62,6 +62,21 @@ TEST(RegtestCommand, AbsPassesTheIceStopAndLockFailsIt) {
   EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "ice" / "lock" / "trace.csv"));
 }
 
+// The car on hydraulic brakes and its own sensors (scenes/regtests/car_hydraulic.toml): ABSMC +
+// NDO and the Bosch cycle pass every test. With the front caliper's compliance at the rear too,
+// the rear accumulators filled on dry asphalt and ABSMC locked both rear wheels at the μ-jump to
+// snow (controller/README.md, "Hydraulic brakes").
+TEST(RegtestCommand, PassesTheHydraulicCarSuiteWithAbsmcAndTheBoschCycle) {
+  RegtestOptions o;
+  o.suite = SCENES "regtests/car_hydraulic.toml";
+  o.plant = "analytic";
+  o.figures = false;
+  o.out_dir = FreshDir("hydraulic_suite_out").string();
+  o.controllers = {"ndo", "rule_based"};
+  std::ostringstream so, se;
+  EXPECT_EQ(RegtestCommand(o, so, se), kExitOk) << se.str() << so.str();
+}
+
 // A short quarter-car suite on the analytic plant: one test, the wheel must not lock.
 RegtestOptions QuarterSuite(const std::string& name, const std::string& test_name = "a",
                             const std::string& set = "") {

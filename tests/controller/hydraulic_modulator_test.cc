@@ -144,6 +144,30 @@ TEST(HydraulicModulator, AFullAccumulatorStopsTheDumpUntilThePumpEmptiesIt) {
   EXPECT_NEAR(p1 - m.pressure_pa(), d.pump_rate_m3_per_s * 100 * kH / c, 1e-6 * p1);
 }
 
+TEST(HydraulicModulator, EachCaliperSpillsItsOwnComplianceOfFluidPerBarIntoTheAccumulator) {
+  // The same dump from the same pressure: the rear caliper's smaller piston takes, and gives
+  // back, its own compliance's worth of fluid, not the front's.
+  HydraulicDef d = StepPedal();
+  d.inlet_dead_time_s = d.outlet_dead_time_s = 0.0;  // no overlap: all that leaves is spilled
+  d.accumulator_volume_m3 = 1.0;                     // room for everything
+  d.pump_rate_m3_per_s = 0.0;
+  HydraulicModulator front(d, kH), rear(d, kH, /*rear_axle=*/true);
+  for (int i = 0; i < 1000; ++i) {
+    front.AdvanceValves(ValveMode::kBuild);
+    rear.AdvanceValves(ValveMode::kBuild);
+  }
+  const double p0 = front.pressure_pa();
+  for (int i = 0; i < 300; ++i) {
+    front.AdvanceValves(ValveMode::kDump);
+    rear.AdvanceValves(ValveMode::kDump);
+  }
+  EXPECT_NEAR(front.accumulator_m3(), d.caliper_compliance_m3_per_pa * (p0 - front.pressure_pa()),
+              1e-15);
+  EXPECT_NEAR(rear.accumulator_m3(),
+              d.rear_caliper_compliance_m3_per_pa * (p0 - rear.pressure_pa()), 1e-15);
+  EXPECT_LT(rear.accumulator_m3(), 0.5 * front.accumulator_m3());
+}
+
 TEST(HydraulicModulator, TorqueIsPadFrictionTimesCaliperFactorTimesPressure) {
   const HydraulicDef d = StepPedal();
   HydraulicModulator front(d, kH), rear(d, kH, /*rear_axle=*/true);
