@@ -75,14 +75,18 @@ double ControlLoop::Advance(BrakeMeasurement m) {
   ++step_;
   if (!hydraulic_) return actuator_.Advance(released_ ? 0.0 : command_nm_, def_.physics_step_s);
   // A hydraulic brake (controller/README.md, "Hydraulic brakes"): a valve-commanding controller
-  // drives the valves; a torque demand (every other controller's, and the ECU's own during a
-  // release and its re-apply) goes through the actuator's shaping and the pressure controller.
+  // drives the valves; a torque demand (every other controller's, and the ECU's own re-apply)
+  // goes through the actuator's shaping and the pressure controller.
   if (valves_ && !paused()) return hydraulic_->AdvanceValves(*valves_);
-  // A release lets the wheel go: the outlet opens and stays open. The pressure controller would
-  // hold the caliper within its band of zero, about 25 N·m at the defaults, which is more than
-  // the speed estimator allows a wheel it takes for the ground speed (speed_estimator.h).
-  if (released_) return hydraulic_->AdvanceValves(ValveMode::kDump);
-  const double demand = released_ ? 0.0 : valves_ ? release_torque_nm_ : command_nm_;
+  if (released_) {
+    // A release lets the wheel go: the outlet opens and stays open. The pressure controller would
+    // hold the caliper within its band of zero, about 25 N·m at the defaults, which is more than
+    // the speed estimator allows a wheel it takes for the ground speed (speed_estimator.h). The
+    // actuator's shaping follows 0 meanwhile, so the re-apply starts from there.
+    actuator_.Advance(0.0, def_.physics_step_s);
+    return hydraulic_->AdvanceValves(ValveMode::kDump);
+  }
+  const double demand = valves_ ? release_torque_nm_ : command_nm_;
   return hydraulic_->AdvanceTorque(actuator_.Advance(demand, def_.physics_step_s));
 }
 
@@ -98,9 +102,11 @@ bool ControlLoop::Prepare(const BrakeMeasurement& m) {
       // fast as the tyre spun it up. Uncapped, a wheel that recovered far (on ice, 3.6 rad/s)
       // got ten times the road's torque, which a hydraulic caliper, 3 ms late and slow to dump,
       // delivered after the wheel had passed its ratio: it dived to slip 0.4 and locked.
+      // (A T₀ of 0, a brake its controller had let go, re-applies nothing.)
+      const double servo_nm =
+          held_command_nm_ + def_.wheel_inertia_kgm2 * error_radps / kReapplyTime_s;
       command_nm_ =
-          std::clamp(held_command_nm_ + def_.wheel_inertia_kgm2 * error_radps / kReapplyTime_s, 0.0,
-                     kMaxReapplyFactor * held_command_nm_);
+          std::min(std::max(servo_nm, 0.0), kMaxReapplyFactor * std::max(held_command_nm_, 0.0));
     }
   }
   if (!paused()) last_ratio_ = ratio;

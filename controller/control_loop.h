@@ -40,22 +40,23 @@ class ControlLoop {
   double Advance(BrakeMeasurement m);
 
   // While released, the ECU holds this wheel's brake off (the speed estimator's re-anchoring,
-  // speed_estimator.h): the actuator follows 0 and the controller is not computed, so its state
-  // and its last command wait, unchanged, for the release to end. Then the loop re-applies that
-  // last command, the controller still paused, for at least `reapply_min_s` and until the wheel
-  // is back at the speed ratio ω/v it had before (within 1 %), but never longer than
-  // kMaxReapply_s: the controller resumes where it left off, once the ECU's wheel-speed estimate
-  // has settled, instead of answering a slip step it did not cause. The re-applied torque is the
-  // last command T₀, the slip equilibrium before the release, plus a servo on the wheel's speed
-  // toward the ratio it had (docs/design.md §10, "Releases"):
+  // speed_estimator.h): the actuator follows 0 (a hydraulic brake's outlet opens) and the
+  // controller is not computed, so its state and its last command wait, unchanged, for the
+  // release to end. Then the loop re-applies that last command, the controller still paused, for
+  // at least `reapply_min_s` and until the wheel is back at the speed ratio ω/v it had before
+  // (within 1 %), but never longer than kMaxReapply_s: the controller resumes where it left off
+  // (one that integrates a torque rate, within kMaxCommandLeadNm of the re-applied torque:
+  // brake_controller.h), once the ECU's wheel-speed estimate has settled, instead of answering a
+  // slip step it did not cause. The re-applied torque is the last command T₀, the slip
+  // equilibrium before the release, plus a servo on the wheel's speed toward the ratio it had
+  // (docs/design.md §10, "Releases"):
   //   T = clamp(T₀ + J (ω − r₀ v) / kReapplyTime_s, 0, kMaxReapplyFactor T₀),
-  // r₀ = ω/v before the release,
-  // so J ω' = R Fx − T ≈ −J (ω − r₀ v)/kReapplyTime_s near T₀: the wheel returns to its slip in a
-  // few kReapplyTime_s whatever the curve's slope there. With T₀ alone it returns only as fast as
-  // the tyre's force grows, which on a flat peak (cobblestone, λ* ≈ 0.4) takes 50 ms. A
-  // valve-commanding controller (a hydraulic brake's rule-based ABS) has no torque command to
-  // servo: its re-apply demands the torque the brake had when the release began, through the
-  // pressure controller.
+  // r₀ = ω/v before the release, so J ω' = R Fx − T ≈ −J (ω − r₀ v)/kReapplyTime_s near T₀: the
+  // wheel returns to its slip in a few kReapplyTime_s whatever the curve's slope there. With T₀
+  // alone it returns only as fast as the tyre's force grows, which on a flat peak (cobblestone,
+  // λ* ≈ 0.4) takes 50 ms. A valve-commanding controller (a hydraulic brake's rule-based ABS) has
+  // no torque command to servo: its re-apply demands the torque the brake had when the release
+  // began, through the pressure controller.
   void Release(bool released, double reapply_min_s = 0.0);
   // At a control instant, before Advance, with the measurement the controller is to get: ends a
   // re-apply once its conditions hold. Returns whether the controller is paused this period

@@ -30,7 +30,7 @@ struct HydraulicDef {
   double caliper_compliance_m3_per_pa = 1.5e-13;  // brake.hydraulic.caliper_compliance_m3_per_pa
   // brake.hydraulic.rear_caliper_compliance_m3_per_pa: the rear caliper's, whose one 38 mm piston
   // has (38/57)² = 0.444 of the front's area and takes that share of its fluid per bar
-  double rear_caliper_compliance_m3_per_pa = 6.66e-14;
+  double rear_caliper_compliance_m3_per_pa = 6.67e-14;
   double accumulator_volume_m3 = 4e-6;       // brake.hydraulic.accumulator_volume_m3
   double pump_rate_m3_per_s = 3e-6;          // brake.hydraulic.pump_rate_m3_per_s
   double pad_mu = 0.4;                       // brake.hydraulic.pad_mu

@@ -28,6 +28,8 @@ enum FivePhase : int {
   kApplySlow = 5,    // build in pulses until x2 < −ε1
 };
 constexpr int kOff = 0;  // below min_speed_mps
+// A call this many periods or more after the last one comes after an ECU release (Compute).
+constexpr double kResumeGapPeriods = 1.5;
 
 }  // namespace
 
@@ -213,7 +215,7 @@ double RuleBasedAbs::Compute(const BrakeMeasurement& m, double period_s) {
   // start again. The Bosch cycle resumes in its hold after a dump (phase 4), which watches the
   // wheel: a re-acceleration leads to the pulses, a slip still past λ1 after the hold to a dump;
   // the five-phase cycle resumes in its slow apply.
-  if (!first_ && m.t_s - t_prev_s_ > 1.5 * period_s) {
+  if (!first_ && m.t_s - t_prev_s_ > kResumeGapPeriods * period_s) {
     first_ = true;
     Enter(def_.variant == RuleBasedVariant::kBosch ? int{kHoldRecover} : int{kApplySlow});
   }

@@ -52,6 +52,9 @@ class RuleBasedAbs final : public BrakeController {
  public:
   explicit RuleBasedAbs(const RuleBasedDef& def);  // validates
   void Reset() override;
+  // Called every period_s with m.t_s advancing by it (ControlLoop does), except while the ECU
+  // holds the brake: a call long after the last one (kResumeGapPeriods, rule_based.cc) is taken
+  // for the end of such a hold, and restarts the acceleration filters.
   double Compute(const BrakeMeasurement& m, double period_s) override;
   std::string Name() const override;
   std::optional<ValveMode> Valves() const override { return mode_; }

@@ -33,8 +33,9 @@ struct SensorDef {
   double max_decel_mps2 = 12.0;     // sensors.max_decel_mps2: |dv̂/dt| never exceeds it
   double max_accel_mps2 = 2.0;      // sensors.max_accel_mps2: the fastest a braked wheel lifts v̂
   // Re-anchoring by release: once the drift bound B exceeds release_error · v̂, one wheel's brake
-  // is held off for at most release_max_s, never below release_min_speed_mps, and with at least
-  // release_gap_s between releases.
+  // is held off until its wheel has rolled unbraked for at most release_max_s (the time the brake
+  // takes to let go, up to 0.2 s, on top: speed_estimator.cc), never below release_min_speed_mps,
+  // and with at least release_gap_s between releases.
   double release_error = 0.05;         // sensors.release_error: ε
   double release_max_s = 0.08;         // sensors.release_max_s
   double release_min_speed_mps = 8.0;  // sensors.release_min_speed_mps

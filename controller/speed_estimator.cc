@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <numbers>
 
 #include "brakelab/common/config_error.h"
@@ -48,10 +46,6 @@ constexpr double kAnchorTolerance = 0.02;
 // after ln(1/kAnchorTolerance) time constants τ = J v / (R² μ'(0) Fz) its reading is within
 // kAnchorTolerance of the ground speed whether or not the reading showed the rise.
 constexpr double kMinMuSlope = 2.0;
-// The longest a released wheel's brake may take to let go before the release ends anyway: a
-// hydraulic caliper at full pressure (120 bar) takes about 175 ms to fall below the free-rolling
-// torque (controller/README.md, "Hydraulic brakes": the outlet's rate cap, then its τ).
-constexpr double kMaxLetGo_s = 0.2;
 
 }  // namespace
 

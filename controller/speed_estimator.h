@@ -64,6 +64,10 @@ class SpeedEstimator {
   // The wheel whose brake the ECU holds off to re-anchor v̂, or −1.
   int released_wheel() const { return released_; }
   long releases() const { return releases_; }
+  // The longest a released wheel's brake may take to let go (fall below the free-rolling torque)
+  // before the release ends anyway: a hydraulic caliper at full pressure (120 bar) takes about
+  // 175 ms (controller/README.md, "Hydraulic brakes": the outlet's rate cap, then its τ).
+  static constexpr double kMaxLetGo_s = 0.2;
 
  private:
   // What the free-rolling test compares a wheel's reading with.

@@ -135,11 +135,13 @@ TEST(EcuEnvelope, HoldsTheCarsWheelsOutOfLockOnBullet) {
 // not the rule-based ABS, which drives the valves and whose open cases controller/README.md
 // lists), with nothing but the scene's `sensors.oracle = false`, on brakes of `brake_type`: no
 // wheel locks above 15 km/h and every stop ends. `only_type` (if not empty) keeps the controllers
-// of that controller.type. The draws are ExpectTheEnvelope's (a preset at θ in [0.5, 1] from 10
-// to 40 m/s, the true λ* as reference). SCOPED_TRACE gives each case as `--set` arguments.
+// of that controller.type. The draws come from ExpectTheEnvelope's generator, without its ECU
+// perturbations (a preset at θ in [0.5, 1] from 10 to 40 m/s, the true λ* as reference).
+// SCOPED_TRACE gives each case as `--set` arguments. `expected_controllers`: how many compare
+// names that selects.
 void ExpectEveryTorqueCommandingAbsUnlocked(const std::string& plant, const std::string& brake_type,
-                                            const std::string& only_type, int cases,
-                                            std::uint64_t seed) {
+                                            const std::string& only_type, int expected_controllers,
+                                            int cases, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   int checked = 0;
   for (const std::string& name : CompareNames()) {
@@ -148,8 +150,8 @@ void ExpectEveryTorqueCommandingAbsUnlocked(const std::string& plant, const std:
       const Scene base = WithController(
           LoadScene(std::string(BRAKELAB_SOURCE_DIR) + "/scenes/" + scene, {}), name);
       const std::unique_ptr<ControlLoop> loop = BuildControlLoop(base);
-      if (!loop->controller().IsAbs() || loop->controller().Valves()) break;
-      if (!only_type.empty() && base.controller.type != only_type) break;
+      if (!loop->controller().IsAbs() || loop->controller().Valves()) continue;
+      if (!only_type.empty() && base.controller.type != only_type) continue;
       for (int i = 0; i < cases; ++i) {
         Draw d = DrawCase(rng, car, false);
         d.sets.push_back("sim.plant=\"" + plant + "\"");
@@ -168,15 +170,15 @@ void ExpectEveryTorqueCommandingAbsUnlocked(const std::string& plant, const std:
       }
     }
   }
-  EXPECT_GE(checked, 2 * cases);  // both vehicles, at least one controller
+  EXPECT_EQ(checked, expected_controllers * 2 * cases);  // both vehicles
 }
 
 TEST(EcuEnvelope, HoldsEveryTorqueCommandingAbsOutOfLockOnTheAnalyticPlant) {
-  ExpectEveryTorqueCommandingAbsUnlocked("analytic", "torque", "", Cases(3), 20267);
+  ExpectEveryTorqueCommandingAbsUnlocked("analytic", "torque", "", 5, Cases(3), 20267);
 }
 
 TEST(EcuEnvelope, HoldsEveryTorqueCommandingAbsOutOfLockOnBullet) {
-  ExpectEveryTorqueCommandingAbsUnlocked("bullet", "torque", "", 1, 20268);
+  ExpectEveryTorqueCommandingAbsUnlocked("bullet", "torque", "", 5, 1, 20268);
 }
 
 // The hydraulic brake lags its command (3 ms dead times, rate caps, an exponential dump): the
@@ -184,11 +186,11 @@ TEST(EcuEnvelope, HoldsEveryTorqueCommandingAbsOutOfLockOnBullet) {
 // with oracle sensors (brake_controller.h, kMaxCommandLeadNm). PID and bang-bang still lock there
 // on some draws (controller/README.md, "Baselines").
 TEST(EcuEnvelope, HoldsTheAbsmcOutOfLockOnHydraulicBrakesOnTheAnalyticPlant) {
-  ExpectEveryTorqueCommandingAbsUnlocked("analytic", "hydraulic", "absmc", Cases(3), 20269);
+  ExpectEveryTorqueCommandingAbsUnlocked("analytic", "hydraulic", "absmc", 3, Cases(3), 20269);
 }
 
 TEST(EcuEnvelope, HoldsTheAbsmcOutOfLockOnHydraulicBrakesOnBullet) {
-  ExpectEveryTorqueCommandingAbsUnlocked("bullet", "hydraulic", "absmc", 1, 20270);
+  ExpectEveryTorqueCommandingAbsUnlocked("bullet", "hydraulic", "absmc", 3, 1, 20270);
 }
 
 // The longest span, after the first 50 ms, over which the car rolled faster than `stop_mps`

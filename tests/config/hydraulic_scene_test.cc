@@ -37,6 +37,15 @@ TEST(HydraulicScene, RefusesAnUnknownBrakeTypeAndAnUnknownHydraulicKey) {
             std::string::npos);
 }
 
+TEST(HydraulicScene, ReadsEachCalipersCompliance) {
+  const std::string text =
+      "[brake]\ntype = \"hydraulic\"\n[brake.hydraulic]\ncaliper_compliance_m3_per_pa = 2e-13\n"
+      "rear_caliper_compliance_m3_per_pa = 1e-13\n";
+  const brakelab::Scene s = LoadSceneFromString(text, "two.toml");
+  EXPECT_EQ(s.brake.hydraulic.caliper_compliance_m3_per_pa, 2e-13);
+  EXPECT_EQ(s.brake.hydraulic.rear_caliper_compliance_m3_per_pa, 1e-13);
+}
+
 TEST(HydraulicScene, TorqueBrakesStayTheDefaultWithoutPressureColumns) {
   const brakelab::Scene s = LoadScene(Scene("ecu_1khz.toml"), {"sim.plant=analytic"});
   EXPECT_EQ(s.brake.type, BrakeType::kTorque);

@@ -55,7 +55,8 @@ class FixedController final : public BrakeController {
 };
 
 // A 400 N·m controller's loop with the ECU's J = 0.7 kg·m², and a wheel at 20 m/s at its ratio
-// before a release (`braked`, slip 0.1) or rolling free after it (`spun`).
+// before a release (`braked`, slip 0.1), spun up halfway back after it (`spun`) or rolling free
+// (`far`).
 struct ReapplyCase {
   ControlLoop loop{std::make_unique<FixedController>(), [] {
                      ControlLoopDef def;

@@ -234,22 +234,25 @@ TEST(HydraulicModulator, RefusesDefinitionsOutsideTheirRulesNamingTheKey) {
             "brake.hydraulic.inlet_dead_time_s");
   EXPECT_EQ(refused([](HydraulicDef& d) { d.accumulator_volume_m3 = 0.0; }),
             "brake.hydraulic.accumulator_volume_m3");
+  EXPECT_EQ(refused([](HydraulicDef& d) { d.rear_caliper_compliance_m3_per_pa = 0.0; }),
+            "brake.hydraulic.rear_caliper_compliance_m3_per_pa");
   EXPECT_EQ(refused([](HydraulicDef& d) { d.pedal_rate_pa_per_s = std::nan(""); }),
             "brake.hydraulic.pedal_rate_pa_per_s");
   EXPECT_EQ(refused([](HydraulicDef&) {}), "accepted");
 }
 
 TEST(HydraulicModulator, RefusesABandWhoseTorqueReachesTheLeadATorqueCommandMayKeep) {
-  // 2 bar at the front caliper: 0.4 × 6.38e-4 m³ × 2e5 Pa = 51 N·m ≥ kMaxCommandLeadNm.
+  // A band 5 % wider than kMaxCommandLeadNm at the front caliper is refused, 5 % narrower taken.
   HydraulicDef d;
-  d.pressure_band_pa = 2e5;
+  const double limit_pa = kMaxCommandLeadNm / (d.pad_mu * d.front_caliper_factor_m3);
+  d.pressure_band_pa = 1.05 * limit_pa;
   try {
     ValidateHydraulicDef(d);
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.key(), "brake.hydraulic.pressure_band_pa");
   }
-  d.pressure_band_pa = 1.9e5;  // 48 N·m
+  d.pressure_band_pa = 0.95 * limit_pa;
   EXPECT_NO_THROW(ValidateHydraulicDef(d));
 }
 

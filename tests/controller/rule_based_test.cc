@@ -142,13 +142,9 @@ TEST(RuleBasedAbs, StopsRegulatingBelowItsMinimumSpeed) {
 
 TEST(RuleBasedAbs, ReadsNoAccelerationAcrossAnEcuReleaseAndHoldsWhenItResumes) {
   Wheel w({});
-  w.Step(0.0);
-  w.Step(-40.0);
-  w.SetSlip(0.2);
-  w.Step(-40.0);
-  ASSERT_EQ(w.abs().phase(), 3);
+  ReachTheHoldAfterADump(w);  // phase 4, where a_w past +A means a high-μ build (phase 5)
   // 100 ms released: from slip 0.2 to 0.02 is 3.6 m/s, which over one period would read as
-  // a_w = 3600 m/s², far past +A (a high-μ build).
+  // a_w = 3600 m/s², far past +A.
   w.Release(0.1, 0.02);
   EXPECT_EQ(w.Step(0.0), ValveMode::kHold);
   EXPECT_EQ(w.abs().phase(), 4);

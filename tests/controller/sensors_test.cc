@@ -304,8 +304,12 @@ TEST(SpeedEstimator, GivesAReleasedBrakeTheTimeItTakesToLetGoAndThenAnchors) {
   w[0].normal_load_n = fz;
   double v = 25.0, released_s = 0.0, after_release = 1e9;
   const double decel = 9.0, t0_nm = 1000.0;
+  bool was_released = false;
+  // Until the first release has ended (B reaches ε v̂ after about 1.3 s, at 13 m/s).
   for (int k = 0; k * kTs <= 2.5; ++k) {
     const bool released = e.released_wheel() == 0;
+    if (was_released && !released) break;
+    was_released = released;
     released_s = released ? released_s + kTs : 0.0;
     const double t_nm = released ? t0_nm * std::exp(-released_s / 0.03) : t0_nm;
     const bool braked = t_nm > free_nm;
@@ -319,6 +323,27 @@ TEST(SpeedEstimator, GivesAReleasedBrakeTheTimeItTakesToLetGoAndThenAnchors) {
   }
   EXPECT_EQ(e.releases(), 1);
   EXPECT_LT(after_release, 0.05);  // the last |v̂ − v| of the release: anchored on the free wheel
+}
+
+TEST(SpeedEstimator, EndsAReleaseWhoseBrakeNeverLetsGoAfterItsLetGoTime) {
+  // A brake that holds its torque through the release (an accumulator full, a valve stuck): the
+  // release ends release_max_s + kMaxLetGo_s after it began, unanchored.
+  SensorDef def;
+  SpeedEstimator e(def, 1);
+  std::vector<EstimatorWheel> w(1);
+  w[0].normal_load_n = def.normal_load_n[0];
+  double v = 25.0, start_s = -1.0, end_s = -1.0;
+  for (int k = 0; k * kTs <= 2.5 && end_s < 0.0; ++k) {
+    w[0].force_n = 1.05 * def.mass_kg * 9.0;
+    w[0].brake_torque_nm = 1000.0;
+    w[0].ground_speed_mps = w[0].reading_speed_mps = 0.85 * v;
+    e.Update(k * kTs, w, std::nullopt, kTs);
+    if (e.released_wheel() == 0 && start_s < 0.0) start_s = k * kTs;
+    if (e.released_wheel() < 0 && start_s >= 0.0) end_s = k * kTs;
+    v -= kTs * 9.0;
+  }
+  ASSERT_GE(start_s, 0.0);
+  EXPECT_NEAR(end_s - start_s, def.release_max_s + SpeedEstimator::kMaxLetGo_s, 1.5 * kTs);
 }
 
 TEST(SpeedEstimator, NeverGoesNegative) {
