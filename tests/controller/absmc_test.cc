@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "brakelab/controller/baselines.h"
@@ -21,30 +22,35 @@ BrakeMeasurement Wheel(double slip, double delivered_nm) {
 }
 
 // Two controllers given the same measurements but for the torque the brake delivers at the
-// last one: what the first commanded (an ideal brake), and 300 N·m less (a brake that lags its
-// command). The second continues from at most kMaxCommandLeadNm above its brake's torque, so its
-// command is 300 − kMaxCommandLeadNm below the first's: it does not wind up away from its brake.
+// last one: what the first commanded (an ideal brake), and 300 N·m less or more (a brake that
+// lags its command, or one the ECU re-applied above it). The second continues from at most
+// kMaxCommandLeadNm away from its brake's torque, so the two commands differ by
+// 300 − kMaxCommandLeadNm: neither winds up away from its brake.
 template <typename Make>
 void ExpectsTheCommandToStayWithinReachOfTheDeliveredTorque(Make make) {
-  auto ideal = make(), lagged = make();
-  ideal->Reset();
-  lagged->Reset();
-  double last = 0.0;
-  int k = 0;
-  for (; k < 1000 && last < 600.0; ++k) {
-    BrakeMeasurement m = Wheel(0.05, last);  // below the reference: the command rises
+  for (const double offset_nm : {-300.0, 300.0}) {
+    auto ideal = make(), lagged = make();
+    ideal->Reset();
+    lagged->Reset();
+    double last = 0.0;
+    int k = 0;
+    for (; k < 1000 && last < 600.0; ++k) {
+      BrakeMeasurement m = Wheel(0.05, last);  // below the reference: the command rises
+      m.t_s = k * kTs;
+      last = ideal->Compute(m, kTs);
+      lagged->Compute(m, kTs);
+    }
+    ASSERT_GE(last, 600.0);
+    BrakeMeasurement m = Wheel(0.05, last);
     m.t_s = k * kTs;
-    last = ideal->Compute(m, kTs);
-    lagged->Compute(m, kTs);
+    const double ideal_next = ideal->Compute(m, kTs);
+    m.brake_torque_nm = last + offset_nm;
+    const double lagged_next = lagged->Compute(m, kTs);
+    ASSERT_LT(std::max(ideal_next, lagged_next), 3000.0);  // inside the saturation
+    EXPECT_NEAR(lagged_next - ideal_next, offset_nm - std::copysign(kMaxCommandLeadNm, offset_nm),
+                1e-9)
+        << offset_nm;
   }
-  ASSERT_GE(last, 600.0);
-  BrakeMeasurement m = Wheel(0.05, last);
-  m.t_s = k * kTs;
-  const double ideal_next = ideal->Compute(m, kTs);
-  m.brake_torque_nm = last - 300.0;
-  const double lagged_next = lagged->Compute(m, kTs);
-  ASSERT_LT(ideal_next, 3000.0);  // inside the saturation
-  EXPECT_NEAR(ideal_next - lagged_next, 300.0 - kMaxCommandLeadNm, 1e-9);
 }
 
 TEST(Absmc, KeepsItsCommandWithinReachOfTheTorqueTheBrakeDelivers) {
