@@ -89,6 +89,14 @@ class KeyReader {
     }
   }
 
+  void Boolean(std::string_view key, bool& out) {
+    const toml::node* n = Get(key);
+    if (!n) return;
+    const auto* b = n->as_boolean();
+    if (!b) Fail(*n, Full(key), "expected a boolean, got " + TypeName(*n));
+    out = b->get();
+  }
+
   void Integer(std::string_view key, int& out) {
     const toml::node* n = Get(key);
     if (!n) return;

@@ -348,6 +348,7 @@ void ValidateScene(const Scene& scene) {
     ValidateAxleStrategyDef(scene.strategy);
     ValidatePowertrainDef(scene.powertrain);
     ValidateBrakeStartDef(scene.brake_start);
+    ValidateEscDef(scene.esc);
     // The steady turn's radius from its lateral acceleration needs the target speed.
     (void)Driver(scene.driver, scene.steering, scene.car.wheelbase_m,
                  TargetSpeedMps(scene.powertrain, scene.car));

@@ -99,6 +99,7 @@ struct Scene {
   AxleStrategyDef strategy;   // [abs]: the car only
   PowertrainDef powertrain;   // [powertrain]: the car only
   BrakeStartDef brake_start;  // brake.start_s, brake.start_condition, brake.steady_*: the car only
+  EscDef esc;                 // [esc]: the car only
   std::vector<PatchSpec> patches;
   std::string tire_model = "burckhardt";  // a registered tire model (config/registry.h)
   double theta = 1.0;
@@ -158,9 +159,10 @@ std::unique_ptr<ControlLoop> BuildControlLoop(const Scene& scene,
                                               int wheel = 0);
 std::unique_ptr<Plant> BuildPlant(const Scene& scene);        // the quarter car
 std::unique_ptr<CarPlant> BuildCarPlant(const Scene& scene);  // the car
-// The car's run definition: steering, driver, axle strategy, powertrain and brake onset.
+// The car's run definition: steering, driver, axle strategy, powertrain, brake onset and ESC.
 inline CarRunDef BuildCarRunDef(const Scene& scene) {
-  return {scene.steering, scene.driver, scene.strategy, scene.powertrain, scene.brake_start};
+  return {scene.steering,   scene.driver,      scene.strategy,
+          scene.powertrain, scene.brake_start, scene.esc};
 }
 
 // Physical bounds of a scene (scenes/README.md, "Bounds", gives each reason). Past them a value is

@@ -40,6 +40,7 @@ const std::pair<const char*, double CarDef::*> kCarOnlyVehicleKeys[] = {
     {"drag_coefficient", &CarDef::drag_coefficient},
     {"frontal_area_m2", &CarDef::frontal_area_m2},
     {"air_density_kgpm3", &CarDef::air_density_kgpm3},
+    {"rear_grip_scale", &CarDef::rear_grip_scale},
 };
 
 void ReadSurface(KeyReader& r, SurfaceSpec& s, bool allow_start) {
@@ -329,7 +330,7 @@ void ReadVehicle(SceneRead& s) {
   }
 }
 
-// [steering], [driver], [powertrain], [abs]: the car's sections.
+// [steering], [driver], [powertrain], [esc], [abs]: the car's sections.
 void ReadCarSections(SceneRead& s) {
   Scene& sc = s.sc;
   s.CarSection("steering", [&](KeyReader& r) {
@@ -338,6 +339,8 @@ void ReadCarSections(SceneRead& s) {
     r.Number("start_s", sc.steering.start_s);
     r.Number("ramp_time_s", sc.steering.ramp_time_s);
     r.Number("frequency_hz", sc.steering.frequency_hz);
+    r.Number("dwell_s", sc.steering.dwell_s);
+    r.Number("ratio", sc.steering.ratio);
   });
   s.CarSection("driver", [&](KeyReader& r) {
     r.Enum("type", sc.driver.type, DriverTypeNames());
@@ -355,6 +358,19 @@ void ReadCarSections(SceneRead& s) {
     r.Number("speed_gain_nmspm", sc.powertrain.speed_gain_nmspm);
     r.Number("speed_integral_gain_nmpm", sc.powertrain.speed_integral_gain_nmpm);
     r.Number("max_torque_nm", sc.powertrain.max_torque_nm);
+  });
+  s.CarSection("esc", [&](KeyReader& r) {
+    EscDef& e = sc.esc;
+    r.Boolean("enabled", e.enabled);
+    r.Number("response_time_s", e.response_time_s);
+    r.Number("yaw_rate_deadband_degps", e.yaw_rate_deadband_degps);
+    r.Number("sideslip_time_s", e.sideslip_time_s);
+    r.Number("friction", e.friction);
+    r.Number("understeer_gradient_degpg", e.understeer_gradient_degpg);
+    r.Number("max_torque_nm", e.max_torque_nm);
+    r.Number("max_slip", e.max_slip);
+    r.Number("torque_rate_nmps", e.torque_rate_nmps);
+    r.Number("min_speed_mps", e.min_speed_mps);
   });
   s.CarSection("abs", [&](KeyReader& r) {
     r.Enum("strategy", sc.strategy.type, AxleStrategyNames());
@@ -611,18 +627,11 @@ void ReadSensors(SceneRead& s) {
   if (const toml::table* t = top.Table("sensors")) {
     KeyReader r(*t, "sensors.", file, pos);
     SensorDef& d = sc.run.sensors;
-    auto boolean = [&r](std::string_view key, bool& out) {
-      const toml::node* n = r.Get(key);
-      if (!n) return;
-      const auto* b = n->as_boolean();
-      if (!b) r.Fail(*n, r.Full(key), "expected a boolean, got " + TypeName(*n));
-      out = b->get();
-    };
-    boolean("oracle", d.oracle);
+    r.Boolean("oracle", d.oracle);
     r.Integer("wheel_teeth", d.wheel_teeth);
     r.Number("wheel_noise_radps", d.wheel_noise_radps);
     r.Number("wheel_resolution_radps", d.wheel_resolution_radps);
-    boolean("accelerometer", d.accelerometer);
+    r.Boolean("accelerometer", d.accelerometer);
     r.Number("accel_noise_mps2", d.accel_noise_mps2);
     r.Number("accel_bias_mps2", d.accel_bias_mps2);
     r.Number("accel_resolution_mps2", d.accel_resolution_mps2);
@@ -647,7 +656,7 @@ void ReadSensors(SceneRead& s) {
     int seed = static_cast<int>(d.seed);
     r.Integer("seed", seed);
     d.seed = seed;
-    boolean("observer", d.observer);
+    r.Boolean("observer", d.observer);
     r.Number("observer_bandwidth_radps", d.observer_bandwidth_radps);
     r.Finish();
   }

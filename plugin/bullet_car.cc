@@ -128,7 +128,7 @@ BulletCar::BulletCar(btDiscreteDynamicsWorld& world, const CarDef& def, Road roa
     const TireModel& tire = road_.TireAt(corners_[i].solved.hub.x() - options_.start_x_m,
                                          corners_[i].solved.hub.y() - options_.start_y_m);
     a.optimal_slip = tire.OptimalSlip();
-    a.mu_max = tire.MuMax();
+    a.mu_max = tire.MuMax() * GripScale(def_, i);
   }
 }
 
@@ -316,7 +316,8 @@ bool BulletCar::WheelSubsteps(int i, double step_s, btVector3& tire_impulse,
     const double kappa = c.relax.TireSlipRatioAt(wv, floor);
     // The right-hand tires are the left's mirror image (tire_model.h MirroredForce).
     const TireSlip slip{kappa, alpha, fz};
-    const TireForce f = IsLeftWheel(i) ? tire.Force(slip) : tire.MirroredForce(slip);
+    TireForce f = IsLeftWheel(i) ? tire.Force(slip) : tire.MirroredForce(slip);
+    if (!IsFrontWheel(i)) f = ScaledForce(f, def_.rear_grip_scale);
     if (!std::isfinite(f.fx_n) || !std::isfinite(f.fy_n) || !std::isfinite(kappa) ||
         !std::isfinite(alpha) || !std::isfinite(fz)) {
       std::ostringstream os;
@@ -354,7 +355,7 @@ bool BulletCar::WheelSubsteps(int i, double step_s, btVector3& tire_impulse,
   a.brake_torque_nm = sum_tb / n;
   a.rolling_resistance_nms = rolling_impulse;
   a.optimal_slip = tire.OptimalSlip();
-  a.mu_max = tire.MuMax();
+  a.mu_max = tire.MuMax() * GripScale(def_, i);
   // Fx brakes along −forward, Fy acts along +left, Fz up; all at the contact point.
   tire_impulse = (-a.fx_n * s.forward + a.fy_n * s.left) * step_s + kUp * (fz * step_s);
   return true;

@@ -93,20 +93,34 @@ const WheelColumn kHydraulicWheelColumns[] = {
     {"valve", [](const CarWheelState&, const WheelInputs& in) { return in.valve; }},
 };
 
+// After every wheel's columns with ESC on (controller/esc.h).
+struct EscColumn {
+  const char* name;
+  double (*value)(const EscOutput& e);
+};
+const EscColumn kEscColumns[] = {
+    {"esc_yaw_rate_ref_degps", [](const EscOutput& e) { return e.yaw_rate_ref_radps * kDeg; }},
+    {"esc_sideslip_deg", [](const EscOutput& e) { return e.sideslip_rad * kDeg; }},
+    {"esc_moment_nm", [](const EscOutput& e) { return e.moment_nm; }},
+};
+
 // State s and the inputs as one trace row, into `out` (resized to it).
 void WriteRow(const CarState& s, const BodyInputs& body,
-              const std::array<WheelInputs, kCarWheels>& in, bool hydraulic,
+              const std::array<WheelInputs, kCarWheels>& in, bool hydraulic, const EscOutput* esc,
               std::vector<double>& out) {
   // Sized once and written in place: a row is about a hundred columns every period.
   const size_t per_wheel =
       std::size(kWheelColumns) + (hydraulic ? std::size(kHydraulicWheelColumns) : 0);
-  out.resize(std::size(kBodyColumns) + kCarWheels * per_wheel);
+  out.resize(std::size(kBodyColumns) + kCarWheels * per_wheel + (esc ? std::size(kEscColumns) : 0));
   double* o = out.data();
   for (const CarColumn& c : kBodyColumns) *o++ = c.value(s, body);
   for (int i = 0; i < kCarWheels; ++i) {
     for (const WheelColumn& c : kWheelColumns) *o++ = c.value(s.wheels[i], in[i]);
     if (!hydraulic) continue;
     for (const WheelColumn& c : kHydraulicWheelColumns) *o++ = c.value(s.wheels[i], in[i]);
+  }
+  if (esc) {
+    for (const EscColumn& c : kEscColumns) *o++ = c.value(*esc);
   }
 }
 
@@ -188,7 +202,7 @@ bool PastTippingAngle(const TippingAngles& t, const CarState& s) {
          -s.pitch_rad > t.pitch_nose_up_rad;
 }
 
-std::vector<std::string> CarTraceColumns(bool hydraulic) {
+std::vector<std::string> CarTraceColumns(bool hydraulic, bool esc) {
   std::vector<std::string> out;
   for (const CarColumn& c : kBodyColumns) out.emplace_back(c.name);
   for (int i = 0; i < kCarWheels; ++i) {
@@ -200,7 +214,28 @@ std::vector<std::string> CarTraceColumns(bool hydraulic) {
       out.push_back(std::string(kCarWheelNames[i]) + "_" + c.name);
     }
   }
+  if (esc) {
+    for (const EscColumn& c : kEscColumns) out.emplace_back(c.name);
+  }
   return out;
+}
+
+EscVehicle EscVehicleOf(const CarDef& car, const Road& road) {
+  const CarMassProperties p = DeriveMassProperties(car);
+  const double slope = road.TireAt(0.0, 0.0).MuSlope(0.0);
+  EscVehicle v;
+  v.mass_kg = car.mass_kg;
+  v.a_m = p.a_m;
+  v.b_m = p.b_m;
+  v.track_m = car.track_width_m;
+  v.wheel_radius_m = car.wheel_radius_m;
+  v.yaw_inertia_kgm2 = p.total_yaw_inertia_kgm2;
+  v.gravity_mps2 = car.gravity_mps2;
+  v.front_cornering_stiffness_nprad =
+      (p.static_fz_n[kFrontLeft] + p.static_fz_n[kFrontRight]) * slope * GripScale(car, kFrontLeft);
+  v.rear_cornering_stiffness_nprad =
+      (p.static_fz_n[kRearLeft] + p.static_fz_n[kRearRight]) * slope * GripScale(car, kRearLeft);
+  return v;
 }
 
 double CarIdealStoppingDistance(const CarDef& car, const Road& road, double v0_mps,
@@ -220,7 +255,7 @@ double CarIdealStoppingDistance(const CarDef& car, const Road& road, double v0_m
       const double along = x_m + 0.5 * kDx + p.hub_x_m[i], across = p.hub_y_m[i];
       const TireModel& t =
           road.TireAt(start.x_m + c * along - sn * across, start.y_m + sn * along + c * across);
-      decel += p.static_fz_n[i] / weight * car.gravity_mps2 * t.MuMax();
+      decel += p.static_fz_n[i] / weight * car.gravity_mps2 * t.MuMax() * GripScale(car, i);
     }
     // Past g a/h the rear axle lifts and the car pitches over (docs/design.md §9, "Lift-off and
     // overturning"): no stop on the wheels is faster.
@@ -267,8 +302,9 @@ struct CarBrakingSession::Impl {
     }
     sum.plant = plant.Name();
     sum.controller = loops[0]->controller().Name();
+    if (car_run.esc.enabled) esc_ctl.emplace(car_run.esc, EscVehicleOf(car, road));
     TraceTable& table = result.trace;
-    table.columns = CarTraceColumns(hydraulic);
+    table.columns = CarTraceColumns(hydraulic, esc_ctl.has_value());
     // Reserve (address space only, touched as rows arrive) so the trace never moves while
     // growing.
     if (!sink) {
@@ -278,6 +314,7 @@ struct CarBrakingSession::Impl {
     trace.emplace(table, sink);
     driver.Reset();
     s = plant.State();
+    v_road = RoadVelocity(s);
     sum.wheels.resize(kCarWheels);
     for (int i = 0; i < kCarWheels; ++i) sum.wheels[i].name = std::string(kCarWheelNames[i]);
     if (!HasPreBraking(car_run.brake_start)) {
@@ -319,7 +356,7 @@ struct CarBrakingSession::Impl {
     body.steer_rad = car_run.driver.type == DriverType::kOpenLoop
                          ? SteeringAngleAt(car_run.steering, s.t_s)
                          : 0.0;
-    WriteRow(s, body, in, hydraulic, prev_row);
+    WriteRow(s, body, in, hydraulic, EscOut(), prev_row);
     trace->Add(prev_row);
   }
 
@@ -381,26 +418,21 @@ struct CarBrakingSession::Impl {
   void DriveStep() {
     const double steer = driver.Steer(s, h);
     plant.SetDriveTorque(speed.Torques(s, h));
-    plant.Advance({}, steer);
+    // Before onset no brake acts but the ESC's.
+    plant.Advance(esc_ctl ? esc_ctl->output().torque_nm : std::array<double, kCarWheels>{}, steer);
     ++step;
     const double yaw_before = s.yaw_rad;
     s = plant.State();
     RequireFinite(s, sum.plant);
     body.v_est_mps = s.speed_mps;
-    // The lateral acceleration of the CG (ISO 8855: along the body's y), from the change of its
-    // road-frame velocity over the step at the step's mean heading.
-    const std::array<double, 2> v_now = RoadVelocity(s);
-    const double psi = 0.5 * (yaw_before + s.yaw_rad);
-    lateral_accel_mps2 =
-        (-(v_now[0] - v_road[0]) * std::sin(psi) + (v_now[1] - v_road[1]) * std::cos(psi)) / h;
-    v_road = v_now;
+    MeasureLateralAcceleration(yaw_before);
     steady = monitor->Add(s.speed_mps, lateral_accel_mps2, h);
     for (int i = 0; i < kCarWheels; ++i) {
       in[i].slip_ref =
           EvaluateSlipReference(def.reference, s.t_s, ReferenceSlip(i, s.wheels[i])).value;
     }
     body.steer_rad = steer;
-    WriteRow(s, body, in, hydraulic, row);
+    WriteRow(s, body, in, hydraulic, EscOut(), row);
     prev_row = row;
     if (s.support_lost || PastTippingAngle(tipping, s)) {
       overturned = true;
@@ -409,6 +441,66 @@ struct CarBrakingSession::Impl {
     }
     if (step % output_every == 0) trace->Add(row);
     if (step >= max_steps) done = true;
+  }
+
+  // The lateral acceleration of the CG (ISO 8855: along the body's y), from the change of its
+  // road-frame velocity over the step at the step's mean heading.
+  void MeasureLateralAcceleration(double yaw_before) {
+    const std::array<double, 2> v_now = RoadVelocity(s);
+    const double psi = 0.5 * (yaw_before + s.yaw_rad);
+    lateral_accel_mps2 =
+        (-(v_now[0] - v_road[0]) * std::sin(psi) + (v_now[1] - v_road[1]) * std::cos(psi)) / h;
+    v_road = v_now;
+  }
+
+  const EscOutput* EscOut() const { return esc_ctl ? &esc_ctl->output() : nullptr; }
+
+  // What the ESC reads (controller/esc.h): the yaw rate, the lateral acceleration and the steer
+  // angle as the plant has them; under sensors.oracle the CG's true v_x and each wheel's true
+  // slip, else the ECU's v̂ once it runs (before onset: the fastest unbraked wheel's speed carried
+  // to the CG) and each wheel's slip from its ω and that speed carried to its hub.
+  EscInputs EscInputsNow() const {
+    EscInputs e;
+    e.yaw_rate_radps = s.yaw_rate_radps;
+    e.lateral_accel_mps2 = lateral_accel_mps2;
+    e.steer_rad = s.wheels[kFrontLeft].steer_rad;
+    if (def.sensors.oracle) {
+      e.speed_mps = s.vx_mps;
+      for (int i = 0; i < kCarWheels; ++i) e.slip[i] = s.wheels[i].slip;
+      return e;
+    }
+    const double r = s.yaw_rate_radps, radius = car.wheel_radius_m;
+    if (ecu) {
+      e.speed_mps = ecu->v_mps();
+    } else {
+      double v = 0.0;
+      for (int i = 0; i < kCarWheels; ++i) {
+        if (esc_ctl->output().torque_nm[i] > 0.0) continue;
+        const double c = std::cos(s.wheels[i].steer_rad);
+        v = std::max(v, s.wheels[i].omega_radps * radius / c + r * mp.hub_y_m[i]);
+      }
+      e.speed_mps = v;
+    }
+    for (int i = 0; i < kCarWheels; ++i) {
+      const double d = s.wheels[i].steer_rad;
+      const double hub =
+          (e.speed_mps - r * mp.hub_y_m[i]) * std::cos(d) + r * mp.hub_x_m[i] * std::sin(d);
+      const double omega = ecu ? omega_used[i] : s.wheels[i].omega_radps;
+      e.slip[i] = hub > 1.0 ? 1.0 - omega * radius / hub : 0.0;
+    }
+    return e;
+  }
+
+  // While the ABS brakes, the ESC's torque on a wheel is taken off the wheel across its axle
+  // instead (the same yaw moment to first order, and no wheel is asked for more than its ABS
+  // allows: docs/design.md §11, "ESC and ABS").
+  void RelieveForEsc(std::array<double, kCarWheels>& applied) const {
+    const std::array<double, kEscWheels>& t = esc_ctl->output().torque_nm;
+    for (int i = 0; i < kCarWheels; ++i) {
+      if (!(t[i] > 0.0)) continue;
+      const int across = i ^ 1;  // fl ↔ fr, rl ↔ rr
+      applied[across] = std::max(0.0, applied[across] - t[i]);
+    }
   }
 
   // At a control instant before braking: whether the brakes come on now (BrakeStartDef).
@@ -434,6 +526,7 @@ struct CarBrakingSession::Impl {
   // At a control instant, before the controllers compute: the ECU samples its sensors, the
   // identifiers update, and each wheel's measurement is assembled.
   void PrepareMeasurement() {
+    if (esc_ctl) esc_ctl->Compute(EscInputsNow(), ts);
     if (!braking) {
       if (!BrakesComeOn()) return;
       BeginBraking();
@@ -502,11 +595,14 @@ struct CarBrakingSession::Impl {
       }
     }
     const double steer = driver.Steer(s, h);
-    const std::array<double, kCarWheels> applied =
+    std::array<double, kCarWheels> applied =
         ApplyAxleStrategy(car_run.strategy, tb, s.t_s - onset_t);
+    if (esc_ctl) RelieveForEsc(applied);
     plant.Advance(applied, steer);
     ++step;
+    const double yaw_before = s.yaw_rad;
     s = plant.State();
+    if (esc_ctl) MeasureLateralAcceleration(yaw_before);
     // The torque each brake delivered over the step (a wheel at rest is held with less than the
     // commanded capacity).
     for (int i = 0; i < kCarWheels; ++i) torque_impulse_nms[i] += s.wheels[i].brake_torque_nm * h;
@@ -553,7 +649,7 @@ struct CarBrakingSession::Impl {
     sum.max_pitch_deg = std::max(sum.max_pitch_deg, std::abs(s.pitch_rad) * kDeg);
     sum.max_roll_deg = std::max(sum.max_roll_deg, std::abs(s.roll_rad) * kDeg);
     body.steer_rad = steer;
-    WriteRow(s, body, in, hydraulic, row);
+    WriteRow(s, body, in, hydraulic, EscOut(), row);
     // An overturned car ends the run where it happened (docs/design.md §9, "Lift-off and
     // overturning"): nothing after it is a braking result.
     if (s.support_lost || PastTippingAngle(tipping, s)) {
@@ -660,10 +756,12 @@ struct CarBrakingSession::Impl {
   const CarRunDef car_run;
   const CarDef car;
   const TippingAngles tipping = TippingAnglesOf(car);  // once: three arctangents
+  const CarMassProperties mp = DeriveMassProperties(car);
   const Road& road;
   const RunDef def;
   SpeedController speed;
   Driver driver;
+  std::optional<Esc> esc_ctl;  // [esc] enabled
   const double h;
   const std::chrono::steady_clock::time_point wall_start;
   const long output_every;

@@ -9,6 +9,7 @@
 
 #include "brakelab/controller/axle_strategy.h"
 #include "brakelab/controller/control_loop.h"
+#include "brakelab/controller/esc.h"
 #include "brakelab/sim/run.h"
 #include "brakelab/tire/road.h"
 #include "brakelab/vehicle/car_def.h"
@@ -22,7 +23,13 @@ namespace brakelab {
 // The car's trace columns: these body columns, then every wheel column once per wheel, prefixed
 // fl_, fr_, rl_, rr_ (sim/README.md, "The run"); a hydraulic brake adds each
 // wheel's pressure_pa and valve after its columns.
-std::vector<std::string> CarTraceColumns(bool hydraulic = false);
+// With ESC on, the ESC's reference yaw rate, sideslip estimate and yaw moment follow.
+std::vector<std::string> CarTraceColumns(bool hydraulic = false, bool esc = false);
+
+// The ESC's nominal vehicle (controller/esc.h) from the car: its mass, axle distances, track,
+// wheel radius and whole-car yaw inertia, and each axle's cornering stiffness as its static load
+// times the slope μ'(0) of the tyre at the start position (the rear's times rear_grip_scale).
+EscVehicle EscVehicleOf(const CarDef& car, const Road& road);
 
 // Where the car's straight ideal path starts: the CG's road position and heading (the origin
 // heading +x unless a pre-braking phase moved it; docs/design.md §6).
@@ -91,13 +98,18 @@ class SteadyStateMonitor {
 };
 
 // What the car's run adds to the quarter car's RunDef: the driver (open-loop steering, the lane
-// keeper or the steady turn), the ABS's axle strategy, the powertrain and the brake onset.
+// keeper or the steady turn), the ABS's axle strategy, the powertrain, the brake onset and ESC.
 struct CarRunDef {
   SteeringDef steering;
   DriverDef driver;
   AxleStrategyDef strategy;
   PowertrainDef powertrain;
   BrakeStartDef brake_start;
+  // [esc]: when enabled, the ESC computes at every control instant, before and after brake
+  // onset (docs/design.md §11, "ESC"). Before onset its torques are the brakes'; while the ABS
+  // brakes, it relieves the wheel across the axle from the one it would brake (it never asks a
+  // wheel for more than its ABS allows).
+  EscDef esc;
 };
 
 // The car's braking run one control period at a time: BrakingSession's contract (run.h) for the

@@ -40,6 +40,12 @@ struct TireForce {
   double mz_nm = 0.0;  // self-aligning moment about +z (0 for models without one)
 };
 
+// The force of a tyre with `scale` times the friction: every component times it (a scale of 1
+// returns f unchanged, to the bit).
+inline TireForce ScaledForce(const TireForce& f, double scale) {
+  return {f.fx_n * scale, f.fy_n * scale, f.mz_nm * scale};
+}
+
 class TireModel {
  public:
   virtual ~TireModel() = default;

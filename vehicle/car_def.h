@@ -69,6 +69,10 @@ struct CarDef {
   double drag_coefficient = 0.0;
   double frontal_area_m2 = 2.2;
   double air_density_kgpm3 = 1.225;
+  // vehicle.rear_grip_scale: the rear tyres' friction relative to the road's, their force (and
+  // μmax) times this: a car whose rear axle lets go first, the oversteering car of the sine with
+  // dwell (docs/design.md §11). 1: every tyre alike.
+  double rear_grip_scale = 1.0;
   double gravity_mps2 = 9.81;                               // sim.gravity_mps2
   double slip_speed_floor_mps = kDefaultSlipSpeedFloorMps;  // tire.slip_speed_floor_mps
   // tire.relaxation_*_m: the relaxed κ' and tan α' that take over below the floor
@@ -76,6 +80,11 @@ struct CarDef {
   RelaxationDef relaxation;
   DisturbanceDef disturbance;  // [disturbance]: the same ripple on each wheel's brake
 };
+
+// Wheel i's friction relative to the road's: rear_grip_scale at the rear, 1 at the front.
+inline double GripScale(const CarDef& def, int i) {
+  return IsFrontWheel(i) ? 1.0 : def.rear_grip_scale;
+}
 
 // Throws ConfigError naming the scene key: every value finite and positive, the CG strictly
 // between the axles, the CG above the wheel centres, the wheels lighter than the car.

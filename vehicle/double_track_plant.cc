@@ -128,6 +128,7 @@ void DoubleTrackPlant::Evaluate(const Y& y, Accel guess, Eval& e) const {
       w.slip.fz_n = fz[i];
       // The right-hand tires are the left's mirror image (tire_model.h MirroredForce).
       w.force = IsLeftWheel(i) ? w.tire->Force(w.slip) : w.tire->MirroredForce(w.slip);
+      if (!IsFrontWheel(i)) w.force = ScaledForce(w.force, def_.rear_grip_scale);
       // Heading frame (−Fx, Fy) back to the body frame.
       const double c_d = w.steer_cos, s_d = w.steer_sin;
       w.fbx_n = -c_d * w.force.fx_n - s_d * w.force.fy_n;
@@ -562,7 +563,7 @@ CarState DoubleTrackPlant::State() const {
     o.contact_x_m = w.contact_x_m;
     o.contact_y_m = w.contact_y_m;
     o.optimal_slip = w.tire->OptimalSlip();
-    o.mu_max = w.tire->MuMax();
+    o.mu_max = w.tire->MuMax() * GripScale(def_, i);
   }
   return s;
 }

@@ -94,6 +94,28 @@ TEST(Steering, FollowsEachProfileItsDefinitionGives) {
   EXPECT_NEAR(SteeringAngleAt(d, 3.0), 0.0, 1e-15);
 }
 
+TEST(Steering, SineWithDwellHoldsItsSecondPeakForTheDwellThenReturnsToZero) {
+  SteeringDef d;
+  d.type = SteeringType::kSineWithDwell;
+  d.angle_deg = 10.0;
+  d.start_s = 1.0;
+  d.frequency_hz = 0.7;
+  d.dwell_s = 0.5;
+  const double a = 10.0 * std::numbers::pi / 180.0, period = 1.0 / 0.7;
+  EXPECT_EQ(SteeringAngleAt(d, 0.999), 0.0);
+  EXPECT_NEAR(SteeringAngleAt(d, 1.0 + 0.25 * period), a, 1e-12);   // the first peak
+  EXPECT_NEAR(SteeringAngleAt(d, 1.0 + 0.5 * period), 0.0, 1e-12);  // the reversal
+  // The second peak, held through the dwell: continuous at both of its ends.
+  EXPECT_NEAR(SteeringAngleAt(d, 1.0 + 0.75 * period - 1e-9), -a, 1e-9);
+  EXPECT_DOUBLE_EQ(SteeringAngleAt(d, 1.0 + 0.75 * period + 0.25), -a);
+  EXPECT_NEAR(SteeringAngleAt(d, 1.0 + 0.75 * period + 0.5 + 1e-9), -a, 1e-9);
+  // The last quarter period back to 0, then 0: the completion of steer at 1 + T + dwell.
+  EXPECT_NEAR(SteeringAngleAt(d, 1.0 + 0.875 * period + 0.5), -a * std::sqrt(0.5), 1e-12);
+  EXPECT_DOUBLE_EQ(SineWithDwellEnd(d), 1.0 + period + 0.5);
+  EXPECT_EQ(SteeringAngleAt(d, SineWithDwellEnd(d)), 0.0);
+  EXPECT_EQ(SteeringAngleAt(d, 9.0), 0.0);
+}
+
 TEST(Steering, RefusesANegativeFrequencyAndAnAngleBeyondFullLock) {
   SteeringDef d;
   d.frequency_hz = -1.0;
