@@ -55,6 +55,23 @@ struct AxleSearch {
   double Candidate() const { return found_unlocked ? 0.5 * (lo + hi) : 0.5 * hi; }
 };
 
+// One sine-with-dwell series: every run's numbers, or why the series has none.
+struct SineWithDwellSeries {
+  std::vector<SineWithDwellRun> runs;
+  std::string error;  // a run of it failed
+};
+
+// The sine with dwell of one test (FMVSS 126): A from the two slowly increasing steers, then the
+// series per controller, with ESC as the scene has it and (esc_off) without.
+struct SineWithDwellResult {
+  double a_left_deg = kNaN, a_right_deg = kNaN, a_deg = kNaN;
+  std::string sis_error;                     // no A: why
+  std::vector<SineWithDwellSeries> on, off;  // per controller
+  // Per controller: the test's own scene without ESC, for its figures (esc_off).
+  std::vector<std::optional<RunResult>> off_runs;
+  std::vector<Scene> off_scenes;
+};
+
 struct AdhesionResult {
   double z_front = kNaN, z_rear = kNaN, torque_front = kNaN, torque_rear = kNaN;
   double k_front = kNaN, k_rear = kNaN, mu_max = kNaN;
@@ -186,6 +203,50 @@ void StrategyMarkdown(std::ostream& md,
   md << "\n";
 }
 
+// report.md's sine-with-dwell section of one test: A, every run of every series, and the
+// verdicts without ESC (not judged).
+void SineWithDwellMarkdown(std::ostream& md, const SineWithDwellResult& w, const RegtestCase& t,
+                           const std::vector<std::string>& controllers) {
+  const SineWithDwellProcedure& p = t.sine_with_dwell;
+  md << "Sine with dwell (FMVSS 126 S7.6, S7.9 and S5.2, **paraphrased** here and in "
+        "docs/design.md §11): A is the steering-wheel angle at "
+     << FormatFixed(p.sis_target_g, 2) << " g on the line fitted to slowly increasing steers at "
+     << FormatFixed(p.sis_rate_degps, 1) << "°/s from " << FormatFixed(p.speed_kmh, 0)
+     << " km/h; the series coasts from the same speed through a " << FormatFixed(p.frequency_hz, 2)
+     << " Hz sine with a " << FormatFixed(p.dwell_s, 2)
+     << " s dwell, in both directions, from 1.5 A in steps of 0.5 A to the greater of 6.5 A and "
+        "270°.\n\n"
+     << "| quantity | value |\n|---|---|\n"
+     << "| A, to the left and to the right [°] | " << FormatFixed(w.a_left_deg, 1) << ", "
+     << FormatFixed(w.a_right_deg, 1) << " |\n"
+     << "| A, their mean [°] | " << FormatFixed(w.a_deg, 1) << " |\n\n";
+  if (!w.sis_error.empty()) md << "No A: " << w.sis_error << "\n\n";
+  auto series = [&](const std::string& label, const SineWithDwellSeries& s) {
+    md << "**" << label << "**";
+    if (!s.error.empty()) md << " (run error: " << s.error << ")";
+    md << ":";
+    for (const RegtestCheck& k : SineWithDwellChecks(s.runs, w.a_deg, p)) {
+      md << " " << k.criterion << " " << (k.pass ? "PASS" : "**FAIL**") << " " << k.measured << " ("
+         << k.limit << ");";
+    }
+    md << "\n\n| amplitude [°] | direction | peak yaw rate [°/s] | ratio at COS + 1 s | ratio at "
+          "COS + 1.75 s | displacement [m] | pass |\n|---|---|---|---|---|---|---|\n";
+    for (const SineWithDwellRun& r : s.runs) {
+      md << "| " << FormatFixed(r.amplitude_deg, 1) << " | " << (r.direction > 0 ? "left" : "right")
+         << " | " << FormatFixed(r.peak_yaw_rate_degps, 1) << " | " << FormatFixed(r.ratio_1s, 3)
+         << " | " << FormatFixed(r.ratio_1_75s, 3) << " | " << FormatFixed(r.displacement_m, 2)
+         << (r.displacement_judged ? "" : " (not judged)") << " | " << (r.pass ? "yes" : "**no**")
+         << " |\n";
+    }
+    md << "\n";
+  };
+  for (size_t c = 0; c < w.on.size(); ++c)
+    series(controllers[c] + ", ESC as the scene has it", w.on[c]);
+  for (size_t c = 0; c < w.off.size(); ++c) {
+    series(controllers[c] + ", ESC off (not judged)", w.off[c]);
+  }
+}
+
 // ---- the command -----------------------------------------------------------------------------
 
 // The test folders an earlier regtest left in `dir` (the tests its results.csv lists) that this
@@ -236,7 +297,8 @@ struct Regtest {
   std::map<size_t, std::string> search_failures;     // per adhesion test: its axle run's error
   std::map<size_t, AdhesionResult> adhesion;
   std::vector<AxleSearch> searches;
-  std::vector<Row> rows;  // test-major, controller-minor
+  std::map<size_t, SineWithDwellResult> sine_with_dwell;  // per sine-with-dwell test
+  std::vector<Row> rows;                                  // test-major, controller-minor
   bool all_pass = true;
 };
 
@@ -401,6 +463,124 @@ void RunAxleSearches(Regtest& rt, int jobs, std::ostream& err) {
   }
 }
 
+// Every sine-with-dwell test's slowly increasing steers, then its series for every controller
+// (docs/design.md §11, "Sine with dwell"). Throws what the runs' workers throw.
+void RunSineWithDwellTests(Regtest& rt, int jobs, std::ostream& err) {
+  const RegtestSuite& suite = rt.suite;
+  const size_t nc = rt.controllers.size();
+  // The series' traces are read at 10 ms: the criteria interpolate between rows, and 200 runs at
+  // 1 ms would hold half a gigabyte of rows.
+  constexpr double kSeriesOutputS = 0.01;
+  std::vector<size_t> tests;
+  std::vector<Scene> sis;
+  for (size_t i = 0; i < suite.tests.size(); ++i) {
+    if (suite.tests[i].procedure != RegtestProcedure::kSineWithDwell) continue;
+    tests.push_back(i);
+    for (const int dir : {1, -1}) {
+      sis.push_back(SlowlyIncreasingSteerScene(rt.runs[i * nc], suite.tests[i], dir));
+    }
+  }
+  if (tests.empty()) return;
+  std::vector<std::optional<std::string>> sis_failures;
+  const std::vector<RunResult> sis_runs = RunScenesKeepGoing(sis, jobs, sis_failures);
+  // The series: test, controller, ESC on then off, amplitude, direction.
+  struct Planned {
+    size_t test, controller;
+    bool off;
+    double amplitude_deg;
+    int direction;
+  };
+  std::vector<Planned> plan;
+  std::vector<Scene> scenes;
+  for (size_t k = 0; k < tests.size(); ++k) {
+    const size_t i = tests[k];
+    const RegtestCase& t = suite.tests[i];
+    SineWithDwellResult& r = rt.sine_with_dwell[i];
+    r.on.resize(nc);
+    r.off.resize(t.esc_off ? nc : 0);
+    double a[2] = {kNaN, kNaN};
+    for (int d = 0; d < 2; ++d) {
+      const Scene& s = sis[2 * k + d];
+      if (sis_failures[2 * k + d]) {
+        r.sis_error = "the slowly increasing steer: " + *sis_failures[2 * k + d];
+        continue;
+      }
+      a[d] = SteeringAmplitudeAtTarget(sis_runs[2 * k + d].trace, s.steering.ratio,
+                                       s.car.gravity_mps2, t.sine_with_dwell);
+    }
+    r.a_left_deg = a[0];
+    r.a_right_deg = a[1];
+    r.a_deg = 0.5 * (a[0] + a[1]);  // S7.6: the mean of both directions
+    if (!std::isfinite(r.a_deg)) {
+      if (r.sis_error.empty()) {
+        r.sis_error = "the slowly increasing steer never reached " +
+                      FormatFixed(t.sine_with_dwell.sis_fit_max_g, 2) + " g through its window";
+      }
+      err << "error: " << t.name << ": no A: " << r.sis_error << "\n";
+      continue;
+    }
+    for (size_t c = 0; c < nc; ++c) {
+      for (const bool off : {false, true}) {
+        if (off && !t.esc_off) continue;
+        Scene base = rt.runs[i * nc + c];
+        if (off) base.esc.enabled = false;
+        base.run.output_period_s = std::max(base.run.output_period_s, kSeriesOutputS);
+        for (const double amp : SineWithDwellAmplitudes(r.a_deg, t.sine_with_dwell)) {
+          for (const int dir : {1, -1}) {
+            plan.push_back({i, c, off, amp, dir});
+            scenes.push_back(SineWithDwellScene(base, t, amp, dir));
+          }
+        }
+      }
+      if (t.esc_off) {
+        Scene off = rt.runs[i * nc + c];
+        off.esc.enabled = false;
+        r.off_scenes.push_back(off);
+      }
+    }
+  }
+  std::vector<std::optional<std::string>> failures;
+  std::vector<RunResult> got = RunScenesKeepGoing(scenes, jobs, failures);
+  for (size_t k = 0; k < plan.size(); ++k) {
+    const Planned& q = plan[k];
+    SineWithDwellResult& r = rt.sine_with_dwell[q.test];
+    SineWithDwellSeries& series = q.off ? r.off[q.controller] : r.on[q.controller];
+    if (failures[k]) {
+      if (series.error.empty()) {
+        series.error =
+            "the sine with dwell at " + FormatFixed(q.amplitude_deg, 1) + "°: " + *failures[k];
+        err << "error: run failed: " << suite.tests[q.test].name << ", "
+            << rt.controllers[q.controller] << ": " << series.error << "\n";
+      }
+      continue;
+    }
+    const Scene& s = scenes[k];
+    series.runs.push_back(EvaluateSineWithDwellRun(
+        got[k].trace, s.steering.start_s, SineWithDwellEnd(s.steering), q.amplitude_deg,
+        q.direction, r.a_deg, suite.tests[q.test].sine_with_dwell));
+    got[k] = RunResult{};  // only its numbers are kept
+  }
+  // The tests' own scenes without ESC, for the figures beside the judged runs.
+  std::vector<Scene> offs;
+  std::vector<size_t> off_tests;
+  for (auto& [i, r] : rt.sine_with_dwell) {
+    for (const Scene& s : r.off_scenes) {
+      offs.push_back(s);
+      off_tests.push_back(i);
+    }
+  }
+  std::vector<std::optional<std::string>> off_failures;
+  std::vector<RunResult> off_runs = RunScenesKeepGoing(offs, jobs, off_failures);
+  for (size_t k = 0; k < offs.size(); ++k) {
+    auto& v = rt.sine_with_dwell[off_tests[k]].off_runs;
+    if (off_failures[k]) {
+      v.emplace_back();
+    } else {
+      v.emplace_back(std::move(off_runs[k]));
+    }
+  }
+}
+
 // Every test's verdict for every controller (regulation/criteria.h), the adhesion procedure's
 // coefficients with them.
 void JudgeRegtest(Regtest& rt) {
@@ -438,7 +618,10 @@ void JudgeRegtest(Regtest& rt) {
       const RunResult& r = results[i * nc + c];
       const std::optional<std::string>& failed = failures[i * nc + c];
       if (failed || search_failures.count(i)) {
-        Row row{i, c, EvaluateCriteria(t.criteria, RegtestMeasurement{}),
+        Row row{i, c,
+                t.procedure == RegtestProcedure::kSineWithDwell
+                    ? SineWithDwellChecks({}, kNaN, t.sine_with_dwell)
+                    : EvaluateCriteria(t.criteria, RegtestMeasurement{}),
                 failed ? *failed : search_failures[i]};
         for (RegtestCheck& k : row.checks) {
           k.measured = "run error";
@@ -446,6 +629,17 @@ void JudgeRegtest(Regtest& rt) {
           k.pass = false;
         }
         all_pass = false;
+        rows.push_back(std::move(row));
+        continue;
+      }
+      if (const auto it = rt.sine_with_dwell.find(i); it != rt.sine_with_dwell.end()) {
+        const SineWithDwellResult& w = it->second;
+        const std::string& error = !w.sis_error.empty() ? w.sis_error : w.on[c].error;
+        Row row{i, c, SineWithDwellChecks(w.on[c].runs, w.a_deg, t.sine_with_dwell), error};
+        for (RegtestCheck& k : row.checks) {
+          if (!error.empty()) k.pass = false;
+          all_pass = all_pass && k.pass;
+        }
         rows.push_back(std::move(row));
         continue;
       }
@@ -519,6 +713,15 @@ std::map<size_t, std::vector<std::string>> WriteTestFolders(const Regtest& rt, c
       WriteRunOutputs(tdir / label, results[judged + k], runs[judged + k]);
       named.push_back({label, &results[judged + k], bases[i].wheel_radius_m()});
     }
+    if (const auto it = rt.sine_with_dwell.find(i); it != rt.sine_with_dwell.end()) {
+      const SineWithDwellResult& w = it->second;
+      for (size_t c = 0; c < w.off_runs.size(); ++c) {
+        if (!w.off_runs[c]) continue;
+        const std::string label = folders[c] + "_esc_off";
+        WriteRunOutputs(tdir / label, *w.off_runs[c], w.off_scenes[c]);
+        named.push_back({label, &*w.off_runs[c], bases[i].wheel_radius_m()});
+      }
+    }
     for (const AxleSearch& s : searches) {
       if (s.test != i || !std::isfinite(s.best_z)) continue;
       WriteRunOutputs(tdir / (bases[i].is_car() ? (s.axle == 0 ? "axle_front" : "axle_rear")
@@ -549,8 +752,7 @@ std::string ResultsCsv(const Regtest& rt) {
   for (const Row& row : rows) {
     const RegtestCase& t = suite.tests[row.test];
     for (const RegtestCheck& k : row.checks) {
-      csv << CsvField(t.name) << ","
-          << (t.procedure == RegtestProcedure::kStop ? "stop" : "adhesion_utilisation") << ","
+      csv << CsvField(t.name) << "," << kRegtestProcedureNames[static_cast<int>(t.procedure)] << ","
           << CsvField(controllers[row.controller]) << "," << k.criterion << ","
           << CsvField(row.error.empty() ? k.measured : k.measured + ": " + row.error) << ","
           << CsvField(k.limit) << "," << (k.pass ? "true" : "false") << ","
@@ -644,10 +846,16 @@ std::string ReportMarkdown(const Regtest& rt, const std::string& md_table,
       for (size_t c = 0; c < nc; ++c) {
         if (!failures[i * nc + c]) judged_runs.emplace_back(controllers[c], &results[i * nc + c]);
       }
-      RunMetricsMarkdown(md, judged_runs, bases[i].is_car());
+      // A sine with dwell coasts: its runs have no stop to rate.
+      if (t.procedure != RegtestProcedure::kSineWithDwell) {
+        RunMetricsMarkdown(md, judged_runs, bases[i].is_car());
+      }
     }
     if (auto it = adhesion.find(i); it != adhesion.end()) {
       AdhesionMarkdown(md, it->second, t.adhesion, bases[i].is_car(), controllers);
+    }
+    if (auto it = rt.sine_with_dwell.find(i); it != rt.sine_with_dwell.end()) {
+      SineWithDwellMarkdown(md, it->second, t, controllers);
     }
     if (!t.strategies.empty()) {
       std::vector<std::pair<std::string, const RunResult*>> shown;
@@ -684,6 +892,7 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
   try {
     RunRegtest(rt, opts.jobs, err);
     RunAxleSearches(rt, opts.jobs, err);
+    RunSineWithDwellTests(rt, opts.jobs, err);
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitRunFailed;
@@ -709,6 +918,16 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
       if (row.error.empty()) continue;
       out << "FAILED (run error): " << suite.tests[row.test].name << ", "
           << controllers[row.controller] << ": " << row.error << "\n";
+    }
+    for (const auto& [i, w] : rt.sine_with_dwell) {
+      for (size_t c = 0; c < w.off.size(); ++c) {
+        out << "not judged: " << suite.tests[i].name << ", " << controllers[c] << ", ESC off:";
+        for (const RegtestCheck& k :
+             SineWithDwellChecks(w.off[c].runs, w.a_deg, suite.tests[i].sine_with_dwell)) {
+          out << " " << (k.pass ? "PASS " : "FAIL ") << k.criterion << " " << k.measured << ";";
+        }
+        out << "\n";
+      }
     }
     out << (all_pass ? "every test passed" : "FAILED: a test did not pass") << "\n";
     out << "wrote " << (dir / "report.md").string() << ", results.csv and a trace per run\n";

@@ -81,6 +81,39 @@ Scene AxleStopScene(Scene scene, const RegtestCase& t, int axle, double torque_n
   return scene;
 }
 
+Scene SineWithDwellScene(Scene scene, const RegtestCase& t, double amplitude_deg, int direction) {
+  const SineWithDwellProcedure& p = t.sine_with_dwell;
+  scene.initial_speed_mps() = p.speed_kmh * kKmh;
+  scene.steering.type = SteeringType::kSineWithDwell;
+  scene.steering.angle_deg = direction * amplitude_deg / scene.steering.ratio;
+  scene.steering.start_s = p.coast_s;
+  scene.steering.frequency_hz = p.frequency_hz;
+  scene.steering.dwell_s = p.dwell_s;
+  scene.driver.type = DriverType::kOpenLoop;
+  scene.powertrain.drive = DriveAxle::kNone;  // S7.9.2: the throttle released: coasting
+  scene.run.max_time_s = SineWithDwellEnd(scene.steering) + p.after_cos_s;
+  scene.brake_start.start_s = scene.run.max_time_s + 1.0;  // the brakes never come on
+  scene.brake_start.condition = BrakeStartCondition::kTime;
+  return scene;
+}
+
+Scene SlowlyIncreasingSteerScene(Scene scene, const RegtestCase& t, int direction) {
+  const SineWithDwellProcedure& p = t.sine_with_dwell;
+  constexpr double kLastDeg = 270.0;
+  scene.initial_speed_mps() = p.speed_kmh * kKmh;
+  scene.steering.type = SteeringType::kRamp;
+  scene.steering.angle_deg = direction * kLastDeg / scene.steering.ratio;
+  scene.steering.start_s = p.coast_s;
+  scene.steering.ramp_time_s = kLastDeg / p.sis_rate_degps;
+  scene.driver.type = DriverType::kOpenLoop;
+  if (scene.powertrain.drive == DriveAxle::kNone) scene.powertrain.drive = DriveAxle::kRear;
+  scene.powertrain.target_speed_mps = scene.initial_speed_mps();
+  scene.run.max_time_s = p.coast_s + scene.steering.ramp_time_s;
+  scene.brake_start.start_s = scene.run.max_time_s + 1.0;
+  scene.brake_start.condition = BrakeStartCondition::kTime;
+  return scene;
+}
+
 bool LooksLikeRegtestSuite(const std::string& path) {
   try {
     const toml::table t = toml::parse(ReadSceneFile(path), path);
@@ -171,10 +204,14 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
     t.scene_path = (fs::path(scene).is_absolute() ? fs::path(scene) : folder / scene)
                        .lexically_normal()
                        .string();
-    std::string procedure = "stop";
-    r.String("procedure", procedure, {"stop", "adhesion_utilisation"});
-    t.procedure =
-        procedure == "stop" ? RegtestProcedure::kStop : RegtestProcedure::kAdhesionUtilisation;
+    std::string procedure = kRegtestProcedureNames[0];
+    const std::vector<std::string> procedures(std::begin(kRegtestProcedureNames),
+                                              std::end(kRegtestProcedureNames));
+    r.String("procedure", procedure, procedures);
+    t.procedure = static_cast<RegtestProcedure>(
+        std::find(procedures.begin(), procedures.end(), procedure) - procedures.begin());
+    const bool sine_with_dwell = t.procedure == RegtestProcedure::kSineWithDwell;
+    r.Boolean("esc_off", t.esc_off);
     std::vector<std::pair<std::string, Pos>> sets = common;
     for (auto& s : StringArray(r, "set")) sets.push_back(std::move(s));
     for (const auto& s : sets) t.overrides.push_back(s.first);
@@ -224,17 +261,44 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
       t.strategies.push_back(name);
     }
     const bool adhesion = t.procedure == RegtestProcedure::kAdhesionUtilisation;
+    if (t.esc_off && !sine_with_dwell) {
+      const Pos p = PosOf(*r.Get("esc_off"), path);
+      throw SceneError(p.file, p.line, p.column, key + ".esc_off",
+                       "expected procedure = \"sine_with_dwell\" for esc_off");
+    }
     if (t.criteria.min_adhesion_utilisation && !adhesion) {
       const Pos p = PosOf(*r.Get("min_adhesion_utilisation"), path);
       throw SceneError(p.file, p.line, p.column, key + ".min_adhesion_utilisation",
                        "expected procedure = \"adhesion_utilisation\" for this criterion");
     }
-    if (t.criteria.no_lock_wheels.empty() && !t.criteria.max_stopping_distance_m &&
-        !t.criteria.max_abs_lateral_offset_m && !t.criteria.min_adhesion_utilisation) {
+    if (!sine_with_dwell && t.criteria.no_lock_wheels.empty() &&
+        !t.criteria.max_stopping_distance_m && !t.criteria.max_abs_lateral_offset_m &&
+        !t.criteria.min_adhesion_utilisation) {
       const Pos p = PosOf(*table, path);
       throw SceneError(p.file, p.line, p.column, key,
                        "expected at least one criterion: no_lock_wheels, max_stopping_distance_m, "
                        "max_abs_lateral_offset_m, min_adhesion_utilisation");
+    }
+    if (sine_with_dwell) {
+      // FMVSS 126 is the car's: its criteria are the standard's own (the yaw-rate ratios and
+      // the displacement), checked on every run of the series.
+      if (!loaded.is_car()) {
+        throw SceneError(scene_pos.file, scene_pos.line, scene_pos.column, key + ".scene",
+                         "expected a car scene (vehicle.type = \"car\") for the sine with dwell");
+      }
+      try {
+        ValidateSineWithDwellProcedure(t.sine_with_dwell);
+        ValidateScene(SineWithDwellScene(loaded, t, 270.0, 1));
+        ValidateScene(SlowlyIncreasingSteerScene(loaded, t, 1));
+        if (t.esc_off) {
+          Scene off = loaded;
+          off.esc.enabled = false;
+          ValidateScene(off);
+        }
+      } catch (const ConfigError& e) {
+        throw SceneError(scene_pos.file, scene_pos.line, scene_pos.column, key + ".scene",
+                         std::string("the sine with dwell's runs: ") + e.what());
+      }
     }
     if (adhesion) {
       // The annex's speeds must lie inside the run: checked once here so no search starts

@@ -11,6 +11,7 @@
 #include "brakelab/config/scene.h"
 #include "brakelab/regulation/adhesion.h"
 #include "brakelab/regulation/criteria.h"
+#include "brakelab/regulation/sine_with_dwell.h"
 
 namespace brakelab {
 
@@ -18,7 +19,11 @@ namespace brakelab {
 enum class RegtestProcedure {
   kStop,                 // one stop of the scene with the controller under test
   kAdhesionUtilisation,  // ECE R13-H Annex 6: ε = z_AL / k_M (an ABS stop + single-axle stops)
+  kSineWithDwell,        // FMVSS 126: A from slowly increasing steers, then the series (the car)
 };
+// The names of the `procedure` key, in enum order.
+inline constexpr const char* kRegtestProcedureNames[] = {"stop", "adhesion_utilisation",
+                                                         "sine_with_dwell"};
 
 struct RegtestCase {
   std::string name;        // tests[i].name: a folder name and the table's row
@@ -27,6 +32,10 @@ struct RegtestCase {
   std::vector<std::string> overrides;  // the suite's `set`, then the test's own
   RegtestProcedure procedure = RegtestProcedure::kStop;
   AdhesionProcedure adhesion;
+  SineWithDwellProcedure sine_with_dwell;
+  // tests[i].esc_off (sine_with_dwell): the series is run again with esc.enabled = false beside
+  // the judged one, its verdict reported but not judged.
+  bool esc_off = false;
   RegtestCriteria criteria;
   // tests[i].strategies: abs.strategy values run beside the test (car only), not judged: their
   // yaw rate, heading and offset go into the figures and a table of the report.
@@ -53,6 +62,15 @@ std::string ResolveSuitePath(const std::string& suite);
 // 55 km/h and ends it just below 15 km/h (lock is judged above the stop speed, docs/design.md §6);
 // a plain stop is the scene as it is.
 Scene AbsStopScene(Scene scene, const RegtestCase& t);
+
+// The sine with dwell's runs (FMVSS 126 S7.6, S7.9; docs/design.md §11): the scene at the
+// procedure's entry speed, coasting (no brake onset, no drive), steering with the
+// steering-wheel amplitude `amplitude_deg` (road wheel: / steering.ratio) to the left
+// (direction +1) or the right (−1) from coast_s, to after_cos_s past the completion of steer.
+Scene SineWithDwellScene(Scene scene, const RegtestCase& t, double amplitude_deg, int direction);
+// The slowly increasing steer: the steering wheel ramps at sis_rate_degps from coast_s to 270°
+// while the powertrain (the rear axle unless the scene drives one) holds the entry speed.
+Scene SlowlyIncreasingSteerScene(Scene scene, const RegtestCase& t, int direction);
 
 // A single-axle stop without ABS (Annex 6: one axle braked, 50 km/h, ended below 20 km/h): the
 // constant brake at `torque_nm` per wheel on `axle` (0 front, 1 rear; the quarter car: its wheel).

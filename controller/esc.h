@@ -33,7 +33,7 @@ struct EscDef {
   // linear bicycle model's m/L (b/C_f − a/C_r), never below 0 (an oversteering car is given
   // neutral steer's reference, not its own).
   double understeer_gradient_degpg = std::numeric_limits<double>::quiet_NaN();
-  double max_torque_nm = 1500.0;    // esc.max_torque_nm: per wheel
+  double max_torque_nm = 3000.0;    // esc.max_torque_nm: per wheel
   double max_slip = 0.3;            // esc.max_slip
   double torque_rate_nmps = 1.5e4;  // esc.torque_rate_nmps: the brake's build and release rate
   double min_speed_mps = 5.0;       // esc.min_speed_mps: no intervention below

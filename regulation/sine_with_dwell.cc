@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "brakelab/common/config_error.h"
+#include "brakelab/common/text_format.h"
 
 namespace brakelab {
 namespace {
@@ -87,7 +88,9 @@ double SteeringAmplitudeAtTarget(const TraceTable& trace, double steering_ratio,
   double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (size_t i = 0; i < ay.size(); ++i) {
     const double x = std::abs(ay[i]) / gravity_mps2;
-    if (x < p.sis_fit_min_g || x > p.sis_fit_max_g) continue;
+    // Past the window's top the car may be at its limit or sliding: nothing after it is read.
+    if (x > p.sis_fit_max_g) break;
+    if (x < p.sis_fit_min_g) continue;
     const double y = std::abs(steer[i]) * steering_ratio;
     n += 1;
     sx += x;
@@ -125,6 +128,43 @@ SineWithDwellRun EvaluateSineWithDwellRun(const TraceTable& trace, double bos_s,
   run.pass = run.ratio_1s <= p.max_ratio_1s && run.ratio_1_75s <= p.max_ratio_1_75s &&
              (!run.displacement_judged || run.displacement_m >= p.min_displacement_m);
   return run;
+}
+
+std::vector<RegtestCheck> SineWithDwellChecks(const std::vector<SineWithDwellRun>& runs,
+                                              double a_deg, const SineWithDwellProcedure& p) {
+  const bool measured = std::isfinite(a_deg) && !runs.empty();
+  double r1 = -std::numeric_limits<double>::infinity(), r2 = r1;
+  double disp = std::numeric_limits<double>::infinity();
+  int no_peak = 0;
+  for (const SineWithDwellRun& r : runs) {
+    no_peak += !std::isfinite(r.ratio_1s) || !std::isfinite(r.ratio_1_75s);
+    r1 = std::max(r1, r.ratio_1s);
+    r2 = std::max(r2, r.ratio_1_75s);
+    if (r.displacement_judged) disp = std::min(disp, r.displacement_m);
+  }
+  const bool ok = measured && no_peak == 0;
+  const std::string why = !measured ? "no A"
+                                    : "no yaw-rate peak in " + std::to_string(no_peak) + " of " +
+                                          std::to_string(runs.size()) + " runs";
+  auto ratio = [&](const char* name, double worst, double limit) {
+    RegtestCheck k{name, ok ? FormatFixed(worst, 3) : why, "≤ " + FormatFixed(limit, 2), false};
+    k.pass = ok && worst <= limit;
+    k.measured_value = ok ? worst : kNaN;
+    k.limit_value = limit;
+    return k;
+  };
+  std::vector<RegtestCheck> out;
+  out.push_back(ratio("yaw_rate_ratio_1s", r1, p.max_ratio_1s));
+  out.push_back(ratio("yaw_rate_ratio_1_75s", r2, p.max_ratio_1_75s));
+  const bool judged = std::isfinite(disp);
+  RegtestCheck d{"lateral_displacement_m",
+                 measured ? (judged ? FormatFixed(disp, 2) + " m" : "no run from 5 A") : why,
+                 "≥ " + FormatFixed(p.min_displacement_m, 2) + " m", false};
+  d.pass = measured && judged && disp >= p.min_displacement_m;
+  d.measured_value = measured && judged ? disp : kNaN;
+  d.limit_value = p.min_displacement_m;
+  out.push_back(d);
+  return out;
 }
 
 }  // namespace brakelab

@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "brakelab/regulation/criteria.h"
 #include "brakelab/sim/run.h"
 
 namespace brakelab {
@@ -46,7 +47,8 @@ std::vector<double> LateralAcceleration(const TraceTable& trace);
 
 // A from a slowly increasing steer (S7.6): the steering-wheel angle [deg] of the straight line
 // fitted (least squares) to steering-wheel angle against |a_y| over the rows whose |a_y| lies in
-// the fit window, at |a_y| = sis_target_g · g. NaN with fewer than 10 rows in the window.
+// the fit window, up to the first row above it, at |a_y| = sis_target_g · g. NaN with fewer than
+// 10 rows in the window.
 double SteeringAmplitudeAtTarget(const TraceTable& trace, double steering_ratio,
                                  double gravity_mps2, const SineWithDwellProcedure& p);
 
@@ -67,6 +69,13 @@ struct SineWithDwellRun {
 SineWithDwellRun EvaluateSineWithDwellRun(const TraceTable& trace, double bos_s, double cos_s,
                                           double amplitude_deg, int direction, double a_deg,
                                           const SineWithDwellProcedure& p);
+
+// A series' verdicts: "yaw_rate_ratio_1s" and "yaw_rate_ratio_1_75s", the largest ratio of
+// every run against its limit, and "lateral_displacement_m", the smallest displacement of the
+// judged runs against its bound. A series with no A or no runs, or with a run that had no peak
+// (the car never yawed into the second lobe), fails every check.
+std::vector<RegtestCheck> SineWithDwellChecks(const std::vector<SineWithDwellRun>& runs,
+                                              double a_deg, const SineWithDwellProcedure& p);
 
 }  // namespace brakelab
 

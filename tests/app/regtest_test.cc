@@ -77,6 +77,30 @@ TEST(RegtestCommand, PassesTheHydraulicCarSuiteWithAbsmcAndTheBoschCycle) {
   EXPECT_EQ(RegtestCommand(o, so, se), kExitOk) << se.str() << so.str();
 }
 
+// The ESC suite (docs/design.md §11): both cars meet the sine with dwell's criteria with ESC, the
+// verdicts judged; without ESC (not judged) the oversteering car's yaw-rate criteria fail.
+TEST(RegtestCommand, JudgesTheSineWithDwellWithEscAndReportsItWithoutEsc) {
+  RegtestOptions o;
+  o.suite = SCENES "regtests/esc.toml";
+  o.plant = "analytic";
+  o.figures = false;
+  o.out_dir = FreshDir("esc_suite_out").string();
+  std::ostringstream so, se;
+  ASSERT_EQ(RegtestCommand(o, so, se), kExitOk) << se.str() << so.str();
+  EXPECT_NE(so.str().find("not judged: swd_oversteering_car, ndo, ESC off: FAIL yaw_rate_ratio_1s"),
+            std::string::npos)
+      << so.str();
+  const std::string csv = Read(fs::path(o.out_dir) / "results.csv");
+  EXPECT_NE(csv.find("swd_oversteering_car,sine_with_dwell,ndo,yaw_rate_ratio_1s,"),
+            std::string::npos)
+      << csv;
+  EXPECT_EQ(csv.find(",false,"), std::string::npos) << csv;
+  // The report has each run of the series and the ESC-off verdicts.
+  const std::string md = Read(fs::path(o.out_dir) / "report.md");
+  EXPECT_NE(md.find("| A, their mean [°] |"), std::string::npos);
+  EXPECT_NE(md.find("ESC off (not judged)"), std::string::npos);
+}
+
 // A short quarter-car suite on the analytic plant: one test, the wheel must not lock.
 RegtestOptions QuarterSuite(const std::string& name, const std::string& test_name = "a",
                             const std::string& set = "") {

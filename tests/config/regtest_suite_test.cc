@@ -38,6 +38,30 @@ TEST(RegtestSuite, TheShippedSuitesLoad) {
   }
 }
 
+TEST(RegtestSuite, TheEscSuiteRunsTheSineWithDwellWithEscOffBeside) {
+  const RegtestSuite esc = LoadRegtestSuite(SCENES "regtests/esc.toml");
+  ASSERT_EQ(esc.tests.size(), 2u);
+  for (const RegtestCase& t : esc.tests) {
+    EXPECT_EQ(t.procedure, RegtestProcedure::kSineWithDwell) << t.name;
+    EXPECT_TRUE(t.esc_off) << t.name;
+  }
+}
+
+TEST(RegtestSuite, RefusesEscOffOnAPlainStop) {
+  const fs::path p = WriteSuite("esc_off_stop", TestOn("car_dry_100kmh.toml") +
+                                                    "no_lock_wheels = [\"all\"]\nesc_off = true\n");
+  EXPECT_EQ(RefusalOf(p), p.string() +
+                              ":5:11: tests[0].esc_off: expected procedure = \"sine_with_dwell\" "
+                              "for esc_off");
+}
+
+TEST(RegtestSuite, RefusesTheSineWithDwellOnTheQuarterCar) {
+  const fs::path p =
+      WriteSuite("swd_quarter", TestOn("ecu_1khz.toml") + "procedure = \"sine_with_dwell\"\n");
+  EXPECT_NE(RefusalOf(p).find("tests[0].scene: expected a car scene"), std::string::npos)
+      << RefusalOf(p);
+}
+
 TEST(RegtestSuite, RefusesAnUnknownKeyAtItsPosition) {
   const fs::path p =
       WriteSuite("unknown_key", TestOn("ecu_1khz.toml") + "max_stoping_distance_m = 70\n");

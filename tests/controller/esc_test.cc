@@ -83,11 +83,11 @@ TEST(Esc, BuildsItsTorqueAtTheRateLimitAndFadesItWithTheWheelsSlip) {
   d.torque_rate_nmps = 1000.0;
   Esc esc(d, EscVehicle{});
   const double ref = esc.ReferenceYawRate(20.0, 2.0 * kDeg);
-  EscInputs in = LeftTurn(ref + 0.5);
+  EscInputs in = LeftTurn(ref + 1.0);
   EXPECT_NEAR(esc.Compute(in, 1e-3).torque_nm[1], 1.0, 1e-12);  // 1000 N·m/s for 1 ms
   for (int k = 0; k < 5000; ++k) esc.Compute(in, 1e-3);
   const double full = esc.output().torque_nm[1];
-  EXPECT_NEAR(full, d.max_torque_nm, 1e-9);  // a 0.5 rad/s error asks for more than the cap
+  EXPECT_NEAR(full, d.max_torque_nm, 1e-9);  // a 1 rad/s error asks for more than the cap
   in.slip[1] = 1.5 * d.max_slip;             // half way along the fade
   for (int k = 0; k < 5000; ++k) esc.Compute(in, 1e-3);
   EXPECT_NEAR(esc.output().torque_nm[1], 0.5 * full, 1e-9);

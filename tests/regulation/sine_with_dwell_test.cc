@@ -89,6 +89,27 @@ TEST(EvaluateSineWithDwellRun, ReadsTheYawRateRatiosAndTheDisplacementAtTheirTim
   EXPECT_FALSE(s.pass);
 }
 
+TEST(SineWithDwellChecks, JudgeTheWorstRunAndFailASeriesWithoutAOrPeak) {
+  const SineWithDwellProcedure p;
+  SineWithDwellRun a, b;
+  a.ratio_1s = 0.1, a.ratio_1_75s = 0.05, a.displacement_m = 2.5, a.displacement_judged = true;
+  b.ratio_1s = 0.3, b.ratio_1_75s = 0.01, b.displacement_m = 1.0, b.displacement_judged = false;
+  std::vector<RegtestCheck> k = SineWithDwellChecks({a, b}, 20.0, p);
+  ASSERT_EQ(k.size(), 3u);
+  EXPECT_DOUBLE_EQ(k[0].measured_value, 0.3);
+  EXPECT_DOUBLE_EQ(k[1].measured_value, 0.05);
+  EXPECT_DOUBLE_EQ(k[2].measured_value, 2.5);  // b's 1.0 m is below 5 A: not judged
+  EXPECT_TRUE(k[0].pass && k[1].pass && k[2].pass);
+  b.ratio_1s = std::nan("");  // b never yawed into the second lobe
+  k = SineWithDwellChecks({a, b}, 20.0, p);
+  EXPECT_FALSE(k[0].pass);
+  EXPECT_EQ(k[0].measured, "no yaw-rate peak in 1 of 2 runs");
+  for (const RegtestCheck& c : SineWithDwellChecks({a}, std::nan(""), p)) {
+    EXPECT_FALSE(c.pass) << c.criterion;
+    EXPECT_EQ(c.measured, "no A");
+  }
+}
+
 TEST(SineWithDwellProcedure, RefusesAFitWindowThatMissesItsTarget) {
   SineWithDwellProcedure p;
   p.sis_fit_max_g = 0.2;  // below 0.3 g
