@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "brakelab/app/commands.h"
@@ -99,6 +100,48 @@ TEST(RegtestCommand, JudgesTheSineWithDwellWithEscAndReportsItWithoutEsc) {
   const std::string md = Read(fs::path(o.out_dir) / "report.md");
   EXPECT_NE(md.find("| A, their mean [°] |"), std::string::npos);
   EXPECT_NE(md.find("ESC off (not judged)"), std::string::npos);
+}
+
+// ESC beyond its own scene: cars drawn at random (fixed seed) over mass, wheelbase, CG position
+// and height, track, yaw inertia, rear grip and a high-friction surface each pass the whole
+// series. The envelope (docs/design.md §11): a car that slides before it tips, its static
+// stability factor t/(2h) above the surface's μmax; one that tips first overturns in the first
+// lobe, which ESC's yaw control does not prevent.
+TEST(RegtestCommand, EscPassesTheSineWithDwellOnRandomCarsThatSlideBeforeTheyTip) {
+  std::mt19937 rng(20261224);
+  auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const char* surfaces[] = {"dry_asphalt", "wet_asphalt", "dry_concrete"};
+  const double mu_max[] = {1.17, 0.80, 1.09};  // Burckhardt's presets (tire/README.md)
+  const char* grips[] = {"0.75", "0.8", "0.9", "1.0"};
+  for (const std::string plant : {"analytic", "bullet"}) {
+    std::string body;
+    const int cars = plant == "analytic" ? 5 : 2;
+    for (int k = 0; k < cars;) {
+      const double m = uniform(900, 2200), l = uniform(2.4, 3.0), a = uniform(0.38, 0.58) * l;
+      const double h = uniform(0.45, 0.65), t = uniform(1.4, 1.65);
+      const double iz = 0.9 * m * 0.25 * l * l * uniform(0.9, 1.2);
+      const int s = std::uniform_int_distribution<int>(0, 2)(rng);
+      const char* grip = grips[std::uniform_int_distribution<int>(0, 3)(rng)];
+      if (!(t / (2.0 * h) > mu_max[s])) continue;  // it would tip before it slides
+      std::ostringstream set;
+      set << "set = ['vehicle.mass_kg=" << m << "', 'vehicle.wheelbase_m=" << l
+          << "', 'vehicle.cg_to_front_axle_m=" << a << "', 'vehicle.cg_height_m=" << h
+          << "', 'vehicle.track_width_m=" << t << "', 'vehicle.yaw_inertia_kgm2=" << iz
+          << "', 'vehicle.rear_grip_scale=" << grip << "', 'road.surface=\"" << surfaces[s]
+          << "\"']\n";
+      body += TestOn("car_sine_with_dwell.toml", "car" + std::to_string(k++)) +
+              "procedure = \"sine_with_dwell\"\n" + set.str();
+    }
+    RegtestOptions o;
+    o.suite = WriteSuite("esc_random_" + plant, body).string();
+    o.plant = plant;
+    o.figures = false;
+    o.out_dir = FreshDir("esc_random_" + plant + "_out").string();
+    std::ostringstream so, se;
+    EXPECT_EQ(RegtestCommand(o, so, se), kExitOk) << plant << "\n" << body << so.str() << se.str();
+  }
 }
 
 // A short quarter-car suite on the analytic plant: one test, the wheel must not lock.
