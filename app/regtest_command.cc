@@ -72,6 +72,14 @@ struct SineWithDwellResult {
   std::vector<Scene> off_scenes;
 };
 
+// The step steer of one test (ISO 7401): the amplitude, and each controller's responses (a step
+// to the left, then to the right).
+struct StepSteerResult {
+  double amplitude_deg = kNaN;  // steering wheel
+  std::string error;            // no amplitude, or a run failed
+  std::vector<std::vector<StepSteerResponse>> per_controller;
+};
+
 struct AdhesionResult {
   double z_front = kNaN, z_rear = kNaN, torque_front = kNaN, torque_rear = kNaN;
   double k_front = kNaN, k_rear = kNaN, mu_max = kNaN;
@@ -247,6 +255,36 @@ void SineWithDwellMarkdown(std::ostream& md, const SineWithDwellResult& w, const
   }
 }
 
+// report.md's step-steer section of one test: the amplitude and each run's response.
+void StepSteerMarkdown(std::ostream& md, const StepSteerResult& w, const RegtestCase& t,
+                       const std::vector<std::string>& controllers) {
+  const StepSteerProcedure& p = t.step_steer;
+  md << "Step steer (ISO 7401, **paraphrased** here and in docs/design.md §11): at "
+     << FormatFixed(p.speed_kmh, 0) << " km/h the steering wheel steps over "
+     << FormatFixed(p.steer_time_s, 2) << " s to the angle that slowly increasing steers read at "
+     << FormatFixed(p.lateral_accel_mps2, 1) << " m/s², " << FormatFixed(w.amplitude_deg, 1)
+     << "°, and holds it " << FormatFixed(p.hold_s, 1)
+     << " s; times from 50 % of the steering input, the steady state the last "
+     << FormatFixed(p.steady_window_s, 1) << " s.\n\n";
+  if (!w.error.empty()) md << "Error: " << w.error << "\n\n";
+  md << "| run | steady yaw rate [°/s] | steady a_y [m/s²] | yaw-rate response time [s] | "
+        "peak time [s] | overshoot [%] | a_y response time [s] |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (size_t c = 0; c < w.per_controller.size(); ++c) {
+    for (size_t k = 0; k < w.per_controller[c].size(); ++k) {
+      const StepSteerResponse& r = w.per_controller[c][k];
+      md << "| " << controllers[c] << ", " << (k == 0 ? "left" : "right") << " | "
+         << FormatFixed(r.steady_yaw_rate_degps, 2) << " | "
+         << FormatFixed(r.steady_lateral_accel_mps2, 2) << " | "
+         << FormatFixed(r.yaw_rate_response_time_s, 3) << " | "
+         << FormatFixed(r.yaw_rate_peak_time_s, 3) << " | "
+         << FormatFixed(r.yaw_rate_overshoot_pct, 1) << " | "
+         << FormatFixed(r.lateral_accel_response_time_s, 3) << " |\n";
+    }
+  }
+  md << "\n";
+}
+
 // ---- the command -----------------------------------------------------------------------------
 
 // The test folders an earlier regtest left in `dir` (the tests its results.csv lists) that this
@@ -298,6 +336,7 @@ struct Regtest {
   std::map<size_t, AdhesionResult> adhesion;
   std::vector<AxleSearch> searches;
   std::map<size_t, SineWithDwellResult> sine_with_dwell;  // per sine-with-dwell test
+  std::map<size_t, StepSteerResult> step_steer;           // per step-steer test
   std::vector<Row> rows;                                  // test-major, controller-minor
   bool all_pass = true;
 };
@@ -465,24 +504,64 @@ void RunAxleSearches(Regtest& rt, int jobs, std::ostream& err) {
 
 // Every sine-with-dwell test's slowly increasing steers, then its series for every controller
 // (docs/design.md §11, "Sine with dwell"). Throws what the runs' workers throw.
+// A test's slowly increasing steers to the left and the right: the steering-wheel angle each
+// reads at its target (SteerReadingOf), or why it has none.
+struct SteerReading {
+  double left_deg = kNaN, right_deg = kNaN;
+  std::string error;
+  double mean_deg() const { return 0.5 * (left_deg + right_deg); }
+};
+
+// The readings of every test of `procedure`, the runs shared out over `jobs`.
+std::map<size_t, SteerReading> ReadSlowlyIncreasingSteers(const Regtest& rt,
+                                                          RegtestProcedure procedure, int jobs) {
+  const RegtestSuite& suite = rt.suite;
+  const size_t nc = rt.controllers.size();
+  std::vector<size_t> tests;
+  std::vector<Scene> sis;
+  for (size_t i = 0; i < suite.tests.size(); ++i) {
+    if (suite.tests[i].procedure != procedure) continue;
+    tests.push_back(i);
+    for (const int dir : {1, -1}) {
+      sis.push_back(SlowlyIncreasingSteerScene(rt.runs[i * nc], suite.tests[i], dir));
+    }
+  }
+  std::map<size_t, SteerReading> out;
+  if (tests.empty()) return out;
+  std::vector<std::optional<std::string>> failures;
+  const std::vector<RunResult> runs = RunScenesKeepGoing(sis, jobs, failures);
+  for (size_t k = 0; k < tests.size(); ++k) {
+    SteerReading& r = out[tests[k]];
+    double a[2] = {kNaN, kNaN};
+    for (int d = 0; d < 2; ++d) {
+      const Scene& s = sis[2 * k + d];
+      if (failures[2 * k + d]) {
+        r.error = "the slowly increasing steer: " + *failures[2 * k + d];
+        continue;
+      }
+      const SineWithDwellProcedure p = SteerReadingOf(suite.tests[tests[k]], s.car.gravity_mps2);
+      a[d] =
+          SteeringAmplitudeAtTarget(runs[2 * k + d].trace, s.steering.ratio, s.car.gravity_mps2, p);
+      if (!std::isfinite(a[d]) && r.error.empty()) {
+        r.error = "the slowly increasing steer never reached " + FormatFixed(p.sis_fit_max_g, 2) +
+                  " g through its window";
+      }
+    }
+    r.left_deg = a[0];
+    r.right_deg = a[1];
+  }
+  return out;
+}
+
 void RunSineWithDwellTests(Regtest& rt, int jobs, std::ostream& err) {
   const RegtestSuite& suite = rt.suite;
   const size_t nc = rt.controllers.size();
   // The series' traces are read at 10 ms: the criteria interpolate between rows, and 200 runs at
   // 1 ms would hold half a gigabyte of rows.
   constexpr double kSeriesOutputS = 0.01;
-  std::vector<size_t> tests;
-  std::vector<Scene> sis;
-  for (size_t i = 0; i < suite.tests.size(); ++i) {
-    if (suite.tests[i].procedure != RegtestProcedure::kSineWithDwell) continue;
-    tests.push_back(i);
-    for (const int dir : {1, -1}) {
-      sis.push_back(SlowlyIncreasingSteerScene(rt.runs[i * nc], suite.tests[i], dir));
-    }
-  }
-  if (tests.empty()) return;
-  std::vector<std::optional<std::string>> sis_failures;
-  const std::vector<RunResult> sis_runs = RunScenesKeepGoing(sis, jobs, sis_failures);
+  const std::map<size_t, SteerReading> readings =
+      ReadSlowlyIncreasingSteers(rt, RegtestProcedure::kSineWithDwell, jobs);
+  if (readings.empty()) return;
   // The series: test, controller, ESC on then off, amplitude, direction.
   struct Planned {
     size_t test, controller;
@@ -492,30 +571,16 @@ void RunSineWithDwellTests(Regtest& rt, int jobs, std::ostream& err) {
   };
   std::vector<Planned> plan;
   std::vector<Scene> scenes;
-  for (size_t k = 0; k < tests.size(); ++k) {
-    const size_t i = tests[k];
+  for (const auto& [i, reading] : readings) {
     const RegtestCase& t = suite.tests[i];
     SineWithDwellResult& r = rt.sine_with_dwell[i];
     r.on.resize(nc);
     r.off.resize(t.esc_off ? nc : 0);
-    double a[2] = {kNaN, kNaN};
-    for (int d = 0; d < 2; ++d) {
-      const Scene& s = sis[2 * k + d];
-      if (sis_failures[2 * k + d]) {
-        r.sis_error = "the slowly increasing steer: " + *sis_failures[2 * k + d];
-        continue;
-      }
-      a[d] = SteeringAmplitudeAtTarget(sis_runs[2 * k + d].trace, s.steering.ratio,
-                                       s.car.gravity_mps2, t.sine_with_dwell);
-    }
-    r.a_left_deg = a[0];
-    r.a_right_deg = a[1];
-    r.a_deg = 0.5 * (a[0] + a[1]);  // S7.6: the mean of both directions
+    r.a_left_deg = reading.left_deg;
+    r.a_right_deg = reading.right_deg;
+    r.a_deg = reading.mean_deg();  // S7.6: the mean of both directions
     if (!std::isfinite(r.a_deg)) {
-      if (r.sis_error.empty()) {
-        r.sis_error = "the slowly increasing steer never reached " +
-                      FormatFixed(t.sine_with_dwell.sis_fit_max_g, 2) + " g through its window";
-      }
+      r.sis_error = reading.error;
       err << "error: " << t.name << ": no A: " << r.sis_error << "\n";
       continue;
     }
@@ -581,6 +646,46 @@ void RunSineWithDwellTests(Regtest& rt, int jobs, std::ostream& err) {
   }
 }
 
+// Every step-steer test (ISO 7401): the amplitude from slowly increasing steers, then a step to
+// each side for every controller. Throws what the runs' workers throw.
+void RunStepSteerTests(Regtest& rt, int jobs, std::ostream& err) {
+  const RegtestSuite& suite = rt.suite;
+  const size_t nc = rt.controllers.size();
+  const std::map<size_t, SteerReading> readings =
+      ReadSlowlyIncreasingSteers(rt, RegtestProcedure::kStepSteer, jobs);
+  std::vector<std::pair<size_t, size_t>> plan;  // (test, controller), left then right
+  std::vector<Scene> scenes;
+  for (const auto& [i, reading] : readings) {
+    const RegtestCase& t = suite.tests[i];
+    StepSteerResult& r = rt.step_steer[i];
+    r.amplitude_deg = reading.mean_deg();
+    r.per_controller.resize(nc);
+    if (!std::isfinite(r.amplitude_deg)) {
+      r.error = reading.error;
+      err << "error: " << t.name << ": no step amplitude: " << r.error << "\n";
+      continue;
+    }
+    for (size_t c = 0; c < nc; ++c) {
+      for (const int dir : {1, -1}) {
+        plan.emplace_back(i, c);
+        scenes.push_back(StepSteerScene(rt.runs[i * nc + c], t, r.amplitude_deg, dir));
+      }
+    }
+  }
+  std::vector<std::optional<std::string>> failures;
+  const std::vector<RunResult> got = RunScenesKeepGoing(scenes, jobs, failures);
+  for (size_t k = 0; k < plan.size(); ++k) {
+    const auto [i, c] = plan[k];
+    StepSteerResult& r = rt.step_steer[i];
+    if (failures[k]) {
+      if (r.error.empty()) r.error = "the step steer: " + *failures[k];
+      continue;
+    }
+    r.per_controller[c].push_back(
+        EvaluateStepSteer(got[k].trace, scenes[k].steering.start_s, suite.tests[i].step_steer));
+  }
+}
+
 // Every test's verdict for every controller (regulation/criteria.h), the adhesion procedure's
 // coefficients with them.
 void JudgeRegtest(Regtest& rt) {
@@ -621,6 +726,8 @@ void JudgeRegtest(Regtest& rt) {
         Row row{i, c,
                 t.procedure == RegtestProcedure::kSineWithDwell
                     ? SineWithDwellChecks({}, kNaN, t.sine_with_dwell)
+                : t.procedure == RegtestProcedure::kStepSteer
+                    ? StepSteerChecks({}, t.step_criteria)
                     : EvaluateCriteria(t.criteria, RegtestMeasurement{}),
                 failed ? *failed : search_failures[i]};
         for (RegtestCheck& k : row.checks) {
@@ -629,6 +736,16 @@ void JudgeRegtest(Regtest& rt) {
           k.pass = false;
         }
         all_pass = false;
+        rows.push_back(std::move(row));
+        continue;
+      }
+      if (const auto it = rt.step_steer.find(i); it != rt.step_steer.end()) {
+        const StepSteerResult& w = it->second;
+        Row row{i, c, StepSteerChecks(w.per_controller[c], t.step_criteria), w.error};
+        for (RegtestCheck& k : row.checks) {
+          if (!w.error.empty()) k.pass = false;
+          all_pass = all_pass && k.pass;
+        }
         rows.push_back(std::move(row));
         continue;
       }
@@ -846,8 +963,9 @@ std::string ReportMarkdown(const Regtest& rt, const std::string& md_table,
       for (size_t c = 0; c < nc; ++c) {
         if (!failures[i * nc + c]) judged_runs.emplace_back(controllers[c], &results[i * nc + c]);
       }
-      // A sine with dwell coasts: its runs have no stop to rate.
-      if (t.procedure != RegtestProcedure::kSineWithDwell) {
+      // The handling manoeuvres brake nothing: their runs have no stop to rate.
+      if (t.procedure != RegtestProcedure::kSineWithDwell &&
+          t.procedure != RegtestProcedure::kStepSteer) {
         RunMetricsMarkdown(md, judged_runs, bases[i].is_car());
       }
     }
@@ -856,6 +974,9 @@ std::string ReportMarkdown(const Regtest& rt, const std::string& md_table,
     }
     if (auto it = rt.sine_with_dwell.find(i); it != rt.sine_with_dwell.end()) {
       SineWithDwellMarkdown(md, it->second, t, controllers);
+    }
+    if (auto it = rt.step_steer.find(i); it != rt.step_steer.end()) {
+      StepSteerMarkdown(md, it->second, t, controllers);
     }
     if (!t.strategies.empty()) {
       std::vector<std::pair<std::string, const RunResult*>> shown;
@@ -893,6 +1014,7 @@ int RegtestCommand(const RegtestOptions& opts, std::ostream& out, std::ostream& 
     RunRegtest(rt, opts.jobs, err);
     RunAxleSearches(rt, opts.jobs, err);
     RunSineWithDwellTests(rt, opts.jobs, err);
+    RunStepSteerTests(rt, opts.jobs, err);
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitRunFailed;

@@ -97,20 +97,49 @@ Scene SineWithDwellScene(Scene scene, const RegtestCase& t, double amplitude_deg
   return scene;
 }
 
+namespace {
+// The powertrain holds the scene's initial speed before brake onset (the rear axle unless the
+// scene drives one); the brakes never come on within max_time_s.
+void DriveWithoutBraking(Scene& scene, double max_time_s) {
+  if (scene.powertrain.drive == DriveAxle::kNone) scene.powertrain.drive = DriveAxle::kRear;
+  scene.powertrain.target_speed_mps = scene.initial_speed_mps();
+  scene.driver.type = DriverType::kOpenLoop;
+  scene.run.max_time_s = max_time_s;
+  scene.brake_start.start_s = max_time_s + 1.0;
+  scene.brake_start.condition = BrakeStartCondition::kTime;
+}
+}  // namespace
+
+SineWithDwellProcedure SteerReadingOf(const RegtestCase& t, double gravity_mps2) {
+  SineWithDwellProcedure p = t.sine_with_dwell;
+  if (t.procedure == RegtestProcedure::kStepSteer) {
+    p.speed_kmh = t.step_steer.speed_kmh;
+    p.sis_target_g = t.step_steer.lateral_accel_mps2 / gravity_mps2;
+    p.sis_fit_max_g = std::max(p.sis_fit_max_g, 1.25 * p.sis_target_g);
+  }
+  return p;
+}
+
+Scene StepSteerScene(Scene scene, const RegtestCase& t, double amplitude_deg, int direction) {
+  const StepSteerProcedure& p = t.step_steer;
+  scene.initial_speed_mps() = p.speed_kmh * kKmh;
+  scene.steering.type = SteeringType::kRamp;
+  scene.steering.angle_deg = direction * amplitude_deg / scene.steering.ratio;
+  scene.steering.start_s = p.run_in_s;
+  scene.steering.ramp_time_s = p.steer_time_s;
+  DriveWithoutBraking(scene, p.run_in_s + p.steer_time_s + p.hold_s);
+  return scene;
+}
+
 Scene SlowlyIncreasingSteerScene(Scene scene, const RegtestCase& t, int direction) {
-  const SineWithDwellProcedure& p = t.sine_with_dwell;
+  const SineWithDwellProcedure p = SteerReadingOf(t, scene.car.gravity_mps2);
   constexpr double kLastDeg = 270.0;
   scene.initial_speed_mps() = p.speed_kmh * kKmh;
   scene.steering.type = SteeringType::kRamp;
   scene.steering.angle_deg = direction * kLastDeg / scene.steering.ratio;
   scene.steering.start_s = p.coast_s;
   scene.steering.ramp_time_s = kLastDeg / p.sis_rate_degps;
-  scene.driver.type = DriverType::kOpenLoop;
-  if (scene.powertrain.drive == DriveAxle::kNone) scene.powertrain.drive = DriveAxle::kRear;
-  scene.powertrain.target_speed_mps = scene.initial_speed_mps();
-  scene.run.max_time_s = p.coast_s + scene.steering.ramp_time_s;
-  scene.brake_start.start_s = scene.run.max_time_s + 1.0;
-  scene.brake_start.condition = BrakeStartCondition::kTime;
+  DriveWithoutBraking(scene, p.coast_s + scene.steering.ramp_time_s);
   return scene;
 }
 
@@ -211,6 +240,7 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
     t.procedure = static_cast<RegtestProcedure>(
         std::find(procedures.begin(), procedures.end(), procedure) - procedures.begin());
     const bool sine_with_dwell = t.procedure == RegtestProcedure::kSineWithDwell;
+    const bool step_steer = t.procedure == RegtestProcedure::kStepSteer;
     r.Boolean("esc_off", t.esc_off);
     std::vector<std::pair<std::string, Pos>> sets = common;
     for (auto& s : StringArray(r, "set")) sets.push_back(std::move(s));
@@ -227,6 +257,10 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
     positive("max_stopping_distance_m", t.criteria.max_stopping_distance_m);
     positive("max_abs_lateral_offset_m", t.criteria.max_abs_lateral_offset_m);
     positive("min_adhesion_utilisation", t.criteria.min_adhesion_utilisation);
+    positive("max_yaw_rate_response_time_s", t.step_criteria.max_yaw_rate_response_time_s);
+    positive("max_yaw_rate_overshoot_pct", t.step_criteria.max_yaw_rate_overshoot_pct);
+    positive("max_lateral_accel_response_time_s",
+             t.step_criteria.max_lateral_accel_response_time_s);
     r.Finish();
 
     const Pos scene_pos = PosOf(*scene_node, path);
@@ -271,7 +305,26 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
       throw SceneError(p.file, p.line, p.column, key + ".min_adhesion_utilisation",
                        "expected procedure = \"adhesion_utilisation\" for this criterion");
     }
-    if (!sine_with_dwell && t.criteria.no_lock_wheels.empty() &&
+    const bool step_criteria = t.step_criteria.max_yaw_rate_response_time_s ||
+                               t.step_criteria.max_yaw_rate_overshoot_pct ||
+                               t.step_criteria.max_lateral_accel_response_time_s;
+    if (step_criteria && !step_steer) {
+      for (const char* k : {"max_yaw_rate_response_time_s", "max_yaw_rate_overshoot_pct",
+                            "max_lateral_accel_response_time_s"}) {
+        if (const toml::node* n = r.Get(k)) {
+          const Pos p = PosOf(*n, path);
+          throw SceneError(p.file, p.line, p.column, key + "." + k,
+                           "expected procedure = \"step_steer\" for this criterion");
+        }
+      }
+    }
+    if (step_steer && !step_criteria) {
+      const Pos p = PosOf(*table, path);
+      throw SceneError(p.file, p.line, p.column, key,
+                       "expected at least one criterion: max_yaw_rate_response_time_s, "
+                       "max_yaw_rate_overshoot_pct, max_lateral_accel_response_time_s");
+    }
+    if (!sine_with_dwell && !step_steer && t.criteria.no_lock_wheels.empty() &&
         !t.criteria.max_stopping_distance_m && !t.criteria.max_abs_lateral_offset_m &&
         !t.criteria.min_adhesion_utilisation) {
       const Pos p = PosOf(*table, path);
@@ -279,16 +332,19 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
                        "expected at least one criterion: no_lock_wheels, max_stopping_distance_m, "
                        "max_abs_lateral_offset_m, min_adhesion_utilisation");
     }
-    if (sine_with_dwell) {
-      // FMVSS 126 is the car's: its criteria are the standard's own (the yaw-rate ratios and
-      // the displacement), checked on every run of the series.
+    if (sine_with_dwell || step_steer) {
+      // FMVSS 126 and ISO 7401 are the car's; the sine with dwell's criteria are the standard's
+      // own (the yaw-rate ratios and the displacement), checked on every run of the series.
       if (!loaded.is_car()) {
         throw SceneError(scene_pos.file, scene_pos.line, scene_pos.column, key + ".scene",
-                         "expected a car scene (vehicle.type = \"car\") for the sine with dwell");
+                         std::string("expected a car scene (vehicle.type = \"car\") for the ") +
+                             (step_steer ? "step steer" : "sine with dwell"));
       }
       try {
         ValidateSineWithDwellProcedure(t.sine_with_dwell);
-        ValidateScene(SineWithDwellScene(loaded, t, 270.0, 1));
+        ValidateStepSteerProcedure(t.step_steer);
+        ValidateScene(sine_with_dwell ? SineWithDwellScene(loaded, t, 270.0, 1)
+                                      : StepSteerScene(loaded, t, 90.0, 1));
         ValidateScene(SlowlyIncreasingSteerScene(loaded, t, 1));
         if (t.esc_off) {
           Scene off = loaded;
@@ -297,7 +353,7 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
         }
       } catch (const ConfigError& e) {
         throw SceneError(scene_pos.file, scene_pos.line, scene_pos.column, key + ".scene",
-                         std::string("the sine with dwell's runs: ") + e.what());
+                         std::string("the procedure's runs: ") + e.what());
       }
     }
     if (adhesion) {

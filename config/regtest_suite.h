@@ -12,6 +12,7 @@
 #include "brakelab/regulation/adhesion.h"
 #include "brakelab/regulation/criteria.h"
 #include "brakelab/regulation/sine_with_dwell.h"
+#include "brakelab/regulation/step_steer.h"
 
 namespace brakelab {
 
@@ -20,10 +21,12 @@ enum class RegtestProcedure {
   kStop,                 // one stop of the scene with the controller under test
   kAdhesionUtilisation,  // ECE R13-H Annex 6: ε = z_AL / k_M (an ABS stop + single-axle stops)
   kSineWithDwell,        // FMVSS 126: A from slowly increasing steers, then the series (the car)
+  kStepSteer,            // ISO 7401: the step's amplitude from slowly increasing steers, then
+                         // a step each way (the car)
 };
 // The names of the `procedure` key, in enum order.
 inline constexpr const char* kRegtestProcedureNames[] = {"stop", "adhesion_utilisation",
-                                                         "sine_with_dwell"};
+                                                         "sine_with_dwell", "step_steer"};
 
 struct RegtestCase {
   std::string name;        // tests[i].name: a folder name and the table's row
@@ -33,6 +36,8 @@ struct RegtestCase {
   RegtestProcedure procedure = RegtestProcedure::kStop;
   AdhesionProcedure adhesion;
   SineWithDwellProcedure sine_with_dwell;
+  StepSteerProcedure step_steer;
+  StepSteerCriteria step_criteria;  // step_steer: tests[i].max_yaw_rate_response_time_s, ...
   // tests[i].esc_off (sine_with_dwell): the series is run again with esc.enabled = false beside
   // the judged one, its verdict reported but not judged.
   bool esc_off = false;
@@ -69,8 +74,16 @@ Scene AbsStopScene(Scene scene, const RegtestCase& t);
 // (direction +1) or the right (−1) from coast_s, to after_cos_s past the completion of steer.
 Scene SineWithDwellScene(Scene scene, const RegtestCase& t, double amplitude_deg, int direction);
 // The slowly increasing steer: the steering wheel ramps at sis_rate_degps from coast_s to 270°
-// while the powertrain (the rear axle unless the scene drives one) holds the entry speed.
+// while the powertrain (the rear axle unless the scene drives one) holds the entry speed (the
+// step steer's speed for a step_steer test).
 Scene SlowlyIncreasingSteerScene(Scene scene, const RegtestCase& t, int direction);
+// The slowly increasing steer's reading for a test: the steering-wheel angle at the sine with
+// dwell's 0.3 g, or at the step steer's lateral acceleration.
+SineWithDwellProcedure SteerReadingOf(const RegtestCase& t, double gravity_mps2);
+// ISO 7401's step (docs/design.md §11, "Step steer"): from the step steer's speed, held by the
+// powertrain, the steering wheel ramps to `amplitude_deg` (road wheel: / steering.ratio) to the
+// left (+1) or the right (−1) over steer_time_s at run_in_s, and holds it for hold_s.
+Scene StepSteerScene(Scene scene, const RegtestCase& t, double amplitude_deg, int direction);
 
 // A single-axle stop without ABS (Annex 6: one axle braked, 50 km/h, ended below 20 km/h): the
 // constant brake at `torque_nm` per wheel on `axle` (0 front, 1 rear; the quarter car: its wheel).

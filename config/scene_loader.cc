@@ -377,6 +377,9 @@ void ReadCarSections(SceneRead& s) {
     r.Number("yaw_limit_initial_nm", sc.strategy.yaw_limit_initial_nm);
     r.Number("yaw_limit_rate_nmps", sc.strategy.yaw_limit_rate_nmps);
     r.Number("yaw_limit_max_nm", sc.strategy.yaw_limit_max_nm);
+    r.Number("yaw_yield_rate_nmps", sc.strategy.yaw_yield_rate_nmps);
+    r.Number("yaw_yield_threshold_degps", sc.strategy.yaw_yield_threshold_degps);
+    r.Number("yaw_yield_steer_deg", sc.strategy.yaw_yield_steer_deg);
   });
 }
 

@@ -31,6 +31,17 @@ struct AxleStrategyDef {
   double yaw_limit_initial_nm = 200.0;  // abs.yaw_limit_initial_nm
   double yaw_limit_rate_nmps = 1500.0;  // abs.yaw_limit_rate_nmps
   double yaw_limit_max_nm = 300.0;      // abs.yaw_limit_max_nm: ≥ yaw_limit_initial_nm
+  // modified_individual yields to the driver (docs/design.md §10, "Yielding to the driver").
+  // Past ΔTmax the limit keeps rising at abs.yaw_yield_rate_nmps while the driver counter-steers
+  // (the front wheels turned at least abs.yaw_yield_steer_deg against the brakes' yaw moment)
+  // with the yaw rate within abs.yaw_yield_threshold_degps. It holds while the counter-steer
+  // goes on up to twice that yaw rate, and otherwise falls back at that rate, never below ΔTmax.
+  // Fully yielded it is select_low_rear. The rear stays select-low: a rear axle that yielded too
+  // spun the car on wet-asphalt/snow splits. A driver who holds the steering straight never
+  // counter-steers, and keeps the fixed cap. A rate of 0: no yield.
+  double yaw_yield_rate_nmps = 10000.0;
+  double yaw_yield_threshold_degps = 10.0;
+  double yaw_yield_steer_deg = 0.05;
 };
 
 void ValidateAxleStrategyDef(const AxleStrategyDef& def);  // throws ConfigError
@@ -44,6 +55,23 @@ double FrontDifferenceLimitNm(const AxleStrategyDef& def, double t_s);
 // wheels' own ABS commands. Pure: the same inputs give the same outputs.
 std::array<double, 4> ApplyAxleStrategy(const AxleStrategyDef& def,
                                         const std::array<double, 4>& wheel_torque_nm, double t_s);
+
+// The strategy over a stop, for the yielding limit (the others are ApplyAxleStrategy, which it
+// returns bit for bit when abs.yaw_yield_rate_nmps is 0).
+class AxleStrategy {
+ public:
+  explicit AxleStrategy(const AxleStrategyDef& def);  // validates
+  void Reset();                                       // at brake onset
+  // The torques let through at t_s after onset, with the yaw rate r [rad/s] and the front
+  // road-wheel angle δ [rad] now; the limits then advance over dt_s.
+  std::array<double, 4> Apply(const std::array<double, 4>& wheel_torque_nm, double t_s,
+                              double yaw_rate_radps, double steer_rad, double dt_s);
+  double yield_nm() const { return yield_nm_; }  // how far the limits stand above their caps
+
+ private:
+  AxleStrategyDef def_;
+  double yield_nm_ = 0.0;
+};
 
 }  // namespace brakelab
 

@@ -47,11 +47,16 @@ Esc::Esc(const EscDef& def, const EscVehicle& vehicle)
 void Esc::Reset() { out_ = {}; }
 
 double Esc::ReferenceYawRate(double speed_mps, double steer_rad) const {
-  const double l = v_.a_m + v_.b_m;
-  const double r = speed_mps * steer_rad / (l + k_ * speed_mps * speed_mps);
+  return BicycleYawRate(v_, k_, def_.friction, speed_mps, steer_rad);
+}
+
+double BicycleYawRate(const EscVehicle& v, double understeer_gradient, double friction,
+                      double speed_mps, double steer_rad) {
+  const double l = v.a_m + v.b_m;
+  const double r = speed_mps * steer_rad / (l + understeer_gradient * speed_mps * speed_mps);
   // The tyres cannot turn the car faster than friction carries it round: a_y = v r ≤ μ g, with
   // 0.85 of it as margin.
-  const double cap = 0.85 * def_.friction * v_.gravity_mps2 / std::max(speed_mps, 1e-3);
+  const double cap = 0.85 * friction * v.gravity_mps2 / std::max(speed_mps, 1e-3);
   return std::clamp(r, -cap, cap);
 }
 

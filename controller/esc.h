@@ -57,6 +57,10 @@ void ValidateEscDef(const EscDef& def);
 // K [rad/(m/s²)] as EscDef says: the key, or the bicycle model's, at least 0.
 double UndersteerGradient(const EscDef& def, const EscVehicle& v);
 
+// The reference yaw rate of the header: v δ / (L + K v²), capped at 0.85 μ g / v.
+double BicycleYawRate(const EscVehicle& v, double understeer_gradient, double friction,
+                      double speed_mps, double steer_rad);
+
 struct EscInputs {
   double speed_mps = 0.0;                 // v̂
   double yaw_rate_radps = 0.0;            // r, > 0 turning left

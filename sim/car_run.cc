@@ -302,7 +302,7 @@ struct CarBrakingSession::Impl {
     }
     sum.plant = plant.Name();
     sum.controller = loops[0]->controller().Name();
-    if (car_run.esc.enabled) esc_ctl.emplace(car_run.esc, EscVehicleOf(car, road));
+    if (car_run.esc.enabled) esc_ctl.emplace(car_run.esc, yaw_model);
     TraceTable& table = result.trace;
     table.columns = CarTraceColumns(hydraulic, esc_ctl.has_value());
     // Reserve (address space only, touched as rows arrive) so the trace never moves while
@@ -382,6 +382,7 @@ struct CarBrakingSession::Impl {
       onset_pose = {s.x_m, s.y_m, s.yaw_rad};
     }
     for (ControlLoop* loop : loops) loop->Reset();
+    strategy.Reset();
     yaw0 = s.yaw_rad;
     sum.ideal_distance_m =
         CarIdealStoppingDistance(car, road, s.speed_mps, def.stop_speed_mps, onset_pose);
@@ -596,7 +597,7 @@ struct CarBrakingSession::Impl {
     }
     const double steer = driver.Steer(s, h);
     std::array<double, kCarWheels> applied =
-        ApplyAxleStrategy(car_run.strategy, tb, s.t_s - onset_t);
+        strategy.Apply(tb, s.t_s - onset_t, s.yaw_rate_radps, s.wheels[kFrontLeft].steer_rad, h);
     if (esc_ctl) RelieveForEsc(applied);
     plant.Advance(applied, steer);
     ++step;
@@ -762,6 +763,8 @@ struct CarBrakingSession::Impl {
   SpeedController speed;
   Driver driver;
   std::optional<Esc> esc_ctl;  // [esc] enabled
+  AxleStrategy strategy{car_run.strategy};
+  const EscVehicle yaw_model = EscVehicleOf(car, road);  // the ESC's nominal vehicle
   const double h;
   const std::chrono::steady_clock::time_point wall_start;
   const long output_every;

@@ -102,6 +102,35 @@ TEST(RegtestCommand, JudgesTheSineWithDwellWithEscAndReportsItWithoutEsc) {
   EXPECT_NE(md.find("ESC off (not judged)"), std::string::npos);
 }
 
+// The handling suite: the default car answers a 4 m/s² step steer within the suite's targets on
+// both sides; the oversteering car's yaw rate is still rising after the 4 s hold and fails the
+// response-time target (docs/design.md §11, "Step steer").
+TEST(RegtestCommand, ReadsTheStepSteerResponseAndJudgesItAgainstTheSuitesTargets) {
+  RegtestOptions o;
+  o.suite = SCENES "regtests/handling.toml";
+  o.plant = "analytic";
+  o.figures = false;
+  o.out_dir = FreshDir("handling_suite_out").string();
+  std::ostringstream so, se;
+  EXPECT_EQ(RegtestCommand(o, so, se), kExitRunFailed) << se.str() << so.str();
+  const std::string csv = Read(fs::path(o.out_dir) / "results.csv");
+  EXPECT_NE(csv.find("step_steer_default_car,step_steer,ndo,max_yaw_rate_response_time_s,"),
+            std::string::npos)
+      << csv;
+  std::istringstream lines(csv);
+  int default_fails = 0, oversteer_response_fails = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("step_steer_default_car,", 0) == 0 && line.find(",false,") != std::string::npos)
+      ++default_fails;
+    if (line.rfind("step_steer_oversteering_car,", 0) == 0 &&
+        line.find("max_yaw_rate_response_time_s") != std::string::npos &&
+        line.find(",false,") != std::string::npos)
+      ++oversteer_response_fails;
+  }
+  EXPECT_EQ(default_fails, 0) << csv;
+  EXPECT_EQ(oversteer_response_fails, 1) << csv;
+}
+
 // ESC beyond its own scene: cars drawn at random (fixed seed) over mass, wheelbase, CG position
 // and height, track, yaw inertia, rear grip and a high-friction surface each pass the whole
 // series. The envelope (docs/design.md §11): a car that slides before it tips, its static

@@ -2,7 +2,7 @@ brakelab_test(config_test SOURCES scene_loader_test.cc scene_session_test.cc
   regtest_suite_test.cc paper_scene_test.cc sweep_test.cc robustness_test.cc
   car_robustness_test.cc car_step_control_test.cc registry_test.cc controller_plugin_test.cc
   ecu_scene_test.cc identified_reference_test.cc ecu_envelope_test.cc hydraulic_scene_test.cc
-  driving_scene_test.cc esc_scene_test.cc
+  driving_scene_test.cc esc_scene_test.cc split_mu_yield_test.cc
   LIBS brakelab_config)
 
 # Tiny C plug-ins for the loader's refusals and a crash (tests/config/plugins/).

@@ -62,6 +62,24 @@ TEST(RegtestSuite, RefusesTheSineWithDwellOnTheQuarterCar) {
       << RefusalOf(p);
 }
 
+TEST(RegtestSuite, RefusesAStepSteerCriterionOnAnotherProcedure) {
+  const fs::path p = WriteSuite("step_on_stop", TestOn("car_dry_100kmh.toml") +
+                                                    "no_lock_wheels = [\"all\"]\n"
+                                                    "max_yaw_rate_overshoot_pct = 20\n");
+  EXPECT_EQ(RefusalOf(p), p.string() +
+                              ":5:30: tests[0].max_yaw_rate_overshoot_pct: expected procedure = "
+                              "\"step_steer\" for this criterion");
+}
+
+TEST(RegtestSuite, RefusesAStepSteerWithoutACriterion) {
+  const fs::path p =
+      WriteSuite("step_bare", TestOn("car_step_steer.toml") + "procedure = \"step_steer\"\n");
+  EXPECT_NE(RefusalOf(p).find(":1:1: tests[0]: expected at least one criterion: "
+                              "max_yaw_rate_response_time_s"),
+            std::string::npos)
+      << RefusalOf(p);
+}
+
 TEST(RegtestSuite, RefusesAnUnknownKeyAtItsPosition) {
   const fs::path p =
       WriteSuite("unknown_key", TestOn("ecu_1khz.toml") + "max_stoping_distance_m = 70\n");

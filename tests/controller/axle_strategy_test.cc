@@ -95,3 +95,57 @@ TEST(AxleStrategy, NeverRaisesATorque) {
 
 }  // namespace
 }  // namespace brakelab
+
+namespace brakelab {
+namespace {
+
+AxleStrategyDef Yielding() {
+  AxleStrategyDef d;
+  d.type = AxleStrategyType::kModifiedIndividual;
+  return d;
+}
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+TEST(AxleStrategyYield, KeepsTheFixedCapBitForBitWhileTheSteeringIsHeldStraight) {
+  AxleStrategy s(Yielding());
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * 1e-3;
+    EXPECT_EQ(s.Apply(kSplitMu, t, 2.0 * kDeg, 0.0, 1e-3),
+              ApplyAxleStrategy(Yielding(), kSplitMu, t));
+  }
+  EXPECT_EQ(s.yield_nm(), 0.0);
+}
+
+TEST(AxleStrategyYield, OpensTheFrontLimitWhileTheDriverCounterSteersWithTheYawInHand) {
+  AxleStrategy s(Yielding());
+  const AxleStrategyDef d = Yielding();
+  // Past the build-up (0.07 s to the 300 N·m cap), 0.1 s of counter-steer: the left (dry) side
+  // brakes harder, the driver steers right, the yaw rate 2°/s.
+  double t = 0.1;
+  for (int k = 0; k < 100; ++k, t += 1e-3) s.Apply(kSplitMu, t, 2.0 * kDeg, -1.0 * kDeg, 1e-3);
+  EXPECT_NEAR(s.yield_nm(), 0.1 * d.yaw_yield_rate_nmps, 1e-6);
+  const auto out = s.Apply(kSplitMu, t, 2.0 * kDeg, -1.0 * kDeg, 1e-3);
+  EXPECT_NEAR(out[0], 120.0 + 300.0 + 1000.0, 1e-6);  // the low side + cap + yield
+  EXPECT_EQ(out[2], 60.0);                            // the rear stays select-low
+  EXPECT_EQ(out[3], 60.0);
+  // Steering the same way as the moment is no counter-steer: the limit closes again.
+  for (int k = 0; k < 200; ++k, t += 1e-3) s.Apply(kSplitMu, t, 2.0 * kDeg, 1.0 * kDeg, 1e-3);
+  EXPECT_EQ(s.yield_nm(), 0.0);
+}
+
+TEST(AxleStrategyYield, HoldsUpToTwiceTheThresholdAndClosesBeyond) {
+  AxleStrategy s(Yielding());
+  const AxleStrategyDef d = Yielding();
+  double t = 0.1;
+  for (int k = 0; k < 50; ++k, t += 1e-3) s.Apply(kSplitMu, t, 0.0, -1.0 * kDeg, 1e-3);
+  const double opened = s.yield_nm();
+  const double th = d.yaw_yield_threshold_degps * kDeg;
+  s.Apply(kSplitMu, t, 1.5 * th, -1.0 * kDeg, 1e-3);
+  EXPECT_EQ(s.yield_nm(), opened);
+  s.Apply(kSplitMu, t, 2.5 * th, -1.0 * kDeg, 1e-3);
+  EXPECT_NEAR(s.yield_nm(), opened - d.yaw_yield_rate_nmps * 1e-3, 1e-9);
+}
+
+}  // namespace
+}  // namespace brakelab
