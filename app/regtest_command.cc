@@ -221,9 +221,10 @@ void SineWithDwellMarkdown(std::ostream& md, const SineWithDwellResult& w, const
      << FormatFixed(p.sis_target_g, 2) << " g on the line fitted to slowly increasing steers at "
      << FormatFixed(p.sis_rate_degps, 1) << "°/s from " << FormatFixed(p.speed_kmh, 0)
      << " km/h; the series coasts from the same speed through a " << FormatFixed(p.frequency_hz, 2)
-     << " Hz sine with a " << FormatFixed(p.dwell_s, 2)
-     << " s dwell, in both directions, from 1.5 A in steps of 0.5 A to the greater of 6.5 A and "
-        "270°.\n\n"
+     << " Hz sine with a " << FormatFixed(p.dwell_s, 2) << " s dwell, in both directions, from "
+     << FormatFixed(p.first_a, 1) << " A in steps of " << FormatFixed(p.step_a, 1)
+     << " A to the greater of " << FormatFixed(p.last_a, 1) << " A and "
+     << FormatFixed(p.min_last_deg, 0) << "° (" << FormatFixed(p.max_deg, 0) << "° at most).\n\n"
      << "| quantity | value |\n|---|---|\n"
      << "| A, to the left and to the right [°] | " << FormatFixed(w.a_left_deg, 1) << ", "
      << FormatFixed(w.a_right_deg, 1) << " |\n"
@@ -502,8 +503,6 @@ void RunAxleSearches(Regtest& rt, int jobs, std::ostream& err) {
   }
 }
 
-// Every sine-with-dwell test's slowly increasing steers, then its series for every controller
-// (docs/design.md §11, "Sine with dwell"). Throws what the runs' workers throw.
 // A test's slowly increasing steers to the left and the right: the steering-wheel angle each
 // reads at its target (SteerReadingOf), or why it has none.
 struct SteerReading {
@@ -553,6 +552,8 @@ std::map<size_t, SteerReading> ReadSlowlyIncreasingSteers(const Regtest& rt,
   return out;
 }
 
+// Every sine-with-dwell test's slowly increasing steers, then its series for every controller
+// (docs/design.md §11, "Sine with dwell"). Throws what the runs' workers throw.
 void RunSineWithDwellTests(Regtest& rt, int jobs, std::ostream& err) {
   const RegtestSuite& suite = rt.suite;
   const size_t nc = rt.controllers.size();
@@ -653,36 +654,45 @@ void RunStepSteerTests(Regtest& rt, int jobs, std::ostream& err) {
   const size_t nc = rt.controllers.size();
   const std::map<size_t, SteerReading> readings =
       ReadSlowlyIncreasingSteers(rt, RegtestProcedure::kStepSteer, jobs);
-  std::vector<std::pair<size_t, size_t>> plan;  // (test, controller), left then right
+  struct Planned {
+    size_t test, controller;
+    int slot;  // 0 the step to the left, 1 to the right
+  };
+  std::vector<Planned> plan;
   std::vector<Scene> scenes;
   for (const auto& [i, reading] : readings) {
     const RegtestCase& t = suite.tests[i];
     StepSteerResult& r = rt.step_steer[i];
     r.amplitude_deg = reading.mean_deg();
-    r.per_controller.resize(nc);
+    // A step that fails keeps its slot, unmeasured (NaN): the checks then fail on it.
+    StepSteerResponse none;
+    none.steady_yaw_rate_degps = none.steady_lateral_accel_mps2 = none.yaw_rate_response_time_s =
+        none.yaw_rate_peak_time_s = none.yaw_rate_overshoot_pct =
+            none.lateral_accel_response_time_s = kNaN;
+    r.per_controller.assign(nc, std::vector<StepSteerResponse>(2, none));
     if (!std::isfinite(r.amplitude_deg)) {
       r.error = reading.error;
       err << "error: " << t.name << ": no step amplitude: " << r.error << "\n";
       continue;
     }
     for (size_t c = 0; c < nc; ++c) {
-      for (const int dir : {1, -1}) {
-        plan.emplace_back(i, c);
-        scenes.push_back(StepSteerScene(rt.runs[i * nc + c], t, r.amplitude_deg, dir));
+      for (const int slot : {0, 1}) {
+        plan.push_back({i, c, slot});
+        scenes.push_back(StepSteerScene(rt.runs[i * nc + c], t, r.amplitude_deg, 1 - 2 * slot));
       }
     }
   }
   std::vector<std::optional<std::string>> failures;
   const std::vector<RunResult> got = RunScenesKeepGoing(scenes, jobs, failures);
   for (size_t k = 0; k < plan.size(); ++k) {
-    const auto [i, c] = plan[k];
-    StepSteerResult& r = rt.step_steer[i];
+    const Planned& q = plan[k];
+    StepSteerResult& r = rt.step_steer[q.test];
     if (failures[k]) {
       if (r.error.empty()) r.error = "the step steer: " + *failures[k];
       continue;
     }
-    r.per_controller[c].push_back(
-        EvaluateStepSteer(got[k].trace, scenes[k].steering.start_s, suite.tests[i].step_steer));
+    r.per_controller[q.controller][q.slot] =
+        EvaluateStepSteer(got[k].trace, scenes[k].steering.start_s, suite.tests[q.test].step_steer);
   }
 }
 

@@ -133,7 +133,7 @@ Scene StepSteerScene(Scene scene, const RegtestCase& t, double amplitude_deg, in
 
 Scene SlowlyIncreasingSteerScene(Scene scene, const RegtestCase& t, int direction) {
   const SineWithDwellProcedure p = SteerReadingOf(t, scene.car.gravity_mps2);
-  constexpr double kLastDeg = 270.0;
+  const double kLastDeg = p.min_last_deg;  // the series' own end: the steer covers every run
   scene.initial_speed_mps() = p.speed_kmh * kKmh;
   scene.steering.type = SteeringType::kRamp;
   scene.steering.angle_deg = direction * kLastDeg / scene.steering.ratio;
@@ -315,6 +315,20 @@ RegtestSuite LoadRegtestSuite(const std::string& path) {
           const Pos p = PosOf(*n, path);
           throw SceneError(p.file, p.line, p.column, key + "." + k,
                            "expected procedure = \"step_steer\" for this criterion");
+        }
+      }
+    }
+    if ((sine_with_dwell || step_steer) &&
+        (!t.criteria.no_lock_wheels.empty() || t.criteria.max_stopping_distance_m ||
+         t.criteria.max_abs_lateral_offset_m)) {
+      for (const char* k :
+           {"no_lock_wheels", "max_stopping_distance_m", "max_abs_lateral_offset_m"}) {
+        if (const toml::node* n = r.Get(k)) {
+          const Pos p = PosOf(*n, path);
+          throw SceneError(p.file, p.line, p.column, key + "." + k,
+                           "expected a braking procedure (stop or adhesion_utilisation) for this "
+                           "criterion: the " +
+                               procedure + " procedure brakes nothing");
         }
       }
     }

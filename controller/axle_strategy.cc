@@ -54,7 +54,7 @@ std::array<double, 4> ApplyAxleStrategy(const AxleStrategyDef& def, const std::a
 AxleStrategy::AxleStrategy(const AxleStrategyDef& def)
     : def_((ValidateAxleStrategyDef(def), def)) {}
 
-void AxleStrategy::Reset() { yield_nm_ = 0.0; }
+void AxleStrategy::Reset() { yield_nm_ = asked_nm_ = 0.0; }
 
 std::array<double, 4> AxleStrategy::Apply(const std::array<double, 4>& tb, double t_s,
                                           double yaw_rate_radps, double steer_rad, double dt_s) {
@@ -62,6 +62,7 @@ std::array<double, 4> AxleStrategy::Apply(const std::array<double, 4>& tb, doubl
     return ApplyAxleStrategy(def_, tb, t_s);
   }
   std::array<double, 4> out = tb;
+  asked_nm_ = std::max(asked_nm_, std::abs(tb[0] - tb[1]));
   const double front = FrontDifferenceLimitNm(def_, t_s) + yield_nm_;
   const double low_front = std::min(tb[0], tb[1]);
   out[2] = out[3] = std::min(tb[2], tb[3]);  // the rear stays select-low: it keeps its side force
@@ -80,7 +81,10 @@ std::array<double, 4> AxleStrategy::Apply(const std::array<double, 4>& tb, doubl
     const double r = std::abs(yaw_rate_radps), th = def_.yaw_yield_threshold_degps * kDeg;
     const double step = def_.yaw_yield_rate_nmps * dt_s;
     if (counter && r <= th) {
-      yield_nm_ += step;
+      // Never beyond the largest difference the ABS has asked for in this stop: a limit above it
+      // binds nothing, and would take as long to close again.
+      yield_nm_ = std::min(yield_nm_ + step,
+                           std::max(yield_nm_, asked_nm_ - FrontDifferenceLimitNm(def_, t_s)));
     } else if (!counter || r > 2.0 * th) {
       yield_nm_ = std::max(0.0, yield_nm_ - step);
     }

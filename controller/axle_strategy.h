@@ -36,9 +36,12 @@ struct AxleStrategyDef {
   // (the front wheels turned at least abs.yaw_yield_steer_deg against the brakes' yaw moment)
   // with the yaw rate within abs.yaw_yield_threshold_degps. It holds while the counter-steer
   // goes on up to twice that yaw rate, and otherwise falls back at that rate, never below ΔTmax.
-  // Fully yielded it is select_low_rear. The rear stays select-low: a rear axle that yielded too
-  // spun the car on wet-asphalt/snow splits. A driver who holds the steering straight never
-  // counter-steers, and keeps the fixed cap. A rate of 0: no yield.
+  // It never rises past the largest front difference the ABS has asked for. Fully yielded it is
+  // select_low_rear. The rear stays select-low: a rear axle yielding the same way spins the car
+  // on wet-asphalt/snow splits. A driver who holds the steering straight never counter-steers,
+  // and keeps the fixed cap. A steer into a turn against the outer wheels' moment reads as a
+  // counter-steer too; the yaw-rate threshold keeps the limit shut in all but wide turns. A rate
+  // of 0: no yield.
   double yaw_yield_rate_nmps = 10000.0;
   double yaw_yield_threshold_degps = 10.0;
   double yaw_yield_steer_deg = 0.05;
@@ -71,6 +74,7 @@ class AxleStrategy {
  private:
   AxleStrategyDef def_;
   double yield_nm_ = 0.0;
+  double asked_nm_ = 0.0;  // the largest front difference the ABS has asked for since Reset
 };
 
 }  // namespace brakelab

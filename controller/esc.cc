@@ -42,12 +42,14 @@ double UndersteerGradient(const EscDef& def, const EscVehicle& v) {
 }
 
 Esc::Esc(const EscDef& def, const EscVehicle& vehicle)
-    : def_((ValidateEscDef(def), def)), v_(vehicle), k_(UndersteerGradient(def, vehicle)) {}
+    : def_((ValidateEscDef(def), def)),
+      v_(vehicle),
+      k_radpmps2_(UndersteerGradient(def, vehicle)) {}
 
 void Esc::Reset() { out_ = {}; }
 
 double Esc::ReferenceYawRate(double speed_mps, double steer_rad) const {
-  return BicycleYawRate(v_, k_, def_.friction, speed_mps, steer_rad);
+  return BicycleYawRate(v_, k_radpmps2_, def_.friction, speed_mps, steer_rad);
 }
 
 double BicycleYawRate(const EscVehicle& v, double understeer_gradient, double friction,

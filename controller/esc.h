@@ -91,7 +91,7 @@ class Esc {
  private:
   EscDef def_;
   EscVehicle v_;
-  double k_;  // understeer gradient
+  double k_radpmps2_;  // the understeer gradient K [rad/(m/s²)]
   EscOutput out_;
 };
 

@@ -12,6 +12,7 @@ namespace brakelab {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // The column's value at time t, linearly interpolated between rows; NaN outside the trace.
@@ -140,7 +141,10 @@ std::vector<RegtestCheck> SineWithDwellChecks(const std::vector<SineWithDwellRun
     no_peak += !std::isfinite(r.ratio_1s) || !std::isfinite(r.ratio_1_75s);
     r1 = std::max(r1, r.ratio_1s);
     r2 = std::max(r2, r.ratio_1_75s);
-    if (r.displacement_judged) disp = std::min(disp, r.displacement_m);
+    // A judged run without a displacement (a trace that ended early) counts as none.
+    if (r.displacement_judged) {
+      disp = std::isfinite(r.displacement_m) ? std::min(disp, r.displacement_m) : -kInf;
+    }
   }
   const bool ok = measured && no_peak == 0;
   const std::string why = !measured ? "no A"
@@ -156,12 +160,15 @@ std::vector<RegtestCheck> SineWithDwellChecks(const std::vector<SineWithDwellRun
   std::vector<RegtestCheck> out;
   out.push_back(ratio("yaw_rate_ratio_1s", r1, p.max_ratio_1s));
   out.push_back(ratio("yaw_rate_ratio_1_75s", r2, p.max_ratio_1_75s));
-  const bool judged = std::isfinite(disp);
+  const bool judged = disp < kInf;
   RegtestCheck d{"lateral_displacement_m",
-                 measured ? (judged ? FormatFixed(disp, 2) + " m" : "no run from 5 A") : why,
+                 measured ? (!judged         ? "no run from 5 A"
+                             : disp == -kInf ? "a run ended early"
+                                             : FormatFixed(disp, 2) + " m")
+                          : why,
                  "≥ " + FormatFixed(p.min_displacement_m, 2) + " m", false};
   d.pass = measured && judged && disp >= p.min_displacement_m;
-  d.measured_value = measured && judged ? disp : kNaN;
+  d.measured_value = measured && judged && std::isfinite(disp) ? disp : kNaN;
   d.limit_value = p.min_displacement_m;
   out.push_back(d);
   return out;

@@ -477,8 +477,11 @@ struct CarBrakingSession::Impl {
       double v = 0.0;
       for (int i = 0; i < kCarWheels; ++i) {
         if (esc_ctl->output().torque_nm[i] > 0.0) continue;
-        const double c = std::cos(s.wheels[i].steer_rad);
-        v = std::max(v, s.wheels[i].omega_radps * radius / c + r * mp.hub_y_m[i]);
+        // The hub formula below solved for the CG's speed (the body's v_y taken as 0).
+        const double d = s.wheels[i].steer_rad;
+        v = std::max(
+            v, (s.wheels[i].omega_radps * radius - r * mp.hub_x_m[i] * std::sin(d)) / std::cos(d) +
+                   r * mp.hub_y_m[i]);
       }
       e.speed_mps = v;
     }
@@ -527,9 +530,11 @@ struct CarBrakingSession::Impl {
   // At a control instant, before the controllers compute: the ECU samples its sensors, the
   // identifiers update, and each wheel's measurement is assembled.
   void PrepareMeasurement() {
-    if (esc_ctl) esc_ctl->Compute(EscInputsNow(), ts);
     if (!braking) {
-      if (!BrakesComeOn()) return;
+      if (!BrakesComeOn()) {
+        if (esc_ctl) esc_ctl->Compute(EscInputsNow(), ts);
+        return;
+      }
       BeginBraking();
       if (done) return;
     }
@@ -545,6 +550,8 @@ struct CarBrakingSession::Impl {
     } else {
       for (int i = 0; i < kCarWheels; ++i) omega_used[i] = s.wheels[i].omega_radps;
     }
+    // The ESC reads this instant's sample (its v̂ and wheel speeds), as the controllers do.
+    if (esc_ctl) esc_ctl->Compute(EscInputsNow(), ts);
     for (int i = 0; i < kCarWheels; ++i) {
       const CarWheelState& w = s.wheels[i];
       // The oracle: the wheel centre's true speed along its heading; the ECU's estimate of it

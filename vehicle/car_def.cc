@@ -37,7 +37,8 @@ void ValidateCarDef(const CarDef& d) {
   RequireInRange(d.drag_coefficient, 0.0, 2.0, "vehicle.drag_coefficient");
   RequirePositive(d.frontal_area_m2, "vehicle.frontal_area_m2");
   RequirePositive(d.air_density_kgpm3, "vehicle.air_density_kgpm3");
-  RequireInRange(d.rear_grip_scale, 0.1, 2.0, "vehicle.rear_grip_scale");
+  // At most 1: the step control of the analytic plant bounds the tyre's slope by the road's.
+  RequireInRange(d.rear_grip_scale, 0.1, 1.0, "vehicle.rear_grip_scale");
   RequirePositive(d.gravity_mps2, "sim.gravity_mps2");
   RequirePositive(d.slip_speed_floor_mps, "tire.slip_speed_floor_mps");
   ValidateRelaxationDef(d.relaxation);

@@ -427,11 +427,14 @@ std::array<double, kCarWheels> DoubleTrackPlant::WheelSpinRates(const Eval& e) c
     if (s > 0.0) {
       // μ(s) Fz is the force's size, already evaluated.
       const double force_n = std::sqrt(w.force.fx_n * w.force.fx_n + w.force.fy_n * w.force.fy_n);
-      const double slope =
-          w.slip.fz_n > 0.0 ? w.tire->MuSlopeGivenMu(s, force_n / w.slip.fz_n) : 0.0;
+      // A scaled rear tyre: μ' of the road's curve at its unscaled μ, times the scale.
+      const double grip = GripScale(def_, i);
+      const double slope = w.slip.fz_n > 0.0
+                               ? grip * w.tire->MuSlopeGivenMu(s, force_n / (w.slip.fz_n * grip))
+                               : 0.0;
       dfx = ca * (w.slip.fz_n * slope * sl * sl + force_n / s * sa * sa) / (s * s);
     } else {
-      dfx = w.slip.fz_n * w.tire->MuSlope(0.0);
+      dfx = w.slip.fz_n * w.tire->MuSlope(0.0) * GripScale(def_, i);
     }
     const double v = std::max(std::abs(w.vx_mps), def_.slip_speed_floor_mps);
     rate[i] = -radius * radius * std::max(dfx, 0.0) / (def_.wheel_inertia_kgm2 * v);

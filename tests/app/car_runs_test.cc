@@ -111,8 +111,8 @@ TEST_P(CarOnBothPlants, StaysInItsLaneOnSplitMuWithSelectLowAndTheLaneKeeper) {
 
 // Split-μ with the steering held straight and no driver (ISO 14512 open loop): the scene's own
 // production strategy (modified_individual, front difference capped at 300 N·m) keeps the heading
-// within 15°, individual control spins the car past 90°. Measured: 7.0° (Bullet), 6.3°
-// (analytic), against 311° and 275°. 15° is twice the measurement, and a car that turns less
+// within 15°, individual control spins the car past 90°. Measured: 6.9° (Bullet), 6.8°
+// (analytic), against 289° and 314°. 15° is twice the measurement, and a car that turns less
 // than that in a 3 s stop has not left its heading's control: the spin threshold lies between caps
 // of 600 and 800 N·m (docs/design.md §10, "Why the car spins").
 TEST_P(CarOnBothPlants, KeepsItsHeadingOnSplitMuWithTheProductionStrategyButNotIndividually) {

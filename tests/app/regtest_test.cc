@@ -133,9 +133,9 @@ TEST(RegtestCommand, ReadsTheStepSteerResponseAndJudgesItAgainstTheSuitesTargets
 
 // ESC beyond its own scene: cars drawn at random (fixed seed) over mass, wheelbase, CG position
 // and height, track, yaw inertia, rear grip and a high-friction surface each pass the whole
-// series. The envelope (docs/design.md §11): a car that slides before it tips, its static
-// stability factor t/(2h) above the surface's μmax; one that tips first overturns in the first
-// lobe, which ESC's yaw control does not prevent.
+// series with ESC and fail it without. The envelope (docs/design.md §11): a car that slides before
+// it tips, its static stability factor t/(2h) above the surface's μmax; one that tips first
+// overturns in the first lobe, which ESC's yaw control does not prevent.
 TEST(RegtestCommand, EscPassesTheSineWithDwellOnRandomCarsThatSlideBeforeTheyTip) {
   std::mt19937 rng(20261224);
   auto uniform = [&](double lo, double hi) {
@@ -161,7 +161,7 @@ TEST(RegtestCommand, EscPassesTheSineWithDwellOnRandomCarsThatSlideBeforeTheyTip
           << "', 'vehicle.rear_grip_scale=" << grip << "', 'road.surface=\"" << surfaces[s]
           << "\"']\n";
       body += TestOn("car_sine_with_dwell.toml", "car" + std::to_string(k++)) +
-              "procedure = \"sine_with_dwell\"\n" + set.str();
+              "procedure = \"sine_with_dwell\"\nesc_off = true\n" + set.str();
     }
     RegtestOptions o;
     o.suite = WriteSuite("esc_random_" + plant, body).string();
@@ -170,6 +170,14 @@ TEST(RegtestCommand, EscPassesTheSineWithDwellOnRandomCarsThatSlideBeforeTheyTip
     o.out_dir = FreshDir("esc_random_" + plant + "_out").string();
     std::ostringstream so, se;
     EXPECT_EQ(RegtestCommand(o, so, se), kExitOk) << plant << "\n" << body << so.str() << se.str();
+    // Without ESC every one of them fails the yaw-rate criterion.
+    for (int k = 0; k < cars; ++k) {
+      EXPECT_NE(so.str().find("not judged: car" + std::to_string(k) +
+                              ", ndo, ESC off: FAIL yaw_rate_ratio_1s"),
+                std::string::npos)
+          << plant << " car" << k << "\n"
+          << so.str();
+    }
   }
 }
 

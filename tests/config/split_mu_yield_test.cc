@@ -9,15 +9,21 @@
 #include <vector>
 
 #include "brakelab/config/scene_loader.h"
+#include "brakelab/regulation/criteria.h"
 #include "brakelab/tests/support/scene_run.h"
 
 namespace brakelab {
 namespace {
 
+// A stop's summary, with the largest |y| of the CG over the whole stop in lateral_offset_m (not
+// only where it ended).
 RunSummary SplitMuStop(std::vector<std::string> sets) {
   sets.push_back("sim.max_time_s=60");
   const Scene scene = LoadScene(BRAKELAB_SOURCE_DIR "/scenes/car_split_mu.toml", sets);
-  return testing::RunCarScene(scene).summary;
+  const RunResult r = testing::RunCarScene(scene);
+  RunSummary s = r.summary;
+  s.lateral_offset_m = MaxAbsLateralOffset(r.trace);
+  return s;
 }
 
 TEST(SplitMuYield, WithTheLaneKeeperStopsInAQuarterOfTheFixedCapsDistanceAndStaysInLane) {

@@ -115,6 +115,20 @@ TEST(AxleStrategyYield, KeepsTheFixedCapBitForBitWhileTheSteeringIsHeldStraight)
               ApplyAxleStrategy(Yielding(), kSplitMu, t));
   }
   EXPECT_EQ(s.yield_nm(), 0.0);
+  // A counter-steer below yaw_yield_steer_deg is none either.
+  for (int k = 0; k < 500; ++k) {
+    const double t = 2.0 + k * 1e-3;
+    EXPECT_EQ(s.Apply(kSplitMu, t, 0.0, -0.5 * Yielding().yaw_yield_steer_deg * kDeg, 1e-3),
+              ApplyAxleStrategy(Yielding(), kSplitMu, t));
+  }
+}
+
+TEST(AxleStrategyYield, NeverOpensBeyondTheLargestDifferenceTheAbsAskedFor) {
+  AxleStrategy s(Yielding());
+  double t = 0.1;
+  for (int k = 0; k < 3000; ++k, t += 1e-3) s.Apply(kSplitMu, t, 0.0, -1.0 * kDeg, 1e-3);
+  // 1800 − 120 = 1680 N·m asked, 300 of it the cap: the yield stops at 1380.
+  EXPECT_DOUBLE_EQ(s.yield_nm(), 1680.0 - 300.0);
 }
 
 TEST(AxleStrategyYield, OpensTheFrontLimitWhileTheDriverCounterSteersWithTheYawInHand) {

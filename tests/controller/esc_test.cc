@@ -93,6 +93,26 @@ TEST(Esc, BuildsItsTorqueAtTheRateLimitAndFadesItWithTheWheelsSlip) {
   EXPECT_NEAR(esc.output().torque_nm[1], 0.5 * full, 1e-9);
 }
 
+// A car in a left turn whose yaw rate is its reference but whose rear slides out: the kinematic
+// sideslip a_y/v − r runs negative past β_max, and the sideslip term turns the car back to the
+// right with the front outer wheel.
+TEST(Esc, TurnsAnOutwardSlidingCarBackWithTheSideslipTerm) {
+  EscDef d = Enabled();
+  d.understeer_gradient_degpg = 0.0;  // neutral steer: r_ref = v δ / L
+  Esc esc(d, EscVehicle{});
+  const EscVehicle v;
+  EscInputs in;
+  in.speed_mps = 10.0;
+  in.yaw_rate_radps = 0.6;
+  in.steer_rad = 0.6 * (v.a_m + v.b_m) / 10.0;  // r_ref = r: no yaw-rate error
+  in.lateral_accel_mps2 = 0.0;                  // the car slides sideways instead of turning
+  ASSERT_NEAR(esc.ReferenceYawRate(10.0, in.steer_rad), 0.6, 1e-12);
+  for (int k = 0; k < 5000; ++k) esc.Compute(in, 1e-3);
+  EXPECT_LT(esc.output().sideslip_rad, -esc.max_sideslip_rad());
+  EXPECT_LT(esc.output().moment_nm, 0.0);
+  EXPECT_GT(esc.output().torque_nm[1], 0.0);  // fr
+}
+
 TEST(Esc, RefusesAFrictionBeyondAnyRoad) {
   EscDef d = Enabled();
   d.friction = 3.0;
