@@ -460,6 +460,9 @@ struct CarBrakingSession::Impl {
   // angle as the plant has them; under sensors.oracle the CG's true v_x and each wheel's true
   // slip, else the ECU's v̂ once it runs (before onset: the fastest unbraked wheel's speed carried
   // to the CG) and each wheel's slip from its ω and that speed carried to its hub.
+  //
+  // While the ABS brakes, the ESC brakes no wheel itself (RelieveForEsc takes its torque off the
+  // wheel across the axle), so no wheel's slip limits it: every slip reads 0 then.
   EscInputs EscInputsNow() const {
     EscInputs e;
     e.yaw_rate_radps = s.yaw_rate_radps;
@@ -467,7 +470,7 @@ struct CarBrakingSession::Impl {
     e.steer_rad = s.wheels[kFrontLeft].steer_rad;
     if (def.sensors.oracle) {
       e.speed_mps = s.vx_mps;
-      for (int i = 0; i < kCarWheels; ++i) e.slip[i] = s.wheels[i].slip;
+      for (int i = 0; i < kCarWheels; ++i) e.slip[i] = braking ? 0.0 : s.wheels[i].slip;
       return e;
     }
     const double r = s.yaw_rate_radps, radius = car.wheel_radius_m;
@@ -485,12 +488,12 @@ struct CarBrakingSession::Impl {
       }
       e.speed_mps = v;
     }
+    if (braking) return e;
     for (int i = 0; i < kCarWheels; ++i) {
       const double d = s.wheels[i].steer_rad;
       const double hub =
           (e.speed_mps - r * mp.hub_y_m[i]) * std::cos(d) + r * mp.hub_x_m[i] * std::sin(d);
-      const double omega = ecu ? omega_used[i] : s.wheels[i].omega_radps;
-      e.slip[i] = hub > 1.0 ? 1.0 - omega * radius / hub : 0.0;
+      e.slip[i] = hub > 1.0 ? 1.0 - s.wheels[i].omega_radps * radius / hub : 0.0;
     }
     return e;
   }

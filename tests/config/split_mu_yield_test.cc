@@ -70,5 +70,18 @@ TEST(SplitMuYield, StaysInLaneAndNoLongerThanTheFixedCapOnRandomSplits) {
   }
 }
 
+// ESC under ABS (docs/design.md §11, "ESC and ABS"): with the steering held, its relief of the
+// dry front wheel turns the capped car less than the cap alone (6.8° → 4.5° analytic, 6.9° →
+// 4.7° Bullet), at the cost of about 2 m.
+TEST(SplitMuYield, EscUnderAbsTurnsTheCappedCarLessWithTheSteeringHeld) {
+  for (const std::string plant : {"analytic", "bullet"}) {
+    const RunSummary off = SplitMuStop({"sim.plant=\"" + plant + "\""});
+    const RunSummary on = SplitMuStop({"sim.plant=\"" + plant + "\"", "esc.enabled=true"});
+    ASSERT_TRUE(off.stopped && on.stopped) << plant;
+    EXPECT_LT(std::abs(on.heading_change_deg), 0.8 * std::abs(off.heading_change_deg)) << plant;
+    EXPECT_LT(on.stopping_distance_m, off.stopping_distance_m + 5.0) << plant;
+  }
+}
+
 }  // namespace
 }  // namespace brakelab
