@@ -665,11 +665,7 @@ void RunStepSteerTests(Regtest& rt, int jobs, std::ostream& err) {
     StepSteerResult& r = rt.step_steer[i];
     r.amplitude_deg = reading.mean_deg();
     // A step that fails keeps its slot, unmeasured (NaN): the checks then fail on it.
-    StepSteerResponse none;
-    none.steady_yaw_rate_degps = none.steady_lateral_accel_mps2 = none.yaw_rate_response_time_s =
-        none.yaw_rate_peak_time_s = none.yaw_rate_overshoot_pct =
-            none.lateral_accel_response_time_s = kNaN;
-    r.per_controller.assign(nc, std::vector<StepSteerResponse>(2, none));
+    r.per_controller.assign(nc, std::vector<StepSteerResponse>(2));
     if (!std::isfinite(r.amplitude_deg)) {
       r.error = reading.error;
       err << "error: " << t.name << ": no step amplitude: " << r.error << "\n";

@@ -81,6 +81,16 @@ Scene AxleStopScene(Scene scene, const RegtestCase& t, int axle, double torque_n
   return scene;
 }
 
+namespace {
+// The open-loop steering of a handling manoeuvre over max_time_s, the brakes never coming on.
+void SteerWithoutBraking(Scene& scene, double max_time_s) {
+  scene.driver.type = DriverType::kOpenLoop;
+  scene.run.max_time_s = max_time_s;
+  scene.brake_start.start_s = max_time_s + 1.0;
+  scene.brake_start.condition = BrakeStartCondition::kTime;
+}
+}  // namespace
+
 Scene SineWithDwellScene(Scene scene, const RegtestCase& t, double amplitude_deg, int direction) {
   const SineWithDwellProcedure& p = t.sine_with_dwell;
   scene.initial_speed_mps() = p.speed_kmh * kKmh;
@@ -89,24 +99,18 @@ Scene SineWithDwellScene(Scene scene, const RegtestCase& t, double amplitude_deg
   scene.steering.start_s = p.coast_s;
   scene.steering.frequency_hz = p.frequency_hz;
   scene.steering.dwell_s = p.dwell_s;
-  scene.driver.type = DriverType::kOpenLoop;
   scene.powertrain.drive = DriveAxle::kNone;  // S7.9.2: the throttle released: coasting
-  scene.run.max_time_s = SineWithDwellEnd(scene.steering) + p.after_cos_s;
-  scene.brake_start.start_s = scene.run.max_time_s + 1.0;  // the brakes never come on
-  scene.brake_start.condition = BrakeStartCondition::kTime;
+  SteerWithoutBraking(scene, SineWithDwellEnd(scene.steering) + p.after_cos_s);
   return scene;
 }
 
 namespace {
-// The powertrain holds the scene's initial speed before brake onset (the rear axle unless the
-// scene drives one); the brakes never come on within max_time_s.
+// The powertrain holds the scene's initial speed (the rear axle unless the scene drives one)
+// while the driver steers and the brakes stay off.
 void DriveWithoutBraking(Scene& scene, double max_time_s) {
   if (scene.powertrain.drive == DriveAxle::kNone) scene.powertrain.drive = DriveAxle::kRear;
   scene.powertrain.target_speed_mps = scene.initial_speed_mps();
-  scene.driver.type = DriverType::kOpenLoop;
-  scene.run.max_time_s = max_time_s;
-  scene.brake_start.start_s = max_time_s + 1.0;
-  scene.brake_start.condition = BrakeStartCondition::kTime;
+  SteerWithoutBraking(scene, max_time_s);
 }
 }  // namespace
 

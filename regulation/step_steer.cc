@@ -38,12 +38,7 @@ StepSteerResponse EvaluateStepSteer(const TraceTable& trace, double t_start_s,
   StepSteerResponse out;
   const std::vector<double> t = trace.ColumnValues("t_s"), r = trace.ColumnValues("yaw_rate_degps"),
                             ay = LateralAcceleration(trace);
-  if (t.empty() || !(t.back() - p.steady_window_s > t_start_s + p.steer_time_s)) {
-    out.steady_yaw_rate_degps = out.steady_lateral_accel_mps2 = out.yaw_rate_response_time_s =
-        out.yaw_rate_peak_time_s = out.yaw_rate_overshoot_pct = out.lateral_accel_response_time_s =
-            kNaN;
-    return out;
-  }
+  if (t.empty() || !(t.back() - p.steady_window_s > t_start_s + p.steer_time_s)) return out;
   double sr = 0.0, sa = 0.0;
   int n = 0;
   for (size_t i = 0; i < t.size(); ++i) {

@@ -4,6 +4,7 @@
 #ifndef BRAKELAB_REGULATION_STEP_STEER_H_
 #define BRAKELAB_REGULATION_STEP_STEER_H_
 
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -24,14 +25,16 @@ struct StepSteerProcedure {
 
 void ValidateStepSteerProcedure(const StepSteerProcedure& p);  // ConfigError: step_steer.<key>
 
-// One run's response (ISO 7401 §9): t = 0 at 50 % of the steering input.
+// One run's response (ISO 7401 §9): t = 0 at 50 % of the steering input. Default-constructed
+// it is unmeasured: every field NaN.
 struct StepSteerResponse {
-  double steady_yaw_rate_degps = 0.0;  // the mean yaw rate over the steady window
-  double steady_lateral_accel_mps2 = 0.0;
-  double yaw_rate_response_time_s = 0.0;  // to 90 % of the steady yaw rate
-  double yaw_rate_peak_time_s = 0.0;      // to the yaw rate's peak
-  double yaw_rate_overshoot_pct = 0.0;    // (peak / steady − 1) · 100, 0 without a peak above it
-  double lateral_accel_response_time_s = 0.0;  // to 90 % of the steady a_y
+  static constexpr double kUnmeasured = std::numeric_limits<double>::quiet_NaN();
+  double steady_yaw_rate_degps = kUnmeasured;  // the mean yaw rate over the steady window
+  double steady_lateral_accel_mps2 = kUnmeasured;
+  double yaw_rate_response_time_s = kUnmeasured;  // to 90 % of the steady yaw rate
+  double yaw_rate_peak_time_s = kUnmeasured;      // to the yaw rate's peak
+  double yaw_rate_overshoot_pct = kUnmeasured;  // (peak / steady − 1) · 100, 0 without a peak above
+  double lateral_accel_response_time_s = kUnmeasured;  // to 90 % of the steady a_y
 };
 
 // The response of a car trace whose steer ramps from t_start_s over steer_time_s (signs follow the

@@ -302,7 +302,7 @@ struct CarBrakingSession::Impl {
     }
     sum.plant = plant.Name();
     sum.controller = loops[0]->controller().Name();
-    if (car_run.esc.enabled) esc_ctl.emplace(car_run.esc, yaw_model);
+    if (car_run.esc.enabled) esc_ctl.emplace(car_run.esc, EscVehicleOf(car, road));
     TraceTable& table = result.trace;
     table.columns = CarTraceColumns(hydraulic, esc_ctl.has_value());
     // Reserve (address space only, touched as rows arrive) so the trace never moves while
@@ -774,7 +774,6 @@ struct CarBrakingSession::Impl {
   Driver driver;
   std::optional<Esc> esc_ctl;  // [esc] enabled
   AxleStrategy strategy{car_run.strategy};
-  const EscVehicle yaw_model = EscVehicleOf(car, road);  // the ESC's nominal vehicle
   const double h;
   const std::chrono::steady_clock::time_point wall_start;
   const long output_every;
